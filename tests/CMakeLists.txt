@@ -1,0 +1,23 @@
+# SPDX-License-Identifier: MIT
+include(GoogleTest)
+
+# Small helpers shared by the suites: seeded random generators, the independent GMP oracle.
+add_library(skinmesh_test_support STATIC
+  support/gmp_oracle.cpp
+  support/test_random.cpp)
+target_include_directories(skinmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skinmesh_test_support
+  PUBLIC skinmesh::kernel skinmesh::gmpxx GTest::gtest
+  PRIVATE skinmesh::options)
+
+function(skinmesh_add_test_suite name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE skinmesh_test_support GTest::gtest_main skinmesh::options)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Kernel: tests may include the kernel's private headers (expansion arithmetic, polynomials).
+file(GLOB kernel_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*.cpp)
+skinmesh_add_test_suite(test_kernel ${kernel_tests})
+target_include_directories(test_kernel PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
