@@ -23,6 +23,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
 add_subdirectory(kernel)
+add_subdirectory(delaunay)
 
 if(SKINMESH_BUILD_TESTS)
   enable_testing()

@@ -1,3 +1,9 @@
 # SPDX-License-Identifier: MIT
-add_executable(bench_predicates bench_predicates.cpp)
-target_link_libraries(bench_predicates PRIVATE skinmesh::kernel benchmark::benchmark skinmesh::options)
+# One Google Benchmark program per bench_*.cpp, linked with every module.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE skinmesh::delaunay skinmesh::kernel benchmark::benchmark
+                                        skinmesh::options)
+endforeach()

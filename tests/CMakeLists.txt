@@ -21,3 +21,7 @@ endfunction()
 file(GLOB kernel_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*.cpp)
 skinmesh_add_test_suite(test_kernel ${kernel_tests})
 target_include_directories(test_kernel PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
+
+file(GLOB delaunay_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/delaunay/*.cpp)
+skinmesh_add_test_suite(test_delaunay ${delaunay_tests})
+target_link_libraries(test_delaunay PRIVATE skinmesh::delaunay)

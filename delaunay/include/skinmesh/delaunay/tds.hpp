@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+// The triangulation data structure: the combinatorics of a triangulated 3-sphere, with no
+// coordinates (style habit 1: combinatorics apart from geometry). The regular triangulation,
+// the mixed complex and the tetrahedral refinement all sit on it; it can be tested with no
+// floating point at all.
+//
+// Storage (DESIGN.md §3): index arrays. A cell stores four vertex ids and four neighbour
+// references; neighbour i is the cell across the facet opposite vertex i, packed with the index
+// of that facet in the neighbour (its "mirror"), so that crossing a facet never searches
+// (as in HXT). One infinite vertex (id 0) closes the hull, so every facet has two cells. Dead
+// cells go to a free list and are recycled, unless history is kept (the flip-history DAG needs
+// the dead cells; see keep_history()).
+//
+//              v3              cell (v0, v1, v2, v3), positively oriented:
+//             /|\ .            orient3d(v0, v1, v2, v3) > 0.
+//            / | \ .
+//           /  |  \ .          facet i = the three vertices other than v_i, listed in
+//         v0---|---v2          kFacetVertex[i] order; (kFacetVertex[i], i) is an even
+//           \  |  / .          permutation of (0, 1, 2, 3), so v_i lies on the positive side
+//            \ | / .           of its facet: orient3d(facet, v_i) > 0.
+//             \|/ .
+//              v1              neighbour i shares facet i; its own copy of that facet has
+//                              the opposite orientation (the two apexes lie on opposite sides).
+//
+// Validity (is_valid): every live cell has four distinct vertices; neighbour references are
+// symmetric and their mirrors right; two neighbours share exactly the facet's three vertices,
+// with opposite orientations; every vertex in use names a live incident cell. A triangulated
+// 3-sphere also satisfies V - E + F - C = 0 (checked by the tests).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace skinmesh::delaunay {
+
+// Distinct index types (style habit 4): a vertex id is not a cell id.
+struct VertexId {
+  std::uint32_t value = 0;
+  friend constexpr bool operator==(VertexId, VertexId) = default;
+  friend constexpr auto operator<=>(VertexId, VertexId) = default;
+};
+struct CellId {
+  std::uint32_t value = 0;
+  friend constexpr bool operator==(CellId, CellId) = default;
+  friend constexpr auto operator<=>(CellId, CellId) = default;
+};
+
+inline constexpr VertexId kInfiniteVertex{0};
+inline constexpr CellId kNoCell{0xffffffffu};
+
+// The facets of a cell: kFacetVertex[i] lists the local indices of facet i in the order that
+// makes (kFacetVertex[i][0], [1], [2], i) an even permutation.
+inline constexpr std::array<std::array<int, 3>, 4> kFacetVertex = {
+    {{1, 3, 2}, {0, 2, 3}, {0, 3, 1}, {0, 1, 2}}};
+
+// Parity of a permutation of 0..3 (true = even).
+constexpr bool is_even_permutation(std::array<int, 4> p) {
+  int inversions = 0;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = i + 1; j < 4; ++j)
+      inversions += p[static_cast<std::size_t>(i)] > p[static_cast<std::size_t>(j)];
+  }
+  return inversions % 2 == 0;
+}
+
+class Tds3 {
+ public:
+  struct Cell {
+    std::array<VertexId, 4> v;
+    std::array<std::uint32_t, 4> n;  // neighbour cell << 2 | mirror facet index
+  };
+
+  // A facet seen from one side: the cell and the index of the vertex opposite the facet.
+  struct Facet {
+    CellId cell;
+    int index;
+  };
+
+  Tds3();
+
+  // ---- vertices -----------------------------------------------------------------------------
+  // A new vertex with no incident cell yet; the infinite vertex exists from the start.
+  VertexId add_vertex();
+  std::size_t vertex_count() const { return vertex_cell_.size(); }  // including the infinite one
+  // A live cell incident to v, or kNoCell if v is in no cell (not yet inserted, redundant).
+  CellId incident_cell(VertexId v) const { return vertex_cell_[v.value]; }
+
+  // ---- cells --------------------------------------------------------------------------------
+  std::size_t cell_slots() const { return cells_.size(); }  // live and dead
+  std::size_t live_cell_count() const { return live_cells_; }
+  bool is_live(CellId c) const { return c.value < cells_.size() && live_[c.value]; }
+  const Cell& cell(CellId c) const { return cells_[c.value]; }
+  VertexId vertex(CellId c, int i) const { return cells_[c.value].v[static_cast<std::size_t>(i)]; }
+  CellId neighbour(CellId c, int i) const {
+    return CellId{cells_[c.value].n[static_cast<std::size_t>(i)] >> 2};
+  }
+  int mirror_index(CellId c, int i) const {
+    return static_cast<int>(cells_[c.value].n[static_cast<std::size_t>(i)] & 3u);
+  }
+  // The local index of v in c, or -1.
+  int index_of(CellId c, VertexId v) const;
+  bool has_vertex(CellId c, VertexId v) const { return index_of(c, v) >= 0; }
+  bool is_infinite(CellId c) const { return has_vertex(c, kInfiniteVertex); }
+
+  // Builds a cell and links nothing (for the first cells of a triangulation; the local
+  // operations below keep everything linked).
+  CellId create_cell(std::array<VertexId, 4> v);
+  // Makes c's facet i and d's facet j neighbours of each other.
+  void link(CellId c, int i, CellId d, int j);
+
+  // ---- local operations ---------------------------------------------------------------------
+  // Each replaces a set of cells by new ones covering the same region, with the same
+  // boundary, and returns the new cells. The old cells die (recycled, or kept as history).
+  // Preconditions are combinatorial and checked (a violated one throws std::logic_error,
+  // leaving the structure unchanged).
+
+  // 1-4: p (a vertex in no cell) splits c into four cells; new cell k has p at position k.
+  std::array<CellId, 4> flip14(CellId c, VertexId p);
+  // 2-3: c and its neighbour across facet i become three cells around the edge joining their
+  // apexes. Precondition: that edge does not exist yet.
+  std::array<CellId, 3> flip23(CellId c, int i);
+  // 3-2: the three cells around the edge (v_i, v_j) of c become two. Precondition: the edge has
+  // exactly three cells and the triangle of its link is not a facet already.
+  std::array<CellId, 2> flip32(CellId c, int i, int j);
+  // 4-1: the degree-4 vertex v_i of c disappears with its four cells; one cell remains.
+  // Precondition: v_i has exactly four incident cells.
+  CellId flip41(CellId c, int i);
+  // 2-6: p splits facet i of c (and so c and its neighbour) into six cells.
+  std::vector<CellId> split_facet(CellId c, int i, VertexId p);
+  // n-2n: p splits the edge (v_i, v_j) of c; every cell around the edge becomes two.
+  std::vector<CellId> split_edge(CellId c, int i, int j, VertexId p);
+
+  // The generic operation the ones above are made of: `old_cells` (connected, distinct) are
+  // replaced by `new_cells` (vertex quadruples, positively ordered); every facet of a new cell
+  // must be either a facet of another new cell or a boundary facet of the old region. Returns
+  // the new cells in the given order.
+  std::vector<CellId> replace(std::span<const CellId> old_cells,
+                              std::span<const std::array<VertexId, 4>> new_cells);
+
+  // ---- queries ------------------------------------------------------------------------------
+  // All live cells that have v as a vertex (empty if none).
+  std::vector<CellId> incident_cells(VertexId v) const;
+  // The cells around the edge (v_i, v_j) of c, in rotation order, starting with c.
+  std::vector<CellId> edge_star(CellId c, int i, int j) const;
+  // The vertices adjacent to v (the link's vertices), sorted.
+  std::vector<VertexId> adjacent_vertices(VertexId v) const;
+
+  // ---- history ------------------------------------------------------------------------------
+  // With history kept, dead cells are never recycled and each records the cells that replaced
+  // it (children), which the flip-history DAG locator descends. Switch before the first local
+  // operation; switching off again drops the history and recycles from then on.
+  void keep_history(bool on);
+  bool keeps_history() const { return keep_history_; }
+  // The cells that replaced dead cell c (empty for a live cell).
+  std::span<const CellId> children(CellId c) const;
+
+  // ---- checking -----------------------------------------------------------------------------
+  // The combinatorial validity above; on failure `why` (if given) says what and where.
+  bool is_valid(std::string* why = nullptr) const;
+  // Numbers of live vertices (with a cell), edges, triangles and cells (including infinite).
+  std::array<std::size_t, 4> face_counts() const;
+
+  // Bytes held by the structure (capacity, not size), and of that the history.
+  std::size_t bytes() const;
+  std::size_t history_bytes() const;
+
+ private:
+  CellId allocate_cell();
+  void kill_cell(CellId c);
+  void set_neighbour(CellId c, int i, CellId d, int j) {
+    cells_[c.value].n[static_cast<std::size_t>(i)] = (d.value << 2) | static_cast<std::uint32_t>(j);
+  }
+
+  std::vector<Cell> cells_;
+  std::vector<unsigned char> live_;
+  std::vector<CellId> free_;
+  std::vector<CellId> vertex_cell_;
+  std::size_t live_cells_ = 0;
+
+  bool keep_history_ = false;
+  // children of dead cell c: history_children_[history_begin_[c] .. history_begin_[c+1])
+  // when history_begin_ has an entry for c; kept sparse by recording per dead cell.
+  std::vector<std::uint32_t> history_first_;  // per cell slot: first child index, or ~0u
+  std::vector<std::uint32_t> history_count_;  // per cell slot: number of children
+  std::vector<CellId> history_children_;
+};
+
+}  // namespace skinmesh::delaunay

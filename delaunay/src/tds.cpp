@@ -1,0 +1,472 @@
+// SPDX-License-Identifier: MIT
+// The triangulation data structure; conventions and validity in tds.hpp.
+#include "skinmesh/delaunay/tds.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+namespace skinmesh::delaunay {
+namespace {
+
+static_assert(is_even_permutation({kFacetVertex[0][0], kFacetVertex[0][1], kFacetVertex[0][2], 0}));
+static_assert(is_even_permutation({kFacetVertex[1][0], kFacetVertex[1][1], kFacetVertex[1][2], 1}));
+static_assert(is_even_permutation({kFacetVertex[2][0], kFacetVertex[2][1], kFacetVertex[2][2], 2}));
+static_assert(is_even_permutation({kFacetVertex[3][0], kFacetVertex[3][1], kFacetVertex[3][2], 3}));
+
+constexpr std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
+// An oriented triangle reduced to a key: the vertex set in increasing order and one bit for
+// which of its two cyclic orders the triangle had. Two cells sharing a facet must see it with
+// opposite bits.
+struct FacetKey {
+  std::array<std::uint32_t, 3> v;
+  bool odd;
+};
+
+FacetKey facet_key(const Tds3::Cell& c, int i) {
+  const auto& f = kFacetVertex[at(i)];
+  std::array<std::uint32_t, 3> t = {c.v[at(f[0])].value, c.v[at(f[1])].value, c.v[at(f[2])].value};
+  // Rotate the smallest to the front (a rotation keeps the orientation)...
+  while (t[0] > t[1] || t[0] > t[2]) std::rotate(t.begin(), t.begin() + 1, t.end());
+  // ...then the order of the other two is the orientation.
+  const bool odd = t[1] > t[2];
+  if (odd) std::swap(t[1], t[2]);
+  return {t, odd};
+}
+
+struct FacetSlot {
+  FacetKey key;
+  std::uint32_t owner;  // new cell index, or the index into the boundary list
+  int index;
+};
+
+bool key_less(const FacetSlot& a, const FacetSlot& b) { return a.key.v < b.key.v; }
+
+[[noreturn]] void fail(const std::string& what) { throw std::logic_error("Tds3: " + what); }
+
+}  // namespace
+
+Tds3::Tds3() { vertex_cell_.push_back(kNoCell); }  // the infinite vertex
+
+VertexId Tds3::add_vertex() {
+  vertex_cell_.push_back(kNoCell);
+  return VertexId{static_cast<std::uint32_t>(vertex_cell_.size() - 1)};
+}
+
+int Tds3::index_of(CellId c, VertexId v) const {
+  const Cell& cl = cells_[c.value];
+  for (int i = 0; i < 4; ++i) {
+    if (cl.v[at(i)] == v) return i;
+  }
+  return -1;
+}
+
+CellId Tds3::allocate_cell() {
+  CellId c;
+  if (!free_.empty()) {
+    c = free_.back();
+    free_.pop_back();
+  } else {
+    c = CellId{static_cast<std::uint32_t>(cells_.size())};
+    if (c.value >= (1u << 30)) fail("more than 2^30 cells");
+    cells_.emplace_back();
+    live_.push_back(0);
+    if (keep_history_) {
+      history_first_.push_back(0);
+      history_count_.push_back(0);
+    }
+  }
+  live_[c.value] = 1;
+  ++live_cells_;
+  return c;
+}
+
+void Tds3::kill_cell(CellId c) {
+  live_[c.value] = 0;
+  --live_cells_;
+  if (!keep_history_) free_.push_back(c);
+}
+
+CellId Tds3::create_cell(std::array<VertexId, 4> v) {
+  for (int i = 0; i < 4; ++i) {
+    if (v[at(i)].value >= vertex_cell_.size()) fail("create_cell: unknown vertex");
+    for (int j = 0; j < i; ++j) {
+      if (v[at(i)] == v[at(j)]) fail("create_cell: repeated vertex");
+    }
+  }
+  const CellId c = allocate_cell();
+  cells_[c.value].v = v;
+  cells_[c.value].n = {~0u, ~0u, ~0u, ~0u};
+  for (const VertexId x : v) vertex_cell_[x.value] = c;
+  return c;
+}
+
+void Tds3::link(CellId c, int i, CellId d, int j) {
+  set_neighbour(c, i, d, j);
+  set_neighbour(d, j, c, i);
+}
+
+std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
+                                  std::span<const std::array<VertexId, 4>> new_cells) {
+  // Everything is checked before anything changes, so a failed precondition leaves the
+  // structure as it was.
+  for (std::size_t a = 0; a < old_cells.size(); ++a) {
+    if (!is_live(old_cells[a])) fail("replace: a dead or unknown cell");
+    for (std::size_t b = 0; b < a; ++b) {
+      if (old_cells[a] == old_cells[b]) fail("replace: a cell listed twice");
+    }
+  }
+  auto is_old = [&](CellId c) {
+    return std::find(old_cells.begin(), old_cells.end(), c) != old_cells.end();
+  };
+  // The boundary of the old region: facets whose other side is outside it.
+  std::vector<FacetSlot> boundary;
+  std::vector<std::pair<CellId, int>> outside;  // the cell and facet across each boundary facet
+  for (const CellId c : old_cells) {
+    for (int i = 0; i < 4; ++i) {
+      const CellId d = neighbour(c, i);
+      if (is_old(d)) continue;
+      boundary.push_back(
+          {facet_key(cells_[c.value], i), static_cast<std::uint32_t>(outside.size()), i});
+      outside.emplace_back(d, mirror_index(c, i));
+    }
+  }
+  std::vector<FacetSlot> slots;
+  slots.reserve(4 * new_cells.size());
+  for (std::size_t a = 0; a < new_cells.size(); ++a) {
+    const Cell probe{new_cells[a], {}};
+    for (int i = 0; i < 4; ++i) {
+      if (probe.v[at(i)].value >= vertex_cell_.size()) fail("replace: unknown vertex");
+      for (int j = 0; j < i; ++j) {
+        if (probe.v[at(i)] == probe.v[at(j)]) fail("replace: repeated vertex in a new cell");
+      }
+      slots.push_back({facet_key(probe, i), static_cast<std::uint32_t>(a), i});
+    }
+  }
+  std::sort(slots.begin(), slots.end(), key_less);
+  std::sort(boundary.begin(), boundary.end(), key_less);
+
+  // Pair the new facets: twice among the new cells (opposite orientations), or once with a
+  // boundary facet (same orientation as the old cell had there, so opposite to the outside).
+  struct Link {
+    std::uint32_t a;
+    int i;
+    bool internal;
+    std::uint32_t b;  // new cell, or boundary entry
+    int j;
+  };
+  std::vector<Link> links;
+  std::vector<unsigned char> boundary_used(boundary.size(), 0);
+  for (std::size_t s = 0; s < slots.size();) {
+    std::size_t e = s + 1;
+    while (e < slots.size() && slots[e].key.v == slots[s].key.v) ++e;
+    if (e - s == 2) {
+      if (slots[s].key.odd == slots[s + 1].key.odd)
+        fail("replace: new cells inconsistently oriented");
+      links.push_back(
+          {slots[s].owner, slots[s].index, true, slots[s + 1].owner, slots[s + 1].index});
+    } else if (e - s == 1) {
+      const auto it = std::lower_bound(boundary.begin(), boundary.end(), slots[s], key_less);
+      if (it == boundary.end() || it->key.v != slots[s].key.v)
+        fail("replace: a new facet is neither shared nor on the boundary");
+      if (it->key.odd != slots[s].key.odd)
+        fail("replace: a new cell is inverted against the boundary");
+      const auto k = static_cast<std::size_t>(it - boundary.begin());
+      if (boundary_used[k]) fail("replace: a boundary facet covered twice");
+      boundary_used[k] = 1;
+      links.push_back({slots[s].owner, slots[s].index, false, it->owner, 0});
+    } else {
+      fail("replace: a facet shared by more than two new cells");
+    }
+    s = e;
+  }
+  if (std::find(boundary_used.begin(), boundary_used.end(), 0) != boundary_used.end()) {
+    fail("replace: the new cells do not cover the boundary of the old ones");
+  }
+
+  // Commit.
+  std::vector<VertexId> old_vertices;
+  for (const CellId c : old_cells) {
+    for (const VertexId v : cells_[c.value].v) old_vertices.push_back(v);
+    kill_cell(c);
+  }
+  std::vector<CellId> ids(new_cells.size());
+  for (std::size_t a = 0; a < new_cells.size(); ++a) {
+    ids[a] = allocate_cell();
+    cells_[ids[a].value].v = new_cells[a];
+  }
+  for (const Link& l : links) {
+    if (l.internal) {
+      link(ids[l.a], l.i, ids[l.b], l.j);
+    } else {
+      const auto [d, j] = outside[l.b];
+      link(ids[l.a], l.i, d, j);
+    }
+  }
+  for (const VertexId v : old_vertices) vertex_cell_[v.value] = kNoCell;
+  for (std::size_t a = 0; a < new_cells.size(); ++a) {
+    for (const VertexId v : new_cells[a]) vertex_cell_[v.value] = ids[a];
+  }
+  if (keep_history_) {
+    const auto first = static_cast<std::uint32_t>(history_children_.size());
+    history_children_.insert(history_children_.end(), ids.begin(), ids.end());
+    for (const CellId c : old_cells) {
+      history_first_[c.value] = first;
+      history_count_[c.value] = static_cast<std::uint32_t>(ids.size());
+    }
+  }
+  return ids;
+}
+
+std::array<CellId, 4> Tds3::flip14(CellId c, VertexId p) {
+  if (p.value >= vertex_cell_.size() || vertex_cell_[p.value] != kNoCell) {
+    fail("flip14: the new vertex must exist and be in no cell");
+  }
+  std::array<std::array<VertexId, 4>, 4> nc;
+  for (int k = 0; k < 4; ++k) {
+    nc[at(k)] = cells_[c.value].v;
+    nc[at(k)][at(k)] = p;
+  }
+  const CellId old[1] = {c};
+  const auto ids = replace(old, nc);
+  return {ids[0], ids[1], ids[2], ids[3]};
+}
+
+// Cells (x, y, z, p) and (y, x, z, q) -- (x, y, z) facet i of c in table order, p its apex,
+// q the apex across -- become (x, y, q, p), (y, z, q, p), (z, x, q, p): the cyclic rotations
+// of the facet keep the orientation, and each new cell has the edge q p.
+std::array<CellId, 3> Tds3::flip23(CellId c, int i) {
+  const CellId d = neighbour(c, i);
+  const Cell& cc = cells_[c.value];
+  const VertexId p = cc.v[at(i)];
+  const VertexId q = vertex(d, mirror_index(c, i));
+  const auto& f = kFacetVertex[at(i)];
+  const VertexId x = cc.v[at(f[0])], y = cc.v[at(f[1])], z = cc.v[at(f[2])];
+  const std::array<std::array<VertexId, 4>, 3> nc = {{{x, y, q, p}, {y, z, q, p}, {z, x, q, p}}};
+  const CellId old[2] = {c, d};
+  const auto ids = replace(old, nc);
+  return {ids[0], ids[1], ids[2]};
+}
+
+// The inverse: with c = (a, b, s, t) up to an even permutation, s t the edge and a, b, g its
+// link in rotation order, the cells (a, b, s, t), (b, g, s, t), (g, a, s, t) become
+// (a, b, g, t) and (b, a, g, s).
+std::array<CellId, 2> Tds3::flip32(CellId c, int i, int j) {
+  const std::vector<CellId> star = edge_star(c, i, j);
+  if (star.size() != 3) fail("flip32: the edge does not have exactly three cells");
+  int k = -1, l = -1;
+  for (int m = 0; m < 4; ++m) {
+    if (m == i || m == j) continue;
+    (k < 0 ? k : l) = m;
+  }
+  if (!is_even_permutation({k, l, i, j})) std::swap(k, l);
+  const Cell& cc = cells_[c.value];
+  const VertexId a = cc.v[at(k)], b = cc.v[at(l)], s = cc.v[at(i)], t = cc.v[at(j)];
+  const CellId across_a = neighbour(c, k);  // (b, g, s, t)
+  VertexId g = kInfiniteVertex;
+  for (const VertexId v : cells_[across_a.value].v) {
+    if (v != b && v != s && v != t) g = v;
+  }
+  const std::array<std::array<VertexId, 4>, 2> nc = {{{a, b, g, t}, {b, a, g, s}}};
+  const auto ids = replace(star, nc);
+  return {ids[0], ids[1]};
+}
+
+CellId Tds3::flip41(CellId c, int i) {
+  const VertexId p = vertex(c, i);
+  const std::vector<CellId> star = incident_cells(p);
+  if (star.size() != 4) fail("flip41: the vertex does not have exactly four cells");
+  const int k = (i + 1) % 4;
+  const CellId across = neighbour(c, k);  // contains p and the fourth link vertex as its apex
+  std::array<VertexId, 4> nc = cells_[c.value].v;
+  nc[at(i)] = vertex(across, mirror_index(c, k));
+  const std::array<std::array<VertexId, 4>, 1> cells = {nc};
+  return replace(star, cells)[0];
+}
+
+std::vector<CellId> Tds3::split_facet(CellId c, int i, VertexId p) {
+  if (p.value >= vertex_cell_.size() || vertex_cell_[p.value] != kNoCell) {
+    fail("split_facet: the new vertex must exist and be in no cell");
+  }
+  const CellId d = neighbour(c, i);
+  const int j = mirror_index(c, i);
+  std::vector<std::array<VertexId, 4>> nc;
+  for (const auto& [cell, facet] : {std::pair{c, i}, std::pair{d, j}}) {
+    for (const int k : kFacetVertex[at(facet)]) {
+      std::array<VertexId, 4> v = cells_[cell.value].v;
+      v[at(k)] = p;
+      nc.push_back(v);
+    }
+  }
+  const CellId old[2] = {c, d};
+  return replace(old, nc);
+}
+
+std::vector<CellId> Tds3::split_edge(CellId c, int i, int j, VertexId p) {
+  if (p.value >= vertex_cell_.size() || vertex_cell_[p.value] != kNoCell) {
+    fail("split_edge: the new vertex must exist and be in no cell");
+  }
+  const VertexId s = vertex(c, i), t = vertex(c, j);
+  const std::vector<CellId> star = edge_star(c, i, j);
+  std::vector<std::array<VertexId, 4>> nc;
+  for (const CellId e : star) {
+    for (const VertexId end : {s, t}) {
+      std::array<VertexId, 4> v = cells_[e.value].v;
+      v[at(index_of(e, end))] = p;
+      nc.push_back(v);
+    }
+  }
+  return replace(star, nc);
+}
+
+std::vector<CellId> Tds3::incident_cells(VertexId v) const {
+  std::vector<CellId> out;
+  const CellId start = incident_cell(v);
+  if (start == kNoCell) return out;
+  out.push_back(start);
+  for (std::size_t n = 0; n < out.size(); ++n) {
+    const CellId c = out[n];
+    const int iv = index_of(c, v);
+    for (int i = 0; i < 4; ++i) {
+      if (i == iv) continue;  // the facet opposite v does not contain v
+      const CellId d = neighbour(c, i);
+      if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
+    }
+  }
+  return out;
+}
+
+// The link of the edge s t is a cycle u_0, u_1, ...; the cells around it are (s, t, u_k, u_k+1).
+// Leaving (s, t, u_k, u_k+1) through the facet opposite u_k leads to (s, t, u_k+1, u_k+2), where
+// we leave opposite u_k+1, and so on around.
+std::vector<CellId> Tds3::edge_star(CellId c, int i, int j) const {
+  const VertexId s = vertex(c, i), t = vertex(c, j);
+  int leave = 0;
+  while (leave == i || leave == j) ++leave;
+  std::vector<CellId> out;
+  CellId cur = c;
+  do {
+    out.push_back(cur);
+    if (out.size() > live_cells_) fail("edge_star: the rotation does not close");
+    VertexId keep{};
+    for (int m = 0; m < 4; ++m) {
+      const VertexId v = vertex(cur, m);
+      if (v != s && v != t && m != leave) keep = v;
+    }
+    cur = neighbour(cur, leave);
+    leave = index_of(cur, keep);
+    if (leave < 0) fail("edge_star: corrupted neighbours");
+  } while (cur != c);
+  return out;
+}
+
+std::vector<VertexId> Tds3::adjacent_vertices(VertexId v) const {
+  std::vector<VertexId> out;
+  for (const CellId c : incident_cells(v)) {
+    for (const VertexId w : cells_[c.value].v) {
+      if (w != v) out.push_back(w);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+void Tds3::keep_history(bool on) {
+  if (on == keep_history_) return;
+  keep_history_ = on;
+  if (on) {
+    history_first_.assign(cells_.size(), 0);
+    history_count_.assign(cells_.size(), 0);
+    return;
+  }
+  history_first_ = {};
+  history_count_ = {};
+  history_children_ = {};
+  for (std::uint32_t c = 0; c < cells_.size(); ++c) {
+    if (!live_[c] && std::find(free_.begin(), free_.end(), CellId{c}) == free_.end()) {
+      free_.push_back(CellId{c});
+    }
+  }
+}
+
+std::span<const CellId> Tds3::children(CellId c) const {
+  if (!keep_history_ || c.value >= history_count_.size() || live_[c.value]) return {};
+  return std::span<const CellId>(history_children_)
+      .subspan(history_first_[c.value], history_count_[c.value]);
+}
+
+bool Tds3::is_valid(std::string* why) const {
+  auto bad = [&](std::uint32_t c, const std::string& what) {
+    if (why) *why = "cell " + std::to_string(c) + ": " + what;
+    return false;
+  };
+  std::size_t live = 0;
+  for (std::uint32_t c = 0; c < cells_.size(); ++c) {
+    if (!live_[c]) continue;
+    ++live;
+    const Cell& cl = cells_[c];
+    for (int i = 0; i < 4; ++i) {
+      if (cl.v[at(i)].value >= vertex_cell_.size()) return bad(c, "unknown vertex");
+      if (vertex_cell_[cl.v[at(i)].value] == kNoCell) return bad(c, "vertex without incident cell");
+      for (int j = 0; j < i; ++j) {
+        if (cl.v[at(i)] == cl.v[at(j)]) return bad(c, "repeated vertex");
+      }
+    }
+    for (int i = 0; i < 4; ++i) {
+      const CellId d = neighbour(CellId{c}, i);
+      const int j = mirror_index(CellId{c}, i);
+      if (!is_live(d)) return bad(c, "neighbour " + std::to_string(i) + " is not a live cell");
+      if (neighbour(d, j) != CellId{c} || mirror_index(d, j) != i) {
+        return bad(c, "neighbour " + std::to_string(i) + " does not point back");
+      }
+      const FacetKey a = facet_key(cl, i), b = facet_key(cells_[d.value], j);
+      if (a.v != b.v) return bad(c, "facet " + std::to_string(i) + " differs from its mirror");
+      if (a.odd == b.odd)
+        return bad(c, "facet " + std::to_string(i) + " has the same orientation on both sides");
+    }
+  }
+  if (live != live_cells_) return bad(0, "live cell count is off");
+  for (std::uint32_t v = 0; v < vertex_cell_.size(); ++v) {
+    const CellId c = vertex_cell_[v];
+    if (c == kNoCell) continue;
+    if (!is_live(c) || !has_vertex(c, VertexId{v})) {
+      if (why) *why = "vertex " + std::to_string(v) + ": its incident cell does not contain it";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::array<std::size_t, 4> Tds3::face_counts() const {
+  std::size_t vertices = 0;
+  for (const CellId c : vertex_cell_) vertices += c != kNoCell;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(6 * live_cells_);
+  for (std::uint32_t c = 0; c < cells_.size(); ++c) {
+    if (!live_[c]) continue;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        auto a = cells_[c].v[at(i)].value, b = cells_[c].v[at(j)].value;
+        edges.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return {vertices, edges.size(), 2 * live_cells_, live_cells_};
+}
+
+std::size_t Tds3::history_bytes() const {
+  return history_first_.capacity() * sizeof(std::uint32_t) +
+         history_count_.capacity() * sizeof(std::uint32_t) +
+         history_children_.capacity() * sizeof(CellId);
+}
+
+std::size_t Tds3::bytes() const {
+  return cells_.capacity() * sizeof(Cell) + live_.capacity() + free_.capacity() * sizeof(CellId) +
+         vertex_cell_.capacity() * sizeof(CellId) + history_bytes();
+}
+
+}  // namespace skinmesh::delaunay
