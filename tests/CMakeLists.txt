@@ -4,6 +4,7 @@ include(GoogleTest)
 # Small helpers shared by the suites: seeded random generators, the independent GMP oracle.
 add_library(skinmesh_test_support STATIC
   support/gmp_oracle.cpp
+  support/kernel_dispatch.cpp
   support/test_random.cpp)
 target_include_directories(skinmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skinmesh_test_support

@@ -31,6 +31,7 @@
 #include "skinmesh/kernel/constructions_exact.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/gmp_oracle.hpp"
+#include "support/kernel_dispatch.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh::test {
@@ -154,19 +155,14 @@ TEST(OrthosphereExact, IndependentOfTheOrder) {
 // versions give non-finite values (documented in constructions.hpp).
 TEST(OrthosphereExact, DependentCentresGiveNullopt) {
   Rng rng;
-  const auto int_point = [&] {
-    return Point3{static_cast<double>(rng.uniform_int(-99, 99)),
-                  static_cast<double>(rng.uniform_int(-99, 99)),
-                  static_cast<double>(rng.uniform_int(-99, 99))};
-  };
   const auto finite = [](const kernel::Orthosphere& s) {
     return std::isfinite(s.centre.x) && std::isfinite(s.centre.y) && std::isfinite(s.centre.z) &&
            std::isfinite(s.weight);
   };
   for (int i = 0; i < 1000; ++i) {
-    const Point3 a = int_point();
-    const Vec3 u = int_point() - Point3{};
-    const Vec3 v = int_point() - Point3{};
+    const Point3 a = int_point(rng, 99);
+    const Vec3 u = int_vec(rng, 99);
+    const Vec3 v = int_vec(rng, 99);
     const auto w = [&] { return rng.uniform(-10, 10); };
     const WeightedPoint p{a, w()}, q{a, w()};
     EXPECT_FALSE(kernel::orthosphere_exact(p, q).has_value()) << hex(p) << hex(q);
@@ -316,6 +312,13 @@ mpz_class random_mpz(Rng& rng, int max_bits) {
   return r;
 }
 
+// random_mpz with 1 in place of 0: for denominators, and numerators that must not vanish.
+mpz_class random_nonzero_mpz(Rng& rng, int max_bits) {
+  mpz_class r = random_mpz(rng, max_bits);
+  if (r == 0) r = 1;
+  return r;
+}
+
 mpq_class scaled(mpq_class q, int e) {
   if (e >= 0) {
     mpq_mul_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(e));
@@ -353,8 +356,7 @@ TEST(RoundToDouble, IsCorrectlyRounded) {
   Rng rng;
   for (int i = 0; i < 20000; ++i) {
     mpz_class num = random_mpz(rng, 200);
-    mpz_class den = random_mpz(rng, 200);
-    if (den == 0) den = 1;
+    const mpz_class den = random_nonzero_mpz(rng, 200);
     if (rng.coin()) num = -num;
     mpq_class q(num, den);
     q.canonicalize();
@@ -384,10 +386,8 @@ TEST(RoundToDouble, ExactValuesAndMidpoints) {
 TEST(RoundToDouble, SubnormalResults) {
   Rng rng;
   for (int i = 0; i < 5000; ++i) {
-    mpz_class num = random_mpz(rng, 120);
-    mpz_class den = random_mpz(rng, 60);
-    if (num == 0) num = 1;
-    if (den == 0) den = 1;
+    const mpz_class num = random_nonzero_mpz(rng, 120);
+    const mpz_class den = random_nonzero_mpz(rng, 60);
     mpq_class q(num, den);
     q.canonicalize();
     // Bring q to [2^-1074, 2^-1022): its exponent decides where it lands.
@@ -405,8 +405,7 @@ TEST(RoundToDouble, PointAndOrthosphereRoundComponentwise) {
     ExactOrthosphere s;
     mpq_class* parts[] = {&s.centre.x, &s.centre.y, &s.centre.z, &s.weight};
     for (mpq_class* p : parts) {
-      mpz_class den = random_mpz(rng, 100);
-      if (den == 0) den = 1;
+      const mpz_class den = random_nonzero_mpz(rng, 100);
       *p = mpq_class(random_mpz(rng, 150), den);
       p->canonicalize();
     }
@@ -433,9 +432,7 @@ TEST(Constructions, OrthosphereWeightSignIsTheSignOfTheExactWeight) {
         const std::optional<ExactOrthosphere> e = exact(x);
         if (!e) continue;  // outside the precondition
         const Sign expected = sign_of(e->weight);
-        const Sign got = k == 2   ? kernel::orthosphere_weight_sign(x[0], x[1])
-                         : k == 3 ? kernel::orthosphere_weight_sign(x[0], x[1], x[2])
-                                  : kernel::orthosphere_weight_sign(x[0], x[1], x[2], x[3]);
+        const Sign got = kernel_default(pred_info(shape_of(k)).pred, in);
         ASSERT_EQ(got, expected) << describe_spheres(x);
       }
     }

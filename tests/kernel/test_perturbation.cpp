@@ -28,6 +28,8 @@
 
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/gmp_oracle.hpp"
+#include "support/kernel_dispatch.hpp"
+#include "support/report.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh::test {
@@ -40,36 +42,34 @@ using Keys = std::array<PerturbationKey, 5>;
 
 enum class Sos { kInsphere, kPower5, kPower4, kPower3, kPower2 };
 
-const char* sos_name(Sos s) {
-  switch (s) {
-    case Sos::kInsphere:
-      return "insphere_sos";
-    case Sos::kPower5:
-      return "power_test_sos(5)";
-    case Sos::kPower4:
-      return "power_test_sos(4)";
-    case Sos::kPower3:
-      return "power_test_sos(3)";
-    case Sos::kPower2:
-      return "power_test_sos(2)";
-  }
-  return "?";
-}
+// The perturbed predicates, each with the exact predicate it perturbs (whose entry in kPreds
+// gives the input shape, the number of points and whether the weights count).
+struct SosInfo {
+  Sos kind;
+  const char* name;
+  Pred exact;
+};
 
-std::size_t arity(Sos s) {
-  switch (s) {
-    case Sos::kInsphere:
-    case Sos::kPower5:
-      return 5;
-    case Sos::kPower4:
-      return 4;
-    case Sos::kPower3:
-      return 3;
-    case Sos::kPower2:
-      return 2;
+constexpr std::array<SosInfo, 5> kSos = {{
+    {Sos::kInsphere, "insphere_sos", Pred::kInsphere},
+    {Sos::kPower5, "power_test_sos(5)", Pred::kPowerTest5},
+    {Sos::kPower4, "power_test_sos(4)", Pred::kPowerTest4},
+    {Sos::kPower3, "power_test_sos(3)", Pred::kPowerTest3},
+    {Sos::kPower2, "power_test_sos(2)", Pred::kPowerTest2},
+}};
+
+// sos_info() indexes kSos by kind, so the table must list the kinds in the enum's order.
+static_assert([] {
+  for (std::size_t i = 0; i < kSos.size(); ++i) {
+    if (kSos[i].kind != static_cast<Sos>(i)) return false;
   }
-  return 0;
-}
+  return true;
+}());
+
+const SosInfo& sos_info(Sos s) { return kSos[static_cast<std::size_t>(s)]; }
+const PredInfo& exact_info(Sos s) { return pred_info(sos_info(s).exact); }
+const char* sos_name(Sos s) { return sos_info(s).name; }
+std::size_t arity(Sos s) { return exact_info(s).arity; }
 
 // One call of a perturbed predicate: its points (argument order) and their keys.
 struct SosCase {
@@ -85,22 +85,36 @@ std::array<T, N> first(const std::array<T, 5>& a) {
   return out;
 }
 
-Sign kernel_sos(const SosCase& c) {
+// The kernel's and the oracle's perturbed predicates take the same arguments, so one switch
+// (sos_sign) serves both; Impl says whose overloads it calls.
+struct KernelSos {
+  static Sign insphere_sos(const auto&... args) { return kernel::insphere_sos(args...); }
+  static Sign power_test_sos(const auto&... args) { return kernel::power_test_sos(args...); }
+};
+struct OracleSos {
+  static Sign insphere_sos(const auto&... args) { return oracle::insphere_sos(args...); }
+  static Sign power_test_sos(const auto&... args) { return oracle::power_test_sos(args...); }
+};
+
+template <class Impl>
+Sign sos_sign(const SosCase& c) {
   const auto& x = c.x;
   switch (c.kind) {
     case Sos::kInsphere:
-      return kernel::insphere_sos(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p, c.keys);
+      return Impl::insphere_sos(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p, c.keys);
     case Sos::kPower5:
-      return kernel::power_test_sos(x[0], x[1], x[2], x[3], x[4], c.keys);
+      return Impl::power_test_sos(x[0], x[1], x[2], x[3], x[4], c.keys);
     case Sos::kPower4:
-      return kernel::power_test_sos(x[0], x[1], x[2], x[3], first<PerturbationKey, 4>(c.keys));
+      return Impl::power_test_sos(x[0], x[1], x[2], x[3], first<PerturbationKey, 4>(c.keys));
     case Sos::kPower3:
-      return kernel::power_test_sos(x[0], x[1], x[2], first<PerturbationKey, 3>(c.keys));
+      return Impl::power_test_sos(x[0], x[1], x[2], first<PerturbationKey, 3>(c.keys));
     case Sos::kPower2:
-      return kernel::power_test_sos(x[0], x[1], first<PerturbationKey, 2>(c.keys));
+      return Impl::power_test_sos(x[0], x[1], first<PerturbationKey, 2>(c.keys));
   }
   return Sign::kZero;
 }
+
+Sign kernel_sos(const SosCase& c) { return sos_sign<KernelSos>(c); }
 
 // The same call from other memory (a heap copy), so an address-dependent tie-break would show.
 Sign kernel_sos_copied(const SosCase& c) {
@@ -108,56 +122,19 @@ Sign kernel_sos_copied(const SosCase& c) {
   return kernel_sos(heap[1]);
 }
 
-Sign oracle_sos(const SosCase& c) {
-  const auto& x = c.x;
-  switch (c.kind) {
-    case Sos::kInsphere:
-      return oracle::insphere_sos(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p, c.keys);
-    case Sos::kPower5:
-      return oracle::power_test_sos(x[0], x[1], x[2], x[3], x[4], c.keys);
-    case Sos::kPower4:
-      return oracle::power_test_sos(x[0], x[1], x[2], x[3], first<PerturbationKey, 4>(c.keys));
-    case Sos::kPower3:
-      return oracle::power_test_sos(x[0], x[1], x[2], first<PerturbationKey, 3>(c.keys));
-    case Sos::kPower2:
-      return oracle::power_test_sos(x[0], x[1], first<PerturbationKey, 2>(c.keys));
-  }
-  return Sign::kZero;
+Sign oracle_sos(const SosCase& c) { return sos_sign<OracleSos>(c); }
+
+// A case's points as a predicate Input, for the exact predicates and describe().
+Input input_of(const SosCase& c) {
+  Input in;
+  in.x = c.x;
+  return in;
 }
 
-Sign oracle_exact(const SosCase& c) {
-  const auto& x = c.x;
-  switch (c.kind) {
-    case Sos::kInsphere:
-      return oracle::insphere(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case Sos::kPower5:
-      return oracle::power_test(x[0], x[1], x[2], x[3], x[4]);
-    case Sos::kPower4:
-      return oracle::power_test(x[0], x[1], x[2], x[3]);
-    case Sos::kPower3:
-      return oracle::power_test(x[0], x[1], x[2]);
-    case Sos::kPower2:
-      return oracle::power_test(x[0], x[1]);
-  }
-  return Sign::kZero;
-}
+// value(): the oracle is defined on every input of these five predicates.
+Sign oracle_exact(const SosCase& c) { return oracle_sign(exact_info(c.kind), input_of(c)).value(); }
 
-Sign kernel_exact(const SosCase& c) {
-  const auto& x = c.x;
-  switch (c.kind) {
-    case Sos::kInsphere:
-      return kernel::insphere(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case Sos::kPower5:
-      return kernel::power_test(x[0], x[1], x[2], x[3], x[4]);
-    case Sos::kPower4:
-      return kernel::power_test(x[0], x[1], x[2], x[3]);
-    case Sos::kPower3:
-      return kernel::power_test(x[0], x[1], x[2]);
-    case Sos::kPower2:
-      return kernel::power_test(x[0], x[1]);
-  }
-  return Sign::kZero;
-}
+Sign kernel_exact(const SosCase& c) { return kernel_default(sos_info(c.kind).exact, input_of(c)); }
 
 bool all_five_coplanar(const std::array<WeightedPoint, 5>& x) {
   for (std::size_t skip = 0; skip < 5; ++skip) {
@@ -196,32 +173,12 @@ bool documented_zero(const SosCase& c) {
 }
 
 std::string describe(const SosCase& c) {
-  Input in;
-  in.x = c.x;
   std::string s = std::string(sos_name(c.kind)) + " " +
-                  test::describe(in, arity(c.kind), c.kind != Sos::kInsphere) + " keys=";
+                  test::describe(input_of(c), arity(c.kind), exact_info(c.kind).weighted) +
+                  " keys=";
   for (std::size_t i = 0; i < arity(c.kind); ++i) s += std::to_string(c.keys[i]) + " ";
   return s;
 }
-
-const char* sign_name(Sign s) {
-  return s == Sign::kPositive ? "POSITIVE" : (s == Sign::kNegative ? "NEGATIVE" : "ZERO");
-}
-
-class Mismatches {
- public:
-  explicit Mismatches(std::string what) : what_(std::move(what)) {}
-  void add(const std::string& detail) {
-    if (++count_ <= 8) ADD_FAILURE() << what_ << ": " << detail;
-  }
-  ~Mismatches() { EXPECT_EQ(count_, 0) << what_ << ": " << count_ << " failures in total"; }
-  Mismatches(const Mismatches&) = delete;
-  Mismatches& operator=(const Mismatches&) = delete;
-
- private:
-  std::string what_;
-  int count_ = 0;
-};
 
 // Property (a) and the zero cases on one degenerate call; returns the kernel's answer.
 Sign check_degenerate(const SosCase& c, Mismatches& bad) {
@@ -326,7 +283,7 @@ SosCase corner_case(Sos kind, const std::array<Point3, 8>& corners, double w,
 // points) for insphere_sos; keys are a random labelling of the corners.
 TEST(PerturbedAgreement, BoxCornersInsphere) {
   Rng rng;
-  Mismatches bad("insphere_sos on box corners");
+  Mismatches bad("insphere_sos on box corners", "failures");
   for (const Box& b : test_boxes(rng)) {
     const auto corners = box_corners(b.origin, b.sx, b.sy, b.sz);
     const auto keys = corner_keys(rng);
@@ -342,7 +299,7 @@ TEST(PerturbedAgreement, BoxCornersInsphere) {
 // The same with equal weights (the corners stay co-orthogonal): power_test_sos with 5 points.
 TEST(PerturbedAgreement, BoxCornersPowerTest) {
   Rng rng;
-  Mismatches bad("power_test_sos(5) on box corners");
+  Mismatches bad("power_test_sos(5) on box corners", "failures");
   for (const Box& b : test_boxes(rng)) {
     const auto corners = box_corners(b.origin, b.sx, b.sy, b.sz);
     const auto keys = corner_keys(rng);
@@ -356,7 +313,7 @@ TEST(PerturbedAgreement, BoxCornersPowerTest) {
 // Five distinct integer points of one sphere, random order and keys, translated and scaled.
 TEST(PerturbedAgreement, CosphericalLatticePoints) {
   Rng rng;
-  Mismatches bad("co-spherical lattice points");
+  Mismatches bad("co-spherical lattice points", "failures");
   const std::array<std::vector<Point3>, 3> spheres = {
       lattice_sphere_points(9), lattice_sphere_points(50), lattice_sphere_points(325)};
   for (int i = 0; i < 4000; ++i) {
@@ -385,20 +342,12 @@ TEST(PerturbedAgreement, CosphericalLatticePoints) {
 // line through z (test_random's exactly degenerate family).
 TEST(PerturbedAgreement, CoorthogonalWeightedPoints) {
   Rng rng;
-  Mismatches bad("co-orthogonal weighted points");
-  struct Shape {
-    Sos kind;
-    PredicateId id;
-  };
-  const std::array<Shape, 4> shapes = {{{Sos::kPower5, PredicateId::kPowerTest5},
-                                        {Sos::kPower4, PredicateId::kPowerTest4},
-                                        {Sos::kPower3, PredicateId::kPowerTest3},
-                                        {Sos::kPower2, PredicateId::kPowerTest2}}};
-  for (const Shape& sh : shapes) {
+  Mismatches bad("co-orthogonal weighted points", "failures");
+  for (const Sos kind : {Sos::kPower5, Sos::kPower4, Sos::kPower3, Sos::kPower2}) {
     for (int i = 0; i < 3000; ++i) {
       SosCase c;
-      c.kind = sh.kind;
-      c.x = make_input(sh.id,
+      c.kind = kind;
+      c.x = make_input(exact_info(kind).id,
                        rng.coin() ? Family::kExactlyDegenerate : Family::kExactlyDegenerateScaled,
                        rng)
                 .x;
@@ -413,7 +362,7 @@ TEST(PerturbedAgreement, CoorthogonalWeightedPoints) {
 // d in the plane.
 TEST(PerturbedAgreement, CocircularFourPoints) {
   Rng rng;
-  Mismatches bad("power_test_sos(4) on cocircular points");
+  Mismatches bad("power_test_sos(4) on cocircular points", "failures");
   const std::vector<Point3> circle = lattice_circle_points(625);  // x^2 + y^2 = 25^2
   ASSERT_GE(circle.size(), 12U);
   const std::array<std::pair<Vec3, Vec3>, 3> frames = {
@@ -444,11 +393,9 @@ TEST(PerturbedAgreement, CocircularFourPoints) {
 // configuration (c on the sphere with diameter ab, zero weights).
 TEST(PerturbedAgreement, CollinearAndThalesThreePoints) {
   Rng rng;
-  Mismatches bad("power_test_sos(3)");
+  Mismatches bad("power_test_sos(3)", "failures");
   for (int i = 0; i < 3000; ++i) {
-    const Point3 z{static_cast<double>(rng.uniform_int(-99, 99)),
-                   static_cast<double>(rng.uniform_int(-99, 99)),
-                   static_cast<double>(rng.uniform_int(-99, 99))};
+    const Point3 z = int_point(rng, 99);
     const Vec3 u{static_cast<double>(rng.uniform_int(-9, 9)),
                  static_cast<double>(rng.uniform_int(-9, 9)),
                  static_cast<double>(rng.uniform_int(1, 9))};
@@ -482,16 +429,11 @@ TEST(PerturbedAgreement, CollinearAndThalesThreePoints) {
 // which makes b closer than orthogonal (POSITIVE).
 TEST(PerturbedAgreement, TwoPoints) {
   Rng rng;
-  Mismatches bad("power_test_sos(2)");
+  Mismatches bad("power_test_sos(2)", "failures");
   for (int i = 0; i < 3000; ++i) {
-    const Point3 a{static_cast<double>(rng.uniform_int(-99, 99)),
-                   static_cast<double>(rng.uniform_int(-99, 99)),
-                   static_cast<double>(rng.uniform_int(-99, 99))};
+    const Point3 a = int_point(rng, 99);
     const double wa = rng.uniform_int(-99, 99);
-    const Vec3 d = rng.coin() ? Vec3{}
-                              : Vec3{static_cast<double>(rng.uniform_int(-9, 9)),
-                                     static_cast<double>(rng.uniform_int(-9, 9)),
-                                     static_cast<double>(rng.uniform_int(-9, 9))};
+    const Vec3 d = rng.coin() ? Vec3{} : int_vec(rng, 9);
     SosCase c;
     c.kind = Sos::kPower2;
     c.x[0] = {a, wa};
@@ -508,7 +450,7 @@ TEST(PerturbedAgreement, TwoPoints) {
 // weight) under a different key; the first four span space.
 TEST(PerturbedAgreement, RepeatedPointInFivePointTests) {
   Rng rng;
-  Mismatches bad("repeated point");
+  Mismatches bad("repeated point", "failures");
   for (int i = 0; i < 4000; ++i) {
     SosCase c;
     c.kind = rng.coin() ? Sos::kInsphere : Sos::kPower5;
@@ -561,20 +503,14 @@ TEST(PerturbedAgreement, HandDerivedSigns) {
 // Non-degenerate input: the perturbed sign is the exact sign.
 TEST(PerturbedAgreement, NonDegenerateEqualsExact) {
   Rng rng;
-  Mismatches bad("non-degenerate");
-  const std::array<std::pair<Sos, PredicateId>, 5> shapes = {
-      {{Sos::kInsphere, PredicateId::kInsphere},
-       {Sos::kPower5, PredicateId::kPowerTest5},
-       {Sos::kPower4, PredicateId::kPowerTest4},
-       {Sos::kPower3, PredicateId::kPowerTest3},
-       {Sos::kPower2, PredicateId::kPowerTest2}}};
-  for (const auto& [kind, id] : shapes) {
+  Mismatches bad("non-degenerate", "failures");
+  for (const SosInfo& sos : kSos) {
     for (const Family f : {Family::kUniform, Family::kNearDegenerate, Family::kWideExponents,
                            Family::kExtremeExponents}) {
       for (int i = 0; i < 1500; ++i) {
         SosCase c;
-        c.kind = kind;
-        c.x = make_input(id, f, rng).x;
+        c.kind = sos.kind;
+        c.x = make_input(pred_info(sos.exact).id, f, rng).x;
         c.keys = distinct_keys<5>(rng);
         const Sign exact = oracle_exact(c);
         if (exact == Sign::kZero) continue;
@@ -592,12 +528,10 @@ TEST(PerturbedAgreement, NonDegenerateEqualsExact) {
 
 TEST(PerturbedZeros, DocumentedCases) {
   Rng rng;
-  Mismatches bad("documented zeros");
+  Mismatches bad("documented zeros", "failures");
   for (int i = 0; i < 2000; ++i) {
     // Five coplanar centres (integer lattice of a plane), any weights and keys.
-    const Point3 a{static_cast<double>(rng.uniform_int(-99, 99)),
-                   static_cast<double>(rng.uniform_int(-99, 99)),
-                   static_cast<double>(rng.uniform_int(-99, 99))};
+    const Point3 a = int_point(rng, 99);
     const Vec3 u{static_cast<double>(rng.uniform_int(-9, 9)),
                  static_cast<double>(rng.uniform_int(-9, 9)),
                  static_cast<double>(rng.uniform_int(1, 9))};
@@ -644,11 +578,7 @@ TEST(PerturbedZeros, DocumentedCases) {
 
 std::vector<SosCase> degenerate_sample(Rng& rng, Sos kind, int n) {
   std::vector<SosCase> out;
-  const PredicateId id = kind == Sos::kInsphere ? PredicateId::kInsphere
-                         : kind == Sos::kPower5 ? PredicateId::kPowerTest5
-                         : kind == Sos::kPower4 ? PredicateId::kPowerTest4
-                         : kind == Sos::kPower3 ? PredicateId::kPowerTest3
-                                                : PredicateId::kPowerTest2;
+  const PredicateId id = exact_info(kind).id;
   const auto corners = box_corners({0, 0, 0}, 1, 1, 1);
   while (static_cast<int>(out.size()) < n) {
     SosCase c;
@@ -714,7 +644,7 @@ void unrelated_calls(Rng& rng) {
 
 TEST(PerturbedDeterminism, DependsOnlyOnPointsAndKeys) {
   Rng rng;
-  Mismatches bad("determinism");
+  Mismatches bad("determinism", "failures");
   for (const Sos kind : {Sos::kInsphere, Sos::kPower5, Sos::kPower4, Sos::kPower3, Sos::kPower2}) {
     for (const SosCase& c : degenerate_sample(rng, kind, 1500)) {
       const Sign r = kernel_sos(c);
@@ -755,7 +685,7 @@ SosCase permuted(const SosCase& c, const std::array<std::size_t, 5>& perm, std::
 // the sign by the permutation's parity.
 TEST(PerturbedPermutations, FivePointTestsFollowTheParity) {
   Rng rng;
-  Mismatches bad("parity");
+  Mismatches bad("parity", "failures");
   for (const Sos kind : {Sos::kInsphere, Sos::kPower5}) {
     for (const SosCase& c : degenerate_sample(rng, kind, 300)) {
       const Sign r = kernel_sos(c);
@@ -778,7 +708,7 @@ TEST(PerturbedPermutations, FivePointTestsFollowTheParity) {
 // power_test_sos(3) under swapping (a, b) with their keys.
 TEST(PerturbedPermutations, SphereArgumentsAreSymmetric) {
   Rng rng;
-  Mismatches bad("sphere symmetry");
+  Mismatches bad("sphere symmetry", "failures");
   for (const Sos kind : {Sos::kPower4, Sos::kPower3}) {
     const std::size_t spheres = kind == Sos::kPower4 ? 3 : 2;
     for (const SosCase& c : degenerate_sample(rng, kind, 2000)) {

@@ -17,13 +17,14 @@
 #include <cstdio>
 #include <functional>
 #include <optional>
-#include <ostream>
 #include <string>
 #include <utility>
 
 #include "skinmesh/kernel/predicate_stats.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/gmp_oracle.hpp"
+#include "support/kernel_dispatch.hpp"
+#include "support/report.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh::test {
@@ -32,182 +33,10 @@ namespace {
 using kernel::Axis;
 using kernel::PredicateId;
 
-// The public predicates under test. The two orthosphere_power_sign overloads take the input
-// shapes of the 3- and 4-point power tests.
-enum class Pred {
-  kOrient2d,
-  kOrient3d,
-  kInsphere,
-  kPowerTest5,
-  kPowerTest4,
-  kPowerTest3,
-  kPowerTest2,
-  kOrthoWeight2,
-  kOrthoWeight3,
-  kOrthoWeight4,
-  kOrthoPower2,
-  kOrthoPower3,
-};
-
-struct PredInfo {
-  Pred pred;
-  const char* name;
-  PredicateId id;  // the input shape, and the counter the call is counted under
-  std::size_t arity;
-  bool weighted;
-};
-
-constexpr std::array<PredInfo, 12> kPreds = {{
-    {Pred::kOrient2d, "orient2d", PredicateId::kOrient2d, 3, false},
-    {Pred::kOrient3d, "orient3d", PredicateId::kOrient3d, 4, false},
-    {Pred::kInsphere, "insphere", PredicateId::kInsphere, 5, false},
-    {Pred::kPowerTest5, "power_test5", PredicateId::kPowerTest5, 5, true},
-    {Pred::kPowerTest4, "power_test4", PredicateId::kPowerTest4, 4, true},
-    {Pred::kPowerTest3, "power_test3", PredicateId::kPowerTest3, 3, true},
-    {Pred::kPowerTest2, "power_test2", PredicateId::kPowerTest2, 2, true},
-    {Pred::kOrthoWeight2, "orthosphere_weight_sign2", PredicateId::kOrthoWeight2, 2, true},
-    {Pred::kOrthoWeight3, "orthosphere_weight_sign3", PredicateId::kOrthoWeight3, 3, true},
-    {Pred::kOrthoWeight4, "orthosphere_weight_sign4", PredicateId::kOrthoWeight4, 4, true},
-    {Pred::kOrthoPower2, "orthosphere_power_sign2", PredicateId::kPowerTest3, 3, true},
-    {Pred::kOrthoPower3, "orthosphere_power_sign3", PredicateId::kPowerTest4, 4, true},
-}};
-
-// The default entry points, called without template arguments (as production code does).
-Sign kernel_default(Pred p, const Input& in) {
-  const auto& x = in.x;
-  switch (p) {
-    case Pred::kOrient2d:
-      return kernel::orient2d(x[0].p, x[1].p, x[2].p, in.axis);
-    case Pred::kOrient3d:
-      return kernel::orient3d(x[0].p, x[1].p, x[2].p, x[3].p);
-    case Pred::kInsphere:
-      return kernel::insphere(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case Pred::kPowerTest5:
-      return kernel::power_test(x[0], x[1], x[2], x[3], x[4]);
-    case Pred::kPowerTest4:
-      return kernel::power_test(x[0], x[1], x[2], x[3]);
-    case Pred::kPowerTest3:
-      return kernel::power_test(x[0], x[1], x[2]);
-    case Pred::kPowerTest2:
-      return kernel::power_test(x[0], x[1]);
-    case Pred::kOrthoWeight2:
-      return kernel::orthosphere_weight_sign(x[0], x[1]);
-    case Pred::kOrthoWeight3:
-      return kernel::orthosphere_weight_sign(x[0], x[1], x[2]);
-    case Pred::kOrthoWeight4:
-      return kernel::orthosphere_weight_sign(x[0], x[1], x[2], x[3]);
-    case Pred::kOrthoPower2:
-      return kernel::orthosphere_power_sign(x[0], x[1], x[2]);
-    case Pred::kOrthoPower3:
-      return kernel::orthosphere_power_sign(x[0], x[1], x[2], x[3]);
-  }
-  return Sign::kZero;
-}
-
-// An explicit instantiation: <true> always counts, <false> never does.
-template <bool kCount>
-Sign kernel_explicit(Pred p, const Input& in) {
-  const auto& x = in.x;
-  switch (p) {
-    case Pred::kOrient2d:
-      return kernel::orient2d<kCount>(x[0].p, x[1].p, x[2].p, in.axis);
-    case Pred::kOrient3d:
-      return kernel::orient3d<kCount>(x[0].p, x[1].p, x[2].p, x[3].p);
-    case Pred::kInsphere:
-      return kernel::insphere<kCount>(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case Pred::kPowerTest5:
-      return kernel::power_test<kCount>(x[0], x[1], x[2], x[3], x[4]);
-    case Pred::kPowerTest4:
-      return kernel::power_test<kCount>(x[0], x[1], x[2], x[3]);
-    case Pred::kPowerTest3:
-      return kernel::power_test<kCount>(x[0], x[1], x[2]);
-    case Pred::kPowerTest2:
-      return kernel::power_test<kCount>(x[0], x[1]);
-    case Pred::kOrthoWeight2:
-      return kernel::orthosphere_weight_sign<kCount>(x[0], x[1]);
-    case Pred::kOrthoWeight3:
-      return kernel::orthosphere_weight_sign<kCount>(x[0], x[1], x[2]);
-    case Pred::kOrthoWeight4:
-      return kernel::orthosphere_weight_sign<kCount>(x[0], x[1], x[2], x[3]);
-    case Pred::kOrthoPower2:
-      return kernel::orthosphere_power_sign<kCount>(x[0], x[1], x[2]);
-    case Pred::kOrthoPower3:
-      return kernel::orthosphere_power_sign<kCount>(x[0], x[1], x[2], x[3]);
-  }
-  return Sign::kZero;
-}
-
-// The oracle's exact sign; nullopt when the input violates the predicate's precondition
-// (orthosphere_weight_sign on affinely dependent centres).
-std::optional<Sign> oracle_sign(Pred p, const Input& in) {
-  const auto& x = in.x;
-  switch (p) {
-    case Pred::kOrient2d:
-      return oracle::orient2d(x[0].p, x[1].p, x[2].p, in.axis);
-    case Pred::kOrient3d:
-      return oracle::orient3d(x[0].p, x[1].p, x[2].p, x[3].p);
-    case Pred::kInsphere:
-      return oracle::insphere(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case Pred::kPowerTest5:
-      return oracle::power_test(x[0], x[1], x[2], x[3], x[4]);
-    case Pred::kPowerTest4:
-      return oracle::power_test(x[0], x[1], x[2], x[3]);
-    case Pred::kPowerTest3:
-      return oracle::power_test(x[0], x[1], x[2]);
-    case Pred::kPowerTest2:
-      return oracle::power_test(x[0], x[1]);
-    case Pred::kOrthoWeight2:
-      return oracle::orthosphere_weight_sign(x[0], x[1]);
-    case Pred::kOrthoWeight3:
-      return oracle::orthosphere_weight_sign(x[0], x[1], x[2]);
-    case Pred::kOrthoWeight4:
-      return oracle::orthosphere_weight_sign(x[0], x[1], x[2], x[3]);
-    case Pred::kOrthoPower2:
-      return oracle::orthosphere_power_sign(x[0], x[1], x[2]);
-    case Pred::kOrthoPower3:
-      return oracle::orthosphere_power_sign(x[0], x[1], x[2], x[3]);
-  }
-  return std::nullopt;
-}
-
-// An input of the given family on which the oracle is defined (the precondition of
-// orthosphere_weight_sign holds), with the oracle's sign.
-std::pair<Input, Sign> draw(const PredInfo& info, Family f, Rng& rng) {
-  for (;;) {
-    Input in = make_input(info.id, f, rng);
-    if (const std::optional<Sign> s = oracle_sign(info.pred, in)) return {in, *s};
-  }
-}
-
-const char* sign_name(Sign s) {
-  return s == Sign::kPositive ? "POSITIVE" : (s == Sign::kNegative ? "NEGATIVE" : "ZERO");
-}
-
-// Collects mismatches: the first few in full (inputs as hex floats), then only the count, so a
-// systematic failure does not print 100,000 lines.
-class Mismatches {
- public:
-  explicit Mismatches(std::string what) : what_(std::move(what)) {}
-  void add(const std::string& detail) {
-    if (++count_ <= 8) ADD_FAILURE() << what_ << ": " << detail;
-  }
-  int count() const { return count_; }
-  ~Mismatches() { EXPECT_EQ(count_, 0) << what_ << ": " << count_ << " mismatches in total"; }
-  Mismatches(const Mismatches&) = delete;
-  Mismatches& operator=(const Mismatches&) = delete;
-
- private:
-  std::string what_;
-  int count_ = 0;
-};
-
 std::string mismatch(const PredInfo& info, const Input& in, Sign expected, Sign got) {
   return std::string(info.name) + " expected " + sign_name(expected) + " got " + sign_name(got) +
          " on " + describe(in, info.arity, info.weighted);
 }
-
-// gtest prints parameters with this (instead of their bytes).
-void PrintTo(const PredInfo& p, std::ostream* os) { *os << p.name; }
 
 class PredicateAgreement : public ::testing::TestWithParam<PredInfo> {};
 
@@ -223,7 +52,7 @@ TEST_P(PredicateAgreement, UniformRandom) {
       auto [in, expected] = draw(info, Family::kUniform, rng);
       if (info.pred == Pred::kOrient2d) {
         in.axis = static_cast<Axis>(axis);
-        expected = *oracle_sign(info.pred, in);
+        expected = *oracle_sign(info, in);
       }
       const Sign got = kernel_default(info.pred, in);
       if (got != expected) bad.add(mismatch(info, in, expected, got));
@@ -335,8 +164,6 @@ TEST_P(PredicateAgreement, ExtremeExponents) {
     if (got != expected) bad.add(mismatch(info, in, expected, got));
   }
 }
-
-std::string param_name(const ::testing::TestParamInfo<PredInfo>& p) { return p.param.name; }
 
 INSTANTIATE_TEST_SUITE_P(Predicates, PredicateAgreement, ::testing::ValuesIn(kPreds), param_name);
 
@@ -453,9 +280,7 @@ TEST(PredicateZeros, MissingOrthosphereGivesZero) {
   Rng rng;
   for (int i = 0; i < 2000; ++i) {
     const Point3 a = uniform_point(rng, -8, 8);
-    const Vec3 u{static_cast<double>(rng.uniform_int(-8, 8)),
-                 static_cast<double>(rng.uniform_int(-8, 8)),
-                 static_cast<double>(rng.uniform_int(-8, 8))};
+    const Vec3 u = int_vec(rng, 8);
     const Point3 a_int{std::round(a.x), std::round(a.y), std::round(a.z)};
     const WeightedPoint p{a_int, rng.uniform(-4, 4)};
     const WeightedPoint q{a_int + 2.0 * u, rng.uniform(-4, 4)};

@@ -20,7 +20,6 @@
 #include <cstdio>
 #include <functional>
 #include <optional>
-#include <ostream>
 #include <set>
 #include <span>
 #include <string>
@@ -31,6 +30,8 @@
 #include "skinmesh/kernel/predicate_stats.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/gmp_oracle.hpp"
+#include "support/kernel_dispatch.hpp"
+#include "support/report.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh::test {
@@ -39,104 +40,6 @@ namespace {
 using kernel::Axis;
 using kernel::PredicateId;
 using kernel::Stage;
-
-struct Staged {
-  PredicateId id;
-  const char* name;
-  std::size_t arity;
-  bool weighted;
-};
-
-// The predicates with a public entry point (kLambda4 and kDot3 are reached through the
-// perturbed 4- and 3-point tests, see PerturbedStageReach.HelpersLambda4AndDot3ReachEveryStage).
-constexpr std::array<Staged, 10> kStaged = {{
-    {PredicateId::kOrient2d, "orient2d", 3, false},
-    {PredicateId::kOrient3d, "orient3d", 4, false},
-    {PredicateId::kInsphere, "insphere", 5, false},
-    {PredicateId::kPowerTest5, "power_test5", 5, true},
-    {PredicateId::kPowerTest4, "power_test4", 4, true},
-    {PredicateId::kPowerTest3, "power_test3", 3, true},
-    {PredicateId::kPowerTest2, "power_test2", 2, true},
-    {PredicateId::kOrthoWeight2, "orthosphere_weight_sign2", 2, true},
-    {PredicateId::kOrthoWeight3, "orthosphere_weight_sign3", 3, true},
-    {PredicateId::kOrthoWeight4, "orthosphere_weight_sign4", 4, true},
-}};
-
-// The counting instantiation of the public predicate.
-Sign counted_call(PredicateId p, const Input& in) {
-  const auto& x = in.x;
-  switch (p) {
-    case PredicateId::kOrient2d:
-      return kernel::orient2d<true>(x[0].p, x[1].p, x[2].p, in.axis);
-    case PredicateId::kOrient3d:
-      return kernel::orient3d<true>(x[0].p, x[1].p, x[2].p, x[3].p);
-    case PredicateId::kInsphere:
-      return kernel::insphere<true>(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case PredicateId::kPowerTest5:
-      return kernel::power_test<true>(x[0], x[1], x[2], x[3], x[4]);
-    case PredicateId::kPowerTest4:
-      return kernel::power_test<true>(x[0], x[1], x[2], x[3]);
-    case PredicateId::kPowerTest3:
-      return kernel::power_test<true>(x[0], x[1], x[2]);
-    case PredicateId::kPowerTest2:
-      return kernel::power_test<true>(x[0], x[1]);
-    case PredicateId::kOrthoWeight2:
-      return kernel::orthosphere_weight_sign<true>(x[0], x[1]);
-    case PredicateId::kOrthoWeight3:
-      return kernel::orthosphere_weight_sign<true>(x[0], x[1], x[2]);
-    case PredicateId::kOrthoWeight4:
-      return kernel::orthosphere_weight_sign<true>(x[0], x[1], x[2], x[3]);
-    default:
-      break;
-  }
-  return Sign::kZero;
-}
-
-// The default entry point (counts only when SKINMESH_PREDICATE_COUNTERS is ON).
-Sign default_call(PredicateId p, const Input& in) {
-  const auto& x = in.x;
-  switch (p) {
-    case PredicateId::kOrient2d:
-      return kernel::orient2d(x[0].p, x[1].p, x[2].p, in.axis);
-    case PredicateId::kOrient3d:
-      return kernel::orient3d(x[0].p, x[1].p, x[2].p, x[3].p);
-    case PredicateId::kInsphere:
-      return kernel::insphere(x[0].p, x[1].p, x[2].p, x[3].p, x[4].p);
-    case PredicateId::kPowerTest5:
-      return kernel::power_test(x[0], x[1], x[2], x[3], x[4]);
-    case PredicateId::kPowerTest4:
-      return kernel::power_test(x[0], x[1], x[2], x[3]);
-    case PredicateId::kPowerTest3:
-      return kernel::power_test(x[0], x[1], x[2]);
-    case PredicateId::kPowerTest2:
-      return kernel::power_test(x[0], x[1]);
-    case PredicateId::kOrthoWeight2:
-      return kernel::orthosphere_weight_sign(x[0], x[1]);
-    case PredicateId::kOrthoWeight3:
-      return kernel::orthosphere_weight_sign(x[0], x[1], x[2]);
-    case PredicateId::kOrthoWeight4:
-      return kernel::orthosphere_weight_sign(x[0], x[1], x[2], x[3]);
-    default:
-      break;
-  }
-  return Sign::kZero;
-}
-
-std::span<const WeightedPoint> points(const Input& in, const Staged& p) {
-  return {in.x.data(), p.arity};
-}
-
-// An input of family f on which the oracle is defined, with its sign.
-std::pair<Input, Sign> draw(const Staged& p, Family f, Rng& rng) {
-  for (;;) {
-    Input in = make_input(p.id, f, rng);
-    if (const auto s = oracle::predicate_sign(p.id, points(in, p), in.axis)) return {in, *s};
-  }
-}
-
-const char* sign_name(Sign s) {
-  return s == Sign::kPositive ? "POSITIVE" : (s == Sign::kNegative ? "NEGATIVE" : "ZERO");
-}
 
 std::uint64_t all_cells(const kernel::PredicateCounters& c) {
   std::uint64_t n = 0;
@@ -186,7 +89,7 @@ int degree_bound(PredicateId p) {
   return 10;
 }
 
-bool moderate_exponents(const Input& in, const Staged& p) {
+bool moderate_exponents(const Input& in, const PredInfo& p) {
   const int e = 900 / degree_bound(p.id) - 53;
   const auto moderate = [](double v, int bound) {
     return v == 0.0 ||
@@ -200,16 +103,13 @@ bool moderate_exponents(const Input& in, const Staged& p) {
   return true;
 }
 
-// gtest prints parameters with this (instead of their bytes).
-void PrintTo(const Staged& p, std::ostream* os) { *os << p.name; }
-
-class StageReach : public ::testing::TestWithParam<Staged> {};
+class StageReach : public ::testing::TestWithParam<PredInfo> {};
 
 // Filter on well-conditioned random input; expansions on near-degenerate input in normal
 // ranges (grids nudged by ulps, rounded near-degenerate sets, exactly degenerate integers);
 // GMP on 1e+-200 and 1e-200 mixed with 1.
 TEST_P(StageReach, FilterExpansionAndExactAreReached) {
-  const Staged& p = GetParam();
+  const PredInfo& p = GetParam();
   Rng rng;
   struct Target {
     Stage stage;
@@ -227,7 +127,7 @@ TEST_P(StageReach, FilterExpansionAndExactAreReached) {
     for (const Family f : t.families) {
       for (int i = 0; i < 300; ++i) {
         const auto [in, expected] = draw(p, f, rng);
-        const Sign got = counted_call(p.id, in);
+        const Sign got = kernel_explicit<true>(p.pred, in);
         EXPECT_EQ(got, expected) << p.name << " " << describe(in, p.arity, p.weighted);
       }
     }
@@ -244,12 +144,12 @@ TEST_P(StageReach, FilterExpansionAndExactAreReached) {
   }
 }
 
-class StageAlone : public ::testing::TestWithParam<Staged> {};
+class StageAlone : public ::testing::TestWithParam<PredInfo> {};
 
 // Each stage alone (detail::evaluate_stage) against the oracle, on every family. Also: one
 // counted call adds one to exactly one cell, the one of the first stage that answers.
 TEST_P(StageAlone, EachStageAgreesWithTheOracle) {
-  const Staged& p = GetParam();
+  const PredInfo& p = GetParam();
   Rng rng;
   struct Quota {
     Family family;
@@ -305,7 +205,7 @@ TEST_P(StageAlone, EachStageAgreesWithTheOracle) {
       // The counted call lands in the cell of the first stage that answers.
       if (i % 4 == 0) {
         kernel::reset_predicate_counters();
-        (void)counted_call(p.id, in);
+        (void)kernel_explicit<true>(p.pred, in);
         const kernel::PredicateCounters& c = kernel::predicate_counters();
         const Stage first = f ? Stage::kFilter : (e ? Stage::kExpansion : Stage::kExact);
         if (all_cells(c) != 1 || c(p.id, first) != 1) {
@@ -322,12 +222,12 @@ TEST_P(StageAlone, EachStageAgreesWithTheOracle) {
   EXPECT_EQ(failures, 0) << p.name;
 }
 
-class FilterEfficiency : public ::testing::TestWithParam<Staged> {};
+class FilterEfficiency : public ::testing::TestWithParam<PredInfo> {};
 
 // Random uniform input in [-1,1]^3 with weights in [0,1): the target is that fewer than 1 call
 // in 10,000 leaves the filter; asserted with margin at 1 in 1,000 so that the test is not flaky.
 TEST_P(FilterEfficiency, FilterDecidesRandomInput) {
-  const Staged& p = GetParam();
+  const PredInfo& p = GetParam();
   Rng rng;
   kernel::reset_predicate_counters();
   const int n = 30000;
@@ -335,7 +235,7 @@ TEST_P(FilterEfficiency, FilterDecidesRandomInput) {
     Input in;
     in.axis = static_cast<Axis>(i % 3);
     for (WeightedPoint& q : in.x) q = uniform_weighted(rng, -1, 1, 0, 1);
-    (void)counted_call(p.id, in);
+    (void)kernel_explicit<true>(p.pred, in);
   }
   const kernel::PredicateCounters& c = kernel::predicate_counters();
   ASSERT_EQ(c.total(p.id), static_cast<std::uint64_t>(n));
@@ -346,11 +246,11 @@ TEST_P(FilterEfficiency, FilterDecidesRandomInput) {
   EXPECT_LE(rate, 1e-3) << p.name;
 }
 
-std::string param_name(const ::testing::TestParamInfo<Staged>& p) { return p.param.name; }
-
-INSTANTIATE_TEST_SUITE_P(Stages, StageReach, ::testing::ValuesIn(kStaged), param_name);
-INSTANTIATE_TEST_SUITE_P(Stages, StageAlone, ::testing::ValuesIn(kStaged), param_name);
-INSTANTIATE_TEST_SUITE_P(Stages, FilterEfficiency, ::testing::ValuesIn(kStaged), param_name);
+// The predicates with a public entry point (kLambda4 and kDot3 are reached through the
+// perturbed 4- and 3-point tests, see PerturbedStageReach.HelpersLambda4AndDot3ReachEveryStage).
+INSTANTIATE_TEST_SUITE_P(Stages, StageReach, ::testing::ValuesIn(kStagedPreds), param_name);
+INSTANTIATE_TEST_SUITE_P(Stages, StageAlone, ::testing::ValuesIn(kStagedPreds), param_name);
+INSTANTIATE_TEST_SUITE_P(Stages, FilterEfficiency, ::testing::ValuesIn(kStagedPreds), param_name);
 
 // ---- the perturbed stage and its helpers -----------------------------------------------------
 
@@ -453,11 +353,8 @@ TEST(PerturbedStageReach, HelpersLambda4AndDot3ReachEveryStage) {
       {{{5, 0, 0}, 0}, {{0, 5, 0}, 0}, {{-5, 0, 0}, 0}, {{0, 5, 7}, 49}}};
   const std::array<WeightedPoint, 3> well3 = {{{{-5, 0, 0}, 0}, {{5, 0, 0}, 0}, {{3, 4, 0}, 0}}};
   const std::array<WeightedPoint, 3> flat3 = {{{{-5, 0, 0}, 0}, {{5, 0, 0}, 0}, {{5, 0, 7}, 49}}};
-  const auto scaled4 = [](std::array<WeightedPoint, 4> x, double s) {
-    for (WeightedPoint& q : x) q.p = {q.p.x * s, q.p.y * s, q.p.z * s};
-    return x;
-  };
-  const auto scaled3 = [](std::array<WeightedPoint, 3> x, double s) {
+  // The points times s (weights stay zero); generic for the 4- and the 3-point arrays.
+  const auto scaled = [](auto x, double s) {
     for (WeightedPoint& q : x) q.p = {q.p.x * s, q.p.y * s, q.p.z * s};
     return x;
   };
@@ -473,7 +370,7 @@ TEST(PerturbedStageReach, HelpersLambda4AndDot3ReachEveryStage) {
       {{Stage::kFilter, {well4}},
        {Stage::kExpansion, {flat4}},
        {Stage::kExact,
-        {scaled4(well4, std::ldexp(1.0, 600)), scaled4(well4, std::ldexp(1.0, -600))}}}};
+        {scaled(well4, std::ldexp(1.0, 600)), scaled(well4, std::ldexp(1.0, -600))}}}};
   for (const Stage4& s : stages4) {
     kernel::reset_predicate_counters();
     for (const auto& x : s.inputs) {
@@ -497,7 +394,7 @@ TEST(PerturbedStageReach, HelpersLambda4AndDot3ReachEveryStage) {
       {{Stage::kFilter, {well3}},
        {Stage::kExpansion, {flat3}},
        {Stage::kExact,
-        {scaled3(well3, std::ldexp(1.0, 600)), scaled3(well3, std::ldexp(1.0, -600))}}}};
+        {scaled(well3, std::ldexp(1.0, 600)), scaled(well3, std::ldexp(1.0, -600))}}}};
   for (const Stage3& s : stages3) {
     kernel::reset_predicate_counters();
     for (const auto& x : s.inputs) {
@@ -519,10 +416,10 @@ TEST(PredicateCounters, DefaultEntryPointsFollowTheBuildOption) {
   Rng rng;
   kernel::reset_predicate_counters();
   EXPECT_EQ(all_cells(kernel::predicate_counters()), 0U) << "reset clears every cell";
-  for (const Staged& p : kStaged) {
+  for (const PredInfo& p : kStagedPreds) {
     kernel::reset_predicate_counters();
     const auto [in, expected] = draw(p, Family::kUniform, rng);
-    EXPECT_EQ(default_call(p.id, in), expected);
+    EXPECT_EQ(kernel_default(p.pred, in), expected);
     const std::uint64_t n = all_cells(kernel::predicate_counters());
     EXPECT_EQ(n, kernel::kPredicateCountersDefault ? 1U : 0U) << p.name;
   }
@@ -530,14 +427,14 @@ TEST(PredicateCounters, DefaultEntryPointsFollowTheBuildOption) {
 
 TEST(PredicateCounters, CountsArePerThread) {
   Rng rng;
-  const auto [in, expected] = draw(kStaged[1], Family::kUniform, rng);
+  const auto [in, expected] = draw(kStagedPreds[1], Family::kUniform, rng);
   kernel::reset_predicate_counters();
-  (void)counted_call(PredicateId::kOrient3d, in);
+  (void)kernel_explicit<true>(Pred::kOrient3d, in);
   std::uint64_t other_before = 0;
   std::uint64_t other_after = 0;
   std::thread worker([&] {
     other_before = all_cells(kernel::predicate_counters());
-    for (int i = 0; i < 10; ++i) (void)counted_call(PredicateId::kOrient3d, in);
+    for (int i = 0; i < 10; ++i) (void)kernel_explicit<true>(Pred::kOrient3d, in);
     other_after = kernel::predicate_counters().total(PredicateId::kOrient3d);
   });
   worker.join();
@@ -565,7 +462,7 @@ TEST(PredicateCounters, NamesAreDistinct) {
 
 // detail::arity is the number of points of the public signature.
 TEST(StageAccess, ArityMatchesTheSignatures) {
-  for (const Staged& p : kStaged)
+  for (const PredInfo& p : kStagedPreds)
     EXPECT_EQ(kernel::detail::arity(p.id), static_cast<int>(p.arity)) << p.name;
 }
 

@@ -144,6 +144,15 @@ WeightedPoint uniform_weighted(Rng& rng, double lo, double hi, double w_lo, doub
   return {p, rng.uniform(w_lo, w_hi)};
 }
 
+Vec3 int_vec(Rng& rng, int lim) {
+  const double x = rng.uniform_int(-lim, lim);
+  const double y = rng.uniform_int(-lim, lim);
+  const double z = rng.uniform_int(-lim, lim);
+  return {x, y, z};
+}
+
+Point3 int_point(Rng& rng, int lim) { return Point3{} + int_vec(rng, lim); }
+
 Point3 grid_point(Rng& rng, int n, double spacing, const Point3& origin) {
   const double x = origin.x + spacing * rng.uniform_int(0, n - 1);
   const double y = origin.y + spacing * rng.uniform_int(0, n - 1);
@@ -316,20 +325,11 @@ Vec3 uniform_vec(Rng& rng, double lim) {
   return {q.x, q.y, q.z};
 }
 
-Vec3 int_vec(Rng& rng, int lim) {
-  const double x = rng.uniform_int(-lim, lim);
-  const double y = rng.uniform_int(-lim, lim);
-  const double z = rng.uniform_int(-lim, lim);
-  return {x, y, z};
-}
-
 Vec3 nonzero_int_vec(Rng& rng, int lim) {
   Vec3 v = int_vec(rng, lim);
   while (v == Vec3{}) v = int_vec(rng, lim);
   return v;
 }
-
-Point3 int_point(Rng& rng, int lim) { return Point3{} + int_vec(rng, lim); }
 
 void set_coordinate(Point3& p, kernel::Axis axis, double v) {
   switch (axis) {

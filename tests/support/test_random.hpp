@@ -76,6 +76,10 @@ double wide_double(Rng& rng, int min_exp10 = -30, int max_exp10 = 30);
 Point3 uniform_point(Rng& rng, double lo, double hi);
 WeightedPoint uniform_weighted(Rng& rng, double lo, double hi, double w_lo, double w_hi);
 
+// Integer coordinates, each uniform in [-lim, lim] (drawn in the order x, y, z).
+Vec3 int_vec(Rng& rng, int lim);
+Point3 int_point(Rng& rng, int lim);
+
 // Integer grid point with coordinates in [0, n) times `spacing`, plus `origin`.
 Point3 grid_point(Rng& rng, int n, double spacing, const Point3& origin = {});
 // The same, then each coordinate nudged by up to max_ulps ulps.
