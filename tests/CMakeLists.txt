@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # Small helpers shared by the suites: seeded random generators, the independent GMP oracle.
 add_library(skinmesh_test_support STATIC
+  support/brute_force_regular.cpp
   support/gmp_oracle.cpp
   support/kernel_dispatch.cpp
   support/test_random.cpp)
