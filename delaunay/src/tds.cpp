@@ -219,6 +219,77 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
   return ids;
 }
 
+void Tds3::cone(std::span<const CellId> region, VertexId p, std::vector<CellId>& created) {
+  created.clear();
+  if (mark_.size() < cells_.size()) mark_.resize(cells_.size() + cells_.size() / 2 + 16, 0);
+  if (++epoch_ == 0) {
+    std::fill(mark_.begin(), mark_.end(), 0);
+    epoch_ = 1;
+  }
+  for (const CellId c : region) mark_[c.value] = epoch_;
+  // Boundary facets: (region cell, facet index) whose neighbour lies outside the region. The
+  // new cells are allocated after the region dies, so copy what is needed first.
+  struct Boundary {
+    std::array<VertexId, 4> v;
+    int facet;
+    CellId outside;
+    int mirror;
+  };
+  thread_local std::vector<Boundary> boundary;
+  boundary.clear();
+  for (const CellId c : region) {
+    for (int i = 0; i < 4; ++i) {
+      const CellId d = neighbour(c, i);
+      if (mark_[d.value] == epoch_) continue;
+      Boundary b{cells_[c.value].v, i, d, mirror_index(c, i)};
+      b.v[at(i)] = p;
+      boundary.push_back(b);
+    }
+  }
+  for (const CellId c : region) {
+    for (const VertexId v : cells_[c.value].v) vertex_cell_[v.value] = kNoCell;
+    kill_cell(c);
+  }
+  // Open addressing over the edges of the boundary: each is shared by exactly two new cells.
+  std::size_t size = 16;
+  while (size < 4 * boundary.size()) size *= 2;
+  edge_table_.assign(size, EdgeSlot{~0ull, kNoCell, 0});
+  for (const Boundary& b : boundary) {
+    const CellId c = allocate_cell();
+    cells_[c.value].v = b.v;
+    created.push_back(c);
+    set_neighbour(c, b.facet, b.outside, b.mirror);
+    set_neighbour(b.outside, b.mirror, c, b.facet);
+    for (int j = 0; j < 4; ++j) {
+      vertex_cell_[b.v[at(j)].value] = c;
+      if (j == b.facet) continue;
+      // Facet j holds p and the edge of the boundary triangle without v_j.
+      std::uint32_t e[2];
+      for (int k = 0, n = 0; k < 4; ++k) {
+        if (k != j && k != b.facet) e[n++] = b.v[at(k)].value;
+      }
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(std::min(e[0], e[1])) << 32) | std::max(e[0], e[1]);
+      std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 20) & (size - 1);
+      while (edge_table_[h].key != ~0ull && edge_table_[h].key != key) h = (h + 1) & (size - 1);
+      if (edge_table_[h].key == key) {
+        link(c, j, edge_table_[h].cell, edge_table_[h].facet);
+        edge_table_[h].key = ~0ull - 1;  // matched: a tombstone that no key equals
+      } else {
+        edge_table_[h] = {key, c, j};
+      }
+    }
+  }
+  if (keep_history_) {
+    const auto first = static_cast<std::uint32_t>(history_children_.size());
+    history_children_.insert(history_children_.end(), created.begin(), created.end());
+    for (const CellId c : region) {
+      history_first_[c.value] = first;
+      history_count_[c.value] = static_cast<std::uint32_t>(created.size());
+    }
+  }
+}
+
 std::array<CellId, 4> Tds3::flip14(CellId c, VertexId p) {
   if (p.value >= vertex_cell_.size() || vertex_cell_[p.value] != kNoCell) {
     fail("flip14: the new vertex must exist and be in no cell");
@@ -464,9 +535,20 @@ std::size_t Tds3::history_bytes() const {
          history_children_.capacity() * sizeof(CellId);
 }
 
+void Tds3::shrink_to_fit() {
+  cells_.shrink_to_fit();
+  live_.shrink_to_fit();
+  free_.shrink_to_fit();
+  vertex_cell_.shrink_to_fit();
+  edge_table_ = {};
+  mark_ = {};
+  epoch_ = 0;
+}
+
 std::size_t Tds3::bytes() const {
   return cells_.capacity() * sizeof(Cell) + live_.capacity() + free_.capacity() * sizeof(CellId) +
-         vertex_cell_.capacity() * sizeof(CellId) + history_bytes();
+         vertex_cell_.capacity() * sizeof(CellId) + edge_table_.capacity() * sizeof(EdgeSlot) +
+         mark_.capacity() * sizeof(std::uint32_t) + history_bytes();
 }
 
 }  // namespace skinmesh::delaunay

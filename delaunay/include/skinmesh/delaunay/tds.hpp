@@ -140,6 +140,14 @@ class Tds3 {
   std::vector<CellId> replace(std::span<const CellId> old_cells,
                               std::span<const std::array<VertexId, 4>> new_cells);
 
+  // The cavity operation of Bowyer-Watson insertion: the cells of `region` (connected, its
+  // boundary a triangulated 2-sphere, as the conflict region of a regular triangulation is)
+  // are replaced by the cone from p over the region's boundary facets. Each new cell is a
+  // region cell with its apex across a boundary facet replaced by p, so orientations carry
+  // over. Unchecked (the fast path of insertion; the tests check its results exhaustively);
+  // `created` receives the new cells.
+  void cone(std::span<const CellId> region, VertexId p, std::vector<CellId>& created);
+
   // ---- queries ------------------------------------------------------------------------------
   // All live cells that have v as a vertex (empty if none).
   std::vector<CellId> incident_cells(VertexId v) const;
@@ -163,7 +171,15 @@ class Tds3 {
   // Numbers of live vertices (with a cell), edges, triangles and cells (including infinite).
   std::array<std::size_t, 4> face_counts() const;
 
-  // Bytes held by the structure (capacity, not size), and of that the history.
+  // Reserves room for n cells (no reallocation while the count stays below).
+  void reserve_cells(std::size_t n) {
+    cells_.reserve(n);
+    live_.reserve(n);
+  }
+  // Returns unused capacity and the scratch space of cone() to the allocator.
+  void shrink_to_fit();
+
+  // Bytes held by the structure (capacity, not size, scratch included), and of that the history.
   std::size_t bytes() const;
   std::size_t history_bytes() const;
 
@@ -173,6 +189,16 @@ class Tds3 {
   void set_neighbour(CellId c, int i, CellId d, int j) {
     cells_[c.value].n[static_cast<std::size_t>(i)] = (d.value << 2) | static_cast<std::uint32_t>(j);
   }
+
+  // Scratch space of cone(), kept to avoid allocation per insertion.
+  struct EdgeSlot {
+    std::uint64_t key;
+    CellId cell;
+    int facet;
+  };
+  std::vector<EdgeSlot> edge_table_;
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t epoch_ = 0;
 
   std::vector<Cell> cells_;
   std::vector<unsigned char> live_;

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// The regular (weighted Delaunay) triangulation of a set of spheres in 3D (thesis §2.1.3;
+// Edelsbrunner and Shah, "Incremental topological flipping works for regular triangulations",
+// Algorithmica 15, 1996), built incrementally on the combinatorial structure of tds.hpp.
+//
+// Uniqueness. Every decision is an exact predicate of the kernel, and ties are broken by the
+// Devillers-Teillaud weight perturbation keyed by the input index (predicates.hpp), so the
+// triangulation is the regular triangulation of the perturbed weights: one answer for every
+// input, whatever the insertion order or the locator.
+//
+// Insertion (this version). A new sphere p is located (a cell whose orthosphere p conflicts
+// with), and if it conflicts with none it is redundant and recorded as such. Otherwise the cells
+// in conflict with p -- connected, and star-shaped from p in the lifted sense -- are replaced by
+// the cone from p over the boundary of their union: the composite of the 1-4, 2-3, 3-2 and 4-1
+// flips that Edelsbrunner and Shah's algorithm would perform, done as one Tds3::replace. A
+// vertex all of whose cells conflict with p drops out: it becomes redundant (the 4-1 flips).
+// Conflict with an infinite cell (the hull facet f = abc seen from outside) means p lies
+// strictly beyond f, or on its plane and closer than orthogonal to the smallest orthosphere of
+// a, b, c (the 4-point power test), as in Devillers and Teillaud.
+//
+// Not in this version: inputs whose centres span less than 3 dimensions (the points are kept,
+// pending, until four affinely independent centres have arrived; a wholly coplanar input has no
+// cells yet), weight changes with undo, the explicit flip sequence. See the README's status.
+//
+// Locators: a remembering stochastic walk (Devillers, Pion and Teillaud, "Walking in a
+// triangulation", 2002) from a hint cell, or the history DAG (every cell destroyed by an
+// insertion points to the cells that replaced it) descended from the first cells, finished by
+// the walk when the descent leaves the region it knows.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "skinmesh/delaunay/spatial_sort.hpp"
+#include "skinmesh/delaunay/tds.hpp"
+#include "skinmesh/kernel/types.hpp"
+
+namespace skinmesh::delaunay {
+
+enum class Locator { kWalk, kDag };
+
+struct TriangulationOptions {
+  Locator locator = Locator::kWalk;
+  InsertionOrder order = InsertionOrder::kBrioHilbert;
+  std::uint64_t seed = 0;  // for the random orders and the stochastic walk
+};
+
+struct TriangulationStats {
+  std::uint64_t inserted = 0;
+  std::uint64_t redundant_on_arrival = 0;
+  std::uint64_t hidden_later = 0;  // vertices made redundant by a later sphere
+  std::uint64_t cells_created = 0;
+  std::uint64_t cells_destroyed = 0;
+  std::uint64_t walk_steps = 0;
+  std::uint64_t dag_steps = 0;
+};
+
+class RegularTriangulation {
+ public:
+  enum class State : unsigned char { kPending, kVertex, kRedundant };
+
+  explicit RegularTriangulation(TriangulationOptions options = {});
+
+  // Inserts every sphere, in the order the options ask for. Indices are input positions.
+  void insert_all(std::span<const WeightedPoint> spheres);
+  // Appends one sphere and inserts it; a hint cell (live) starts the walk there.
+  std::uint32_t insert(const WeightedPoint& sphere, std::optional<CellId> hint = std::nullopt);
+
+  // ---- access -------------------------------------------------------------------------------
+  const Tds3& tds() const { return tds_; }
+  int dimension() const { return dimension_; }  // 3, or -1 before four independent centres
+  std::size_t size() const { return spheres_.size(); }
+  const WeightedPoint& sphere(std::uint32_t index) const { return spheres_[index]; }
+  State state(std::uint32_t index) const { return state_[index]; }
+  // The vertex of input index i, and back.
+  static VertexId vertex_of(std::uint32_t index) { return VertexId{index + 1}; }
+  static std::uint32_t index_of(VertexId v) { return v.value - 1; }
+  const TriangulationStats& stats() const { return stats_; }
+
+  // The finite cells as input-index quadruples in the cells' (positive) vertex order.
+  std::vector<std::array<std::uint32_t, 4>> finite_cells() const;
+  std::size_t redundant_count() const;
+  // Bytes held (cells, vertices, history, spheres, scratch space: capacity, not size). After
+  // insert_all the scratch space is released and unused capacity returned.
+  std::size_t bytes() const;
+
+  // ---- checking -----------------------------------------------------------------------------
+  // The exact validity check: the combinatorial one of Tds3; every finite cell positively
+  // oriented; every facet locally regular by the exact perturbed power test (which for a hull
+  // facet is local convexity of the hull); every redundant sphere conflicts with no cell that
+  // contains its centre; every sphere is a vertex, redundant, or pending only while the
+  // triangulation has no cells. On failure `why` says what and where.
+  bool is_valid(std::string* why = nullptr) const;
+
+  // True when sphere q (by input index) is closer than orthogonal to cell c's orthosphere
+  // (perturbed); for an infinite cell, when q lies beyond its hull facet (see above).
+  bool in_conflict(CellId c, std::uint32_t q) const;
+
+ private:
+  bool start_3d();
+  void insert_3d(std::uint32_t index, std::optional<CellId> hint);
+  CellId locate(std::uint32_t index, std::optional<CellId> hint);
+  CellId walk(std::uint32_t index, CellId start);
+  CellId walk_from(std::uint32_t index, CellId start, std::uint64_t& rng,
+                   std::uint64_t* steps) const;
+  CellId descend_dag(std::uint32_t index);
+  bool contains_closure(CellId c, std::uint32_t q) const;
+  void release_scratch();
+
+  TriangulationOptions options_;
+  Tds3 tds_;
+  std::vector<WeightedPoint> spheres_;
+  std::vector<State> state_;
+  std::vector<std::uint32_t> pending_;
+  std::vector<CellId> roots_;  // the first cells (DAG roots)
+  CellId last_cell_ = kNoCell;
+  int dimension_ = -1;
+  bool all_weights_zero_ = true;  // then the in-sphere path decides conflicts
+  std::uint64_t rng_state_;
+  TriangulationStats stats_;
+  // Scratch space of insertion, kept between insertions.
+  std::vector<std::uint32_t> visit_;
+  std::uint32_t epoch_ = 0;
+  std::vector<CellId> region_, created_;
+  std::vector<VertexId> touched_;
+};
+
+}  // namespace skinmesh::delaunay

@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: MIT
+// The incremental regular triangulation against the brute-force oracle (tests/support), the
+// exact validity check after every insertion, degenerate families, and independence from the
+// locator and the insertion order.
+#include <gmpxx.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/kernel/predicates.hpp"
+#include "support/brute_force_regular.hpp"
+
+namespace skinmesh::delaunay {
+namespace {
+
+using test::brute_force_regular_cells;
+using test::CellQuad;
+
+std::mt19937_64 make_rng(const char* name) {
+  std::uint64_t seed = 13;
+  if (const char* env = std::getenv("SKINMESH_TEST_SEED")) seed = std::strtoull(env, nullptr, 10);
+  std::cerr << name << ": seed=" << seed << "\n";
+  return std::mt19937_64(seed);
+}
+
+std::vector<WeightedPoint> random_spheres(std::mt19937_64& rng, std::size_t n, double max_radius) {
+  std::uniform_real_distribution<double> unit(0, 1), radius(0, max_radius);
+  std::vector<WeightedPoint> s(n);
+  for (auto& b : s) {
+    b.p = {unit(rng), unit(rng), unit(rng)};
+    const double r = radius(rng);
+    b.w = r * r;
+  }
+  return s;
+}
+
+std::vector<CellQuad> sorted_cells(const RegularTriangulation& t) {
+  std::vector<CellQuad> out;
+  for (auto c : t.finite_cells()) {
+    std::sort(c.begin(), c.end());
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::uint32_t> redundant(const RegularTriangulation& t) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < t.size(); ++i) {
+    if (t.state(i) == RegularTriangulation::State::kRedundant) out.push_back(i);
+  }
+  return out;
+}
+
+::testing::AssertionResult valid(const RegularTriangulation& t) {
+  std::string why;
+  if (!t.is_valid(&why)) return ::testing::AssertionFailure() << why;
+  return ::testing::AssertionSuccess();
+}
+
+// V - E + F - C over the finite cells: 1 for a triangulated ball (sorted vectors: the 100k
+// case has millions of faces).
+long long finite_euler(const RegularTriangulation& t) {
+  std::vector<std::uint32_t> v;
+  std::vector<std::uint64_t> e;
+  std::vector<std::array<std::uint32_t, 3>> f;
+  std::size_t c = 0;
+  for (auto q : t.finite_cells()) {
+    std::sort(q.begin(), q.end());
+    ++c;
+    for (int i = 0; i < 4; ++i) {
+      const auto qi = q[static_cast<std::size_t>(i)];
+      v.push_back(qi);
+      for (int j = i + 1; j < 4; ++j) {
+        e.push_back(static_cast<std::uint64_t>(qi) << 32 | q[static_cast<std::size_t>(j)]);
+      }
+      std::array<std::uint32_t, 3> tri;
+      for (int k = 0, n = 0; k < 4; ++k) {
+        if (k != i) tri[static_cast<std::size_t>(n++)] = q[static_cast<std::size_t>(k)];
+      }
+      f.push_back(tri);
+    }
+  }
+  auto distinct = [](auto& x) {
+    std::sort(x.begin(), x.end());
+    return static_cast<long long>(std::unique(x.begin(), x.end()) - x.begin());
+  };
+  return distinct(v) - distinct(e) + distinct(f) - static_cast<long long>(c);
+}
+
+TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
+  auto rng = make_rng("RegularTriangulation.EqualsBruteForceOnSmallSets");
+  int with_redundant = 0;
+  for (int set = 0; set < 60; ++set) {
+    const bool weighted = set % 3 != 0;
+    const auto s = random_spheres(rng, 5 + rng() % 26, weighted ? 0.6 : 0.0);
+    RegularTriangulation t(
+        {Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
+    t.insert_all(s);
+    ASSERT_TRUE(valid(t)) << "set " << set;
+    const auto expected = brute_force_regular_cells(s);
+    EXPECT_EQ(sorted_cells(t), expected) << "set " << set;
+    EXPECT_EQ(redundant(t), test::vertices_of_no_cell(s, expected)) << "set " << set;
+    with_redundant += !redundant(t).empty();
+  }
+  EXPECT_GT(with_redundant, 0);
+}
+
+TEST(RegularTriangulation, ValidAfterEveryInsertion) {
+  auto rng = make_rng("RegularTriangulation.ValidAfterEveryInsertion");
+  for (int set = 0; set < 50; ++set) {
+    const bool weighted = set % 2 == 0;
+    const auto s = random_spheres(rng, 20 + rng() % 181, weighted ? 0.3 : 0.0);
+    RegularTriangulation t({set % 4 == 0 ? Locator::kDag : Locator::kWalk, InsertionOrder::kInput,
+                            static_cast<std::uint64_t>(set)});
+    for (const auto& b : s) {
+      t.insert(b);
+      if (t.dimension() == 3) {
+        ASSERT_TRUE(valid(t)) << "set " << set << " after " << t.size() << " spheres";
+      }
+    }
+    EXPECT_EQ(t.dimension(), 3);
+  }
+}
+
+TEST(RegularTriangulation, DegenerateFamilies) {
+  // The 10 x 10 x 10 grid, unweighted: co-spherical and co-planar everywhere.
+  {
+    std::vector<WeightedPoint> s;
+    for (int i = 0; i < 1000; ++i) {
+      s.push_back({{static_cast<double>(i % 10), static_cast<double>((i / 10) % 10),
+                    static_cast<double>(i / 100)},
+                   0.0});
+    }
+    RegularTriangulation t;
+    t.insert_all(s);
+    EXPECT_TRUE(valid(t));
+    EXPECT_EQ(t.redundant_count(), 0u);
+    EXPECT_EQ(finite_euler(t), 1);
+    mpq_class volume = 0;
+    for (const auto& q : t.finite_cells()) {
+      const Point3 &a = s[q[0]].p, &b = s[q[1]].p, &c = s[q[2]].p, &d = s[q[3]].p;
+      const mpq_class bx = mpq_class(b.x) - a.x, by = mpq_class(b.y) - a.y,
+                      bz = mpq_class(b.z) - a.z;
+      const mpq_class cx = mpq_class(c.x) - a.x, cy = mpq_class(c.y) - a.y,
+                      cz = mpq_class(c.z) - a.z;
+      const mpq_class dx = mpq_class(d.x) - a.x, dy = mpq_class(d.y) - a.y,
+                      dz = mpq_class(d.z) - a.z;
+      volume += bx * (cy * dz - cz * dy) - by * (cx * dz - cz * dx) + bz * (cx * dy - cy * dx);
+    }
+    EXPECT_EQ(volume, 6 * 729);  // six times the volume of the 9 x 9 x 9 box
+  }
+  // The 8 corners of a cube with equal weights, and the 3 x 3 x 3 grid: against brute force.
+  {
+    std::vector<WeightedPoint> s;
+    for (int i = 0; i < 8; ++i) {
+      s.push_back({{static_cast<double>(i & 1), static_cast<double>((i >> 1) & 1),
+                    static_cast<double>((i >> 2) & 1)},
+                   0.25});
+    }
+    for (const auto order :
+         {InsertionOrder::kInput, InsertionOrder::kRandom, InsertionOrder::kHilbert}) {
+      RegularTriangulation t({Locator::kWalk, order, 3});
+      t.insert_all(s);
+      EXPECT_TRUE(valid(t));
+      EXPECT_EQ(sorted_cells(t), brute_force_regular_cells(s));
+    }
+    std::vector<WeightedPoint> g;
+    for (int i = 0; i < 27; ++i) {
+      g.push_back({{static_cast<double>(i % 3), static_cast<double>((i / 3) % 3),
+                    static_cast<double>(i / 9)},
+                   0.0});
+    }
+    RegularTriangulation t({Locator::kDag, InsertionOrder::kRandom, 5});
+    t.insert_all(g);
+    EXPECT_TRUE(valid(t));
+    EXPECT_EQ(sorted_cells(t), brute_force_regular_cells(g));
+  }
+  // Duplicate centres with different weights: the smaller is redundant, whichever comes first.
+  {
+    auto rng = make_rng("RegularTriangulation.DegenerateFamilies.duplicates");
+    auto s = random_spheres(rng, 20, 0.2);
+    std::vector<WeightedPoint> d = s;
+    for (std::size_t i = 0; i < 10; ++i) d.push_back({s[i].p, s[i].w + 0.01});
+    for (std::size_t i = 10; i < 15; ++i) d.push_back({s[i].p, s[i].w * 0.5});
+    for (const auto order : {InsertionOrder::kInput, InsertionOrder::kRandom}) {
+      RegularTriangulation t({Locator::kWalk, order, 9});
+      t.insert_all(d);
+      EXPECT_TRUE(valid(t));
+      for (std::uint32_t i = 0; i < 10; ++i) {
+        EXPECT_EQ(t.state(i), RegularTriangulation::State::kRedundant) << i;
+        EXPECT_EQ(t.state(20 + i), RegularTriangulation::State::kVertex) << i;
+      }
+      for (std::uint32_t i = 10; i < 15; ++i) {
+        EXPECT_EQ(t.state(i), RegularTriangulation::State::kVertex) << i;
+        EXPECT_EQ(t.state(20 + i), RegularTriangulation::State::kRedundant) << i;
+      }
+      EXPECT_EQ(sorted_cells(t), brute_force_regular_cells(d));
+    }
+  }
+  // A large ball containing 100 small ones.
+  {
+    auto rng = make_rng("RegularTriangulation.DegenerateFamilies.big-ball");
+    auto s = random_spheres(rng, 100, 0.05);
+    s.push_back({{0.5, 0.5, 0.5}, 4.0});
+    RegularTriangulation t;
+    t.insert_all(s);
+    EXPECT_TRUE(valid(t));
+    EXPECT_GT(t.redundant_count(), 50u);
+  }
+}
+
+TEST(RegularTriangulation, EveryLocatorAndOrderGivesTheSameCells) {
+  auto rng = make_rng("RegularTriangulation.EveryLocatorAndOrderGivesTheSameCells");
+  for (int set = 0; set < 6; ++set) {
+    const auto s = random_spheres(rng, 500, set % 2 ? 0.08 : 0.0);
+    std::vector<CellQuad> reference;
+    for (const auto locator : {Locator::kWalk, Locator::kDag}) {
+      for (const auto order : {InsertionOrder::kInput, InsertionOrder::kRandom,
+                               InsertionOrder::kHilbert, InsertionOrder::kBrioHilbert}) {
+        RegularTriangulation t({locator, order, 17});
+        t.insert_all(s);
+        ASSERT_TRUE(valid(t));
+        const auto cells = sorted_cells(t);
+        if (reference.empty()) {
+          reference = cells;
+        } else {
+          EXPECT_EQ(cells, reference) << "set " << set;
+        }
+      }
+    }
+  }
+}
+
+TEST(RegularTriangulation, HundredThousandRandomPoints) {
+  auto rng = make_rng("RegularTriangulation.HundredThousandRandomPoints");
+  const auto s = random_spheres(rng, 100000, 0.0);
+  RegularTriangulation t;
+  t.insert_all(s);
+  EXPECT_TRUE(valid(t));
+  EXPECT_EQ(t.redundant_count(), 0u);
+  EXPECT_EQ(finite_euler(t), 1);
+  const auto [v, e, f, c] = t.tds().face_counts();
+  EXPECT_EQ(static_cast<long long>(v) - static_cast<long long>(e) + static_cast<long long>(f) -
+                static_cast<long long>(c),
+            0);  // with the infinite vertex: a triangulated 3-sphere
+  std::cerr << "cells " << c << ", bytes per vertex " << t.bytes() / 100000 << "\n";
+}
+
+}  // namespace
+}  // namespace skinmesh::delaunay
