@@ -24,6 +24,8 @@ include(cmake/Warnings.cmake)
 
 add_subdirectory(kernel)
 add_subdirectory(delaunay)
+add_subdirectory(skin)
+add_subdirectory(tools)
 
 if(SKINMESH_BUILD_TESTS)
   enable_testing()

@@ -27,3 +27,11 @@ target_include_directories(test_kernel PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
 file(GLOB delaunay_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/delaunay/*.cpp)
 skinmesh_add_test_suite(test_delaunay ${delaunay_tests})
 target_link_libraries(test_delaunay PRIVATE skinmesh::delaunay)
+
+# The tools, run as a user runs them.
+add_test(NAME tools.skin_delaunay
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_delaunay.sh $<TARGET_FILE:skin-delaunay>)
+
+file(GLOB skin_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/skin/*.cpp)
+skinmesh_add_test_suite(test_skin ${skin_tests})
+target_link_libraries(test_skin PRIVATE skinmesh::skin)

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# skin-delaunay as a user runs it: exit codes, error messages naming file, line and field,
+# the JSON keys of DESIGN.md §5, --write-cells written atomically and complete.
+# Usage: test_skin_delaunay.sh PATH/TO/skin-delaunay
+set -u
+tool=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+pass=0 fail=0
+check() {  # check NAME EXPECTED_STATUS EXPECTED_STDERR_SUBSTRING -- ARGS...
+  local name=$1 want=$2 msg=$3; shift 4
+  local err="$dir/err" out="$dir/out" got
+  "$tool" "$@" >"$out" 2>"$err"; got=$?
+  if [ "$got" -ne "$want" ] || ! grep -qF -- "$msg" "$err" "$out"; then
+    echo "FAIL $name: status $got (want $want), output:"; cat "$out" "$err"; fail=$((fail + 1))
+  else
+    pass=$((pass + 1))
+  fi
+}
+printf '0 0 0 1\n1 0 0 1\n0 1 0 1\n# comment\n\n0 0 1 1 # trailing\n0.3 0.3 0.3 0.2\n' >"$dir/ok.xyzr"
+printf '0 0 0 1\n1 0 x 1\n' >"$dir/nan1.xyzr"
+printf '0 0 0 1\n0 0 0 -2\n' >"$dir/neg.xyzr"
+printf '0 0 nan 1\n' >"$dir/nan.xyzr"
+printf '0 0 inf 1\n' >"$dir/inf.xyzr"
+printf '0 0 1e999 1\n' >"$dir/big.xyzr"
+printf '0 0 0 1\n0 0 1\n' >"$dir/short.xyzr"
+printf '0 0 0 1 5\n' >"$dir/long.xyzr"
+printf '0 0 0 1e200\n' >"$dir/huge_radius.xyzr"
+: >"$dir/empty.xyzr"
+printf '# only a comment\n' >"$dir/comment.xyzr"
+printf '0 0 0 1\n1 0 0 1\n2 0 0 1\n' >"$dir/line.xyzr"
+
+check help 0 "usage: skin-delaunay" -- --help
+check ok 0 "valid          yes" -- "$dir/ok.xyzr" --check
+check not_a_number 2 "nan1.xyzr:2: field z is not a number: 'x'" -- "$dir/nan1.xyzr"
+check negative_radius 2 "neg.xyzr:2: negative radius" -- "$dir/neg.xyzr"
+check nan 2 "nan.xyzr:1: field z is not finite" -- "$dir/nan.xyzr"
+check inf 2 "inf.xyzr:1: field z is not finite" -- "$dir/inf.xyzr"
+check out_of_range 2 "big.xyzr:1: field z is out of range" -- "$dir/big.xyzr"
+check short_line 2 "short.xyzr:2: expected 4 fields (x y z r), found 3" -- "$dir/short.xyzr"
+check long_line 2 "long.xyzr:1: expected 4 fields (x y z r), found more: '5'" -- "$dir/long.xyzr"
+check huge_radius 2 "huge_radius.xyzr:1: radius too large" -- "$dir/huge_radius.xyzr"
+check empty 2 "empty.xyzr: no spheres" -- "$dir/empty.xyzr"
+check only_comments 2 "comment.xyzr: no spheres" -- "$dir/comment.xyzr"
+check missing 2 "cannot open file" -- "$dir/nope.xyzr"
+check bad_order 2 "--order must be" -- "$dir/ok.xyzr" --order sideways
+check bad_count 2 "--random needs a non-negative integer" -- --random -5
+check two_inputs 2 "more than one input file" -- "$dir/ok.xyzr" "$dir/ok.xyzr"
+check no_input 2 "give either an INPUT file or --random N" --
+check collinear 1 "fewer than 3 dimensions" -- "$dir/line.xyzr"
+
+# JSON: every key of the contract, and valid true from the exact check.
+"$tool" --random 2000 --seed 3 --check --json >"$dir/json" 2>"$dir/err"
+for key in vertices redundant finite_cells finite_facets finite_edges flips locate seconds valid; do
+  if grep -q "\"$key\": " "$dir/json"; then pass=$((pass + 1)); else echo "FAIL json key $key"; cat "$dir/json"; fail=$((fail + 1)); fi
+done
+if grep -q '"valid": true' "$dir/json"; then pass=$((pass + 1)); else echo "FAIL json valid"; fail=$((fail + 1)); fi
+
+# --write-cells: one line per finite cell, four distinct indices in range; same cells from
+# every locator and order (as sets of sorted quadruples).
+for mode in "--locate walk --order brio" "--locate dag --order random" "--locate walk --order input"; do
+  # shellcheck disable=SC2086
+  "$tool" --random 3000 --seed 5 $mode --json --write-cells "$dir/cells" >"$dir/json" 2>"$dir/err"
+  n=$(sed -n 's/.*"finite_cells": \([0-9]*\).*/\1/p' "$dir/json")
+  lines=$(wc -l <"$dir/cells")
+  bad=$(awk '{ if (NF != 4) print; for (i = 1; i <= 4; ++i) { if ($i < 0 || $i >= 3000) print; for (j = i + 1; j <= 4; ++j) if ($i == $j) print } }' "$dir/cells" | wc -l)
+  if [ "$n" = "$lines" ] && [ "$bad" -eq 0 ]; then pass=$((pass + 1)); else echo "FAIL cells file ($mode): $n cells, $lines lines, $bad bad"; fail=$((fail + 1)); fi
+  awk '{ for (i = 1; i <= 4; ++i) a[i] = $i + 0
+         for (i = 1; i <= 4; ++i) for (j = i + 1; j <= 4; ++j) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+         print a[1], a[2], a[3], a[4] }' "$dir/cells" | sort >"$dir/cells.$pass"
+  if [ ! -s "$dir/cells.$pass" ]; then echo "FAIL empty cells file ($mode)"; fail=$((fail + 1)); fi
+  last="$dir/cells.$pass"
+  if [ -n "${first:-}" ]; then
+    if cmp -s "$first" "$last"; then pass=$((pass + 1)); else echo "FAIL cells differ between modes ($mode)"; fail=$((fail + 1)); fi
+  else
+    first=$last
+  fi
+done
+ls "$dir" | grep -q '\.tmp-' && { echo "FAIL a temporary file was left behind"; fail=$((fail + 1)); }
+
+echo "skin-delaunay: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

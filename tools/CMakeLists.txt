@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+# The command-line programs: one thin main each.
+add_executable(skin-delaunay skin_delaunay.cpp)
+target_link_libraries(skin-delaunay PRIVATE skinmesh::skin skinmesh::delaunay skinmesh::options)

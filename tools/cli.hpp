@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// What every command-line tool shares (style habit 15): usage errors exit 2 with a message,
+// a minimal JSON object writer, and writing an output file atomically (temporary file, then
+// rename), so that no tool leaves a partial file behind.
+#pragma once
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace skinmesh::cli {
+
+[[noreturn]] inline void usage_error(const std::string& tool, const std::string& what) {
+  std::cerr << tool << ": " << what << "\n(try " << tool << " --help)\n";
+  std::exit(2);
+}
+
+// Parses an unsigned integer option value, or exits 2.
+inline unsigned long long parse_count(const std::string& tool, const std::string& option,
+                                      const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || text[0] == '-') {
+    usage_error(tool, option + " needs a non-negative integer, got '" + text + "'");
+  }
+  return v;
+}
+
+// {"key": value, ...} in insertion order; values are written as given (numbers, true/false,
+// or quoted strings via str()).
+class JsonObject {
+ public:
+  JsonObject& add(const std::string& key, const std::string& raw) {
+    items_.emplace_back(key, raw);
+    return *this;
+  }
+  // Integers as they are; doubles in the shortest form that reads back to the same value.
+  template <class T>
+  JsonObject& number(const std::string& key, T value) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, value);
+    return add(key, std::string(buf, r.ptr));
+  }
+  JsonObject& boolean(const std::string& key, bool value) {
+    return add(key, value ? "true" : "false");
+  }
+  JsonObject& string(const std::string& key, const std::string& value) {
+    return add(key, str(value));
+  }
+  static std::string str(const std::string& v) {
+    std::string out = "\"";
+    for (const char c : v) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+        out += buf;
+      } else {
+        out += c;
+      }
+    }
+    return out + "\"";
+  }
+  std::string text() const {
+    std::string out = "{";
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      out += (i ? ", " : "") + str(items_[i].first) + ": " + items_[i].second;
+    }
+    return out + "}";
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> items_;
+};
+
+// Writes `path` through a temporary file in the same folder and a rename; false on failure
+// (the temporary is removed, `path` untouched).
+inline bool write_atomically(const std::string& path,
+                             const std::function<void(std::ostream&)>& body) {
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return false;
+    body(out);
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace skinmesh::cli

@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: MIT
+// skin-delaunay: the regular (weighted Delaunay) triangulation of a set of spheres.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <string>
+
+#include "cli.hpp"
+#include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/skin/sphere_io.hpp"
+
+namespace {
+
+constexpr const char* kTool = "skin-delaunay";
+
+constexpr const char* kHelp = R"(usage: skin-delaunay INPUT [options]
+       skin-delaunay --random N [--seed S] [options]
+
+The regular (weighted Delaunay) triangulation of spheres, exact and unique for any input
+(ties broken by a symbolic perturbation keyed by the input index).
+
+INPUT            an .xyzr file: "x y z r" per line, # comments; the weight is r*r
+--random N       N random spheres instead: centres uniform in the unit cube, radii uniform
+                 in [0, 0.5 N^(-1/3)] (about half the mean spacing); --seed S (default 1)
+--unweighted     ignore the radii (Delaunay triangulation of the centres)
+--locate L       walk (default) or dag (the insertion-history DAG)
+--order O        brio (default: BRIO rounds sorted along a Hilbert curve), hilbert, random,
+                 input
+--check          run the exact validity check ("valid" in the report; exit 1 if invalid)
+--write-cells F  write every finite cell as its four 0-based input indices, one per line
+--json           print one JSON object on stdout
+--help           this text
+
+Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad input or usage.
+Limitation of this version: centres that span fewer than 3 dimensions (1-3 spheres,
+coplanar or collinear input) are not triangulated yet (exit 1).
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace skinmesh;
+  namespace d = skinmesh::delaunay;
+  std::string input, cells_path;
+  bool unweighted = false, check = false, json = false, random = false;
+  unsigned long long n_random = 0, seed = 1;
+  d::TriangulationOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) cli::usage_error(kTool, a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kHelp;
+      return 0;
+    } else if (a == "--unweighted") {
+      unweighted = true;
+    } else if (a == "--check") {
+      check = true;
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "--random") {
+      random = true;
+      n_random = cli::parse_count(kTool, a, value());
+    } else if (a == "--seed") {
+      seed = cli::parse_count(kTool, a, value());
+    } else if (a == "--locate") {
+      const std::string v = value();
+      if (v == "walk")
+        options.locator = d::Locator::kWalk;
+      else if (v == "dag")
+        options.locator = d::Locator::kDag;
+      else
+        cli::usage_error(kTool, "--locate must be walk or dag, got '" + v + "'");
+    } else if (a == "--order") {
+      const std::string v = value();
+      if (v == "input")
+        options.order = d::InsertionOrder::kInput;
+      else if (v == "random")
+        options.order = d::InsertionOrder::kRandom;
+      else if (v == "hilbert")
+        options.order = d::InsertionOrder::kHilbert;
+      else if (v == "brio")
+        options.order = d::InsertionOrder::kBrioHilbert;
+      else
+        cli::usage_error(kTool, "--order must be input, random, hilbert or brio, got '" + v + "'");
+    } else if (a == "--write-cells") {
+      cells_path = value();
+    } else if (!a.empty() && a[0] == '-') {
+      cli::usage_error(kTool, "unknown option " + a);
+    } else if (input.empty()) {
+      input = a;
+    } else {
+      cli::usage_error(kTool, "more than one input file");
+    }
+  }
+  if (random == !input.empty()) cli::usage_error(kTool, "give either an INPUT file or --random N");
+  options.seed = seed;
+
+  std::vector<WeightedPoint> spheres;
+  if (random) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const double rmax =
+        0.5 / std::cbrt(static_cast<double>(std::max<unsigned long long>(n_random, 1)));
+    std::uniform_real_distribution<double> radius(0, rmax);
+    spheres.resize(n_random);
+    for (auto& s : spheres) {
+      s.p = {unit(rng), unit(rng), unit(rng)};
+      const double r = radius(rng);
+      s.w = r * r;
+    }
+  } else {
+    try {
+      spheres = skin::read_xyzr_file(input);
+    } catch (const skin::InputError& e) {
+      std::cerr << kTool << ": " << e.what() << "\n";
+      return 2;
+    }
+  }
+  if (unweighted) {
+    for (auto& s : spheres) s.w = 0;
+  }
+  if (spheres.size() > 200000)
+    std::cerr << kTool << ": triangulating " << spheres.size() << " spheres...\n";
+
+  const auto start = std::chrono::steady_clock::now();
+  d::RegularTriangulation t(options);
+  t.insert_all(spheres);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (t.dimension() < 3) {
+    std::cerr << kTool
+              << ": the centres span fewer than 3 dimensions; this version triangulates "
+                 "3-dimensional input only\n";
+    return 1;
+  }
+  bool valid = true;
+  std::string why;
+  if (check) valid = t.is_valid(&why);
+
+  const auto cells = t.finite_cells();
+  const std::size_t vertices = t.size() - t.redundant_count();
+  const std::size_t hull = t.tds().live_cell_count() - cells.size();
+  // A triangulated ball: each cell has 4 facets, interior ones shared; V - E + F - C = 1.
+  const std::size_t facets = (4 * cells.size() + hull) / 2;
+  const std::size_t edges = vertices + facets - cells.size() - 1;
+
+  if (!cells_path.empty()) {
+    const bool ok = cli::write_atomically(cells_path, [&](std::ostream& out) {
+      for (const auto& c : cells) out << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << c[3] << '\n';
+    });
+    if (!ok) {
+      std::cerr << kTool << ": cannot write " << cells_path << "\n";
+      return 2;
+    }
+  }
+  const auto& st = t.stats();
+  if (json) {
+    cli::JsonObject flips;
+    flips.number("cavity", st.inserted - 4)
+        .number("cells_created", st.cells_created)
+        .number("cells_destroyed", st.cells_destroyed);
+    cli::JsonObject o;
+    o.number("spheres", t.size())
+        .number("vertices", vertices)
+        .number("redundant", t.redundant_count())
+        .number("finite_cells", cells.size())
+        .number("finite_facets", facets)
+        .number("finite_edges", edges)
+        .add("flips", flips.text())
+        .string("locate", options.locator == d::Locator::kDag ? "dag" : "walk")
+        .number("walk_steps_per_insertion",
+                static_cast<double>(st.walk_steps) / static_cast<double>(t.size()))
+        .number("bytes_per_vertex", static_cast<double>(t.bytes()) / static_cast<double>(t.size()))
+        .number("seconds", seconds);
+    if (check) {
+      o.boolean("valid", valid);
+    } else {
+      o.add("valid", "null");
+    }
+    std::cout << o.text() << "\n";
+  } else {
+    std::cout << "spheres        " << t.size() << "\n"
+              << "vertices       " << vertices << "\n"
+              << "redundant      " << t.redundant_count() << "\n"
+              << "finite cells   " << cells.size() << "\n"
+              << "finite facets  " << facets << "\n"
+              << "finite edges   " << edges << "\n"
+              << "seconds        " << seconds << "\n";
+    if (check) std::cout << "valid          " << (valid ? "yes" : "NO: " + why) << "\n";
+  }
+  if (!valid) {
+    std::cerr << kTool << ": validity check failed: " << why << "\n";
+    return 1;
+  }
+  return 0;
+}
