@@ -32,9 +32,10 @@ INPUT            an .xyzr file: "x y z r" per line, # comments; the weight is r*
 --json           print one JSON object on stdout
 --help           this text
 
+Centres spanning fewer than 3 dimensions (1-3 spheres, collinear or coplanar input) give
+the triangulation of their line or plane ("dimension" in the report; no cells).
+
 Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad input or usage.
-Limitation of this version: centres that span fewer than 3 dimensions (1-3 spheres,
-coplanar or collinear input) are not triangulated yet (exit 1).
 )";
 
 }  // namespace
@@ -131,23 +132,25 @@ int main(int argc, char** argv) {
   t.insert_all(spheres);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (t.dimension() < 3) {
-    std::cerr << kTool
-              << ": the centres span fewer than 3 dimensions; this version triangulates "
-                 "3-dimensional input only\n";
-    return 1;
-  }
   bool valid = true;
   std::string why;
   if (check) valid = t.is_valid(&why);
 
   const auto cells = t.finite_cells();
   const std::size_t vertices = t.size() - t.redundant_count();
-  const std::size_t hull = t.tds().live_cell_count() - cells.size();
-  // A triangulated ball: each cell has 4 facets, interior ones shared; V - E + F - C = 1.
-  const std::size_t facets = (4 * cells.size() + hull) / 2;
-  const std::size_t edges = vertices + facets - cells.size() - 1;
-
+  // Counts of the triangulated ball (or disk, segment, point) of the centres' affine hull.
+  std::size_t facets = 0, edges = 0;
+  if (t.dimension() == 3) {
+    // Each cell has 4 facets, interior ones shared by two; V - E + F - C = 1.
+    const std::size_t hull = t.tds().live_cell_count() - cells.size();
+    facets = (4 * cells.size() + hull) / 2;
+    edges = vertices + facets - cells.size() - 1;
+  } else if (t.dimension() == 2) {
+    facets = t.finite_simplices().size();  // V - E + F = 1 for a disk
+    edges = vertices + facets - 1;
+  } else if (t.dimension() == 1) {
+    edges = vertices - 1;
+  }
   if (!cells_path.empty()) {
     const bool ok = cli::write_atomically(cells_path, [&](std::ostream& out) {
       for (const auto& c : cells) out << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << c[3] << '\n';
@@ -160,11 +163,13 @@ int main(int argc, char** argv) {
   const auto& st = t.stats();
   if (json) {
     cli::JsonObject flips;
-    flips.number("cavity", st.inserted - 4)
+    flips.number("cavity", st.cavities)
+        .number("raise_dimension", st.raises)
         .number("cells_created", st.cells_created)
         .number("cells_destroyed", st.cells_destroyed);
     cli::JsonObject o;
     o.number("spheres", t.size())
+        .number("dimension", t.dimension())
         .number("vertices", vertices)
         .number("redundant", t.redundant_count())
         .number("finite_cells", cells.size())
@@ -184,6 +189,7 @@ int main(int argc, char** argv) {
     std::cout << o.text() << "\n";
   } else {
     std::cout << "spheres        " << t.size() << "\n"
+              << "dimension      " << t.dimension() << "\n"
               << "vertices       " << vertices << "\n"
               << "redundant      " << t.redundant_count() << "\n"
               << "finite cells   " << cells.size() << "\n"

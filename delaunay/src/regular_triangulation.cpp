@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <stdexcept>
 
 #include "skinmesh/kernel/predicates.hpp"
@@ -28,6 +29,7 @@ std::uint64_t next_random(std::uint64_t& s) {
 RegularTriangulation::RegularTriangulation(TriangulationOptions options)
     : options_(options), rng_state_(options.seed ^ 0x5eed5eed5eed5eedULL) {
   if (options_.locator == Locator::kDag) tds_.keep_history(true);
+  for (std::uint32_t v = 1; v < kFirstSphereVertex; ++v) tds_.add_vertex();
 }
 
 void RegularTriangulation::insert_all(std::span<const WeightedPoint> spheres) {
@@ -44,13 +46,7 @@ void RegularTriangulation::insert_all(std::span<const WeightedPoint> spheres) {
   // About 6.7 cells per vertex for points spread in 3D; reserving avoids the slack of growth.
   tds_.reserve_cells(7 * (spheres_.size() + 1));
   for (const std::uint32_t k : insertion_order(centres, options_.order, options_.seed)) {
-    const std::uint32_t index = base + k;
-    if (dimension_ < 3) {
-      pending_.push_back(index);
-      start_3d();
-    } else {
-      insert_3d(index, std::nullopt);
-    }
+    insert_index(base + k, std::nullopt);
   }
   release_scratch();
 }
@@ -71,82 +67,135 @@ std::uint32_t RegularTriangulation::insert(const WeightedPoint& sphere,
   spheres_.push_back(sphere);
   state_.push_back(State::kPending);
   tds_.add_vertex();
-  if (dimension_ < 3) {
-    pending_.push_back(index);
-    start_3d();
-  } else {
-    insert_3d(index, hint);
-  }
+  insert_index(index, hint);
   return index;
 }
 
-// The first cells: four pending spheres with affinely independent centres, the finite cell on
-// them and the four infinite cells on its facets; then the other pending spheres.
-bool RegularTriangulation::start_3d() {
-  const auto& P = pending_;
-  if (P.size() < 4) return false;
-  const Point3& a = spheres_[P[0]].p;
-  std::size_t ib = 0, ic = 0, id = 0;
-  for (std::size_t k = 1; k < P.size() && ib == 0; ++k) {
-    if (spheres_[P[k]].p != a) ib = k;
+void RegularTriangulation::insert_index(std::uint32_t index, std::optional<CellId> hint) {
+  if (dimension_ == 3) {
+    insert_3d(index, hint);
+  } else if (dimension_ < 0) {
+    start(index);
+  } else if (!in_flat(index)) {
+    raise(index);
+  } else {
+    insert_flat(index);
   }
-  if (ib == 0) return false;
-  const Point3& b = spheres_[P[ib]].p;
-  for (std::size_t k = 1; k < P.size() && ic == 0; ++k) {
-    const Point3& c = spheres_[P[k]].p;
-    if (kernel::orient2d(a, b, c, kernel::Axis::kX) != Sign::kZero ||
-        kernel::orient2d(a, b, c, kernel::Axis::kY) != Sign::kZero ||
-        kernel::orient2d(a, b, c, kernel::Axis::kZ) != Sign::kZero) {
-      ic = k;
-    }
-  }
-  if (ic == 0) return false;
-  const Point3& c = spheres_[P[ic]].p;
-  Sign o = Sign::kZero;
-  for (std::size_t k = 1; k < P.size() && id == 0; ++k) {
-    o = kernel::orient3d(a, b, c, spheres_[P[k]].p);
-    if (o != Sign::kZero) id = k;
-  }
-  if (id == 0) return false;
+}
 
-  std::array<VertexId, 4> f = {vertex_of(P[0]), vertex_of(P[ib]), vertex_of(P[ic]),
-                               vertex_of(P[id])};
-  if (o == Sign::kNegative) std::swap(f[0], f[1]);
-  const CellId finite = tds_.create_cell(f);
-  std::array<CellId, 4> inf;
-  for (int i = 0; i < 4; ++i) {
-    // Replace v_i by the infinite vertex and reverse the facet: the infinite vertex then lies
-    // on the positive side of the hull facet, outside.
-    std::array<VertexId, 4> v = f;
-    v[at(i)] = kInfiniteVertex;
-    std::swap(v[at(kFacetVertex[at(i)][0])], v[at(kFacetVertex[at(i)][1])]);
-    inf[at(i)] = tds_.create_cell(v);
-    tds_.link(finite, i, inf[at(i)], i);
+// One sphere: the 0-sphere {a, infinity} joined with the three virtual pairs, 16 cells. The
+// cell (x0, x1, x2, x3), x_k the first or second member of pair k, is oriented like the facet
+// (s0 e0, s1 e1, s2 e2, s3 e3) of the cross-polytope in R^4: by the product of the signs.
+void RegularTriangulation::start(std::uint32_t q) {
+  const VertexId pair[4][2] = {{vertex_of(q), kInfiniteVertex},
+                               {VertexId{1}, VertexId{2}},
+                               {VertexId{3}, VertexId{4}},
+                               {VertexId{5}, VertexId{6}}};
+  std::array<CellId, 16> cells;
+  for (unsigned m = 0; m < 16; ++m) {
+    std::array<VertexId, 4> v;
+    for (int k = 0; k < 4; ++k) v[at(k)] = pair[k][(m >> k) & 1u];
+    if (std::popcount(m) % 2 == 1) std::swap(v[2], v[3]);
+    cells[m] = tds_.create_cell(v);
   }
-  for (int i = 0; i < 4; ++i) {
-    for (int j = i + 1; j < 4; ++j) {
-      const CellId ci = inf[at(i)], cj = inf[at(j)];
-      tds_.link(ci, tds_.index_of(ci, f[at(j)]), cj, tds_.index_of(cj, f[at(i)]));
+  for (unsigned m = 0; m < 16; ++m) {
+    for (int k = 0; k < 4; ++k) {
+      const unsigned n = m ^ (1u << k);
+      if (n < m) continue;
+      const VertexId here = pair[k][(m >> k) & 1u], there = pair[k][(n >> k) & 1u];
+      tds_.link(cells[m], tds_.index_of(cells[m], here), cells[n], tds_.index_of(cells[n], there));
     }
   }
-  roots_ = {finite, inf[0], inf[1], inf[2], inf[3]};
-  last_cell_ = finite;
-  dimension_ = 3;
-  const std::array<std::size_t, 4> used = {0, ib, ic, id};
-  for (const std::size_t k : used) state_[P[k]] = State::kVertex;
-  stats_.inserted += 4;
-  stats_.cells_created += 5;
-  std::vector<std::uint32_t> rest;
-  for (std::size_t k = 0; k < P.size(); ++k) {
-    if (std::find(used.begin(), used.end(), k) == used.end()) rest.push_back(P[k]);
+  flat_[0] = q;
+  dimension_ = 0;
+  state_[q] = State::kVertex;
+  ++stats_.inserted;
+  stats_.cells_created += 16;
+  last_cell_ = cells[0];
+  roots_.assign(cells.begin(), cells.end());
+}
+
+bool RegularTriangulation::in_flat(std::uint32_t q) const {
+  const Point3& p = spheres_[q].p;
+  switch (dimension_) {
+    case 0:
+      return p == spheres_[flat_[0]].p;
+    case 1: {
+      const Point3 &a = spheres_[flat_[0]].p, &b = spheres_[flat_[1]].p;
+      return kernel::orient2d(a, b, p, kernel::Axis::kX) == Sign::kZero &&
+             kernel::orient2d(a, b, p, kernel::Axis::kY) == Sign::kZero &&
+             kernel::orient2d(a, b, p, kernel::Axis::kZ) == Sign::kZero;
+    }
+    case 2:
+      return kernel::orient3d(spheres_[flat_[0]].p, spheres_[flat_[1]].p, spheres_[flat_[2]].p,
+                              p) == Sign::kZero;
+    default:
+      return true;
   }
-  pending_.clear();
-  for (const std::uint32_t index : rest) insert_3d(index, std::nullopt);
-  return true;
+}
+
+// The first sphere off the flat becomes the apex of the cone over the flat's triangulation
+// (Tds3::raise_dimension with the next virtual pair). In 3D the finite cells must come out
+// positively oriented; if T3 lies on the wrong side, B3 takes its role.
+void RegularTriangulation::raise(std::uint32_t q) {
+  const int j = dimension_ + 1;
+  VertexId top{static_cast<std::uint32_t>(2 * j - 1)}, bottom{static_cast<std::uint32_t>(2 * j)};
+  if (j == 3) {
+    for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+      const CellId c{k};
+      if (!tds_.is_live(c) || tds_.is_infinite(c) || tds_.index_of(c, top) < 0) continue;
+      std::array<Point3, 4> x;
+      for (int i = 0; i < 4; ++i) {
+        const VertexId v = tds_.vertex(c, i);
+        x[at(i)] = v == top ? spheres_[q].p : spheres_[index_of(v)].p;
+      }
+      if (kernel::orient3d(x[0], x[1], x[2], x[3]) == Sign::kNegative) std::swap(top, bottom);
+      break;
+    }
+  }
+  tds_.raise_dimension(top, bottom, vertex_of(q));
+  ++stats_.raises;
+  if (j < 3) flat_[j] = q;
+  if (j == 1) {
+    const Point3 &a = spheres_[flat_[0]].p, &b = spheres_[q].p;
+    line_axis_ = a.x != b.x ? 0 : (a.y != b.y ? 1 : 2);
+  } else if (j == 2) {
+    for (const kernel::Axis axis : {kernel::Axis::kZ, kernel::Axis::kX, kernel::Axis::kY}) {
+      if (kernel::orient2d(spheres_[flat_[0]].p, spheres_[flat_[1]].p, spheres_[q].p, axis) !=
+          Sign::kZero) {
+        plane_drop_ = axis;
+        break;
+      }
+    }
+  }
+  dimension_ = j;
+  state_[q] = State::kVertex;
+  ++stats_.inserted;
+  last_cell_ = tds_.incident_cell(vertex_of(q));
+  // The history before the change of dimension describes a different structure: restart the
+  // DAG from the cells as they are now.
+  roots_.clear();
+  for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+    if (tds_.is_live(CellId{k})) roots_.push_back(CellId{k});
+  }
+}
+
+// A sphere in the flat: a conflicting cell by scanning, then the same cavity as in 3D.
+void RegularTriangulation::insert_flat(std::uint32_t q) {
+  for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+    const CellId c{k};
+    if (tds_.is_live(c) && in_conflict(c, q)) {
+      fill_cavity(q, c);
+      return;
+    }
+  }
+  state_[q] = State::kRedundant;
+  ++stats_.redundant_on_arrival;
 }
 
 bool RegularTriangulation::in_conflict(CellId c, std::uint32_t q) const {
   const Tds3::Cell& cell = tds_.cell(c);
+  if (dimension_ < 3) return in_conflict_flat(cell, c, q);
   const int inf = tds_.index_of(c, kInfiniteVertex);
   const WeightedPoint& s = spheres_[q];
   if (inf < 0) {
@@ -170,6 +219,67 @@ bool RegularTriangulation::in_conflict(CellId c, std::uint32_t q) const {
   const std::array<PerturbationKey, 4> keys = {i[0], i[1], i[2], q};
   return kernel::power_test_sos(spheres_[i[0]], spheres_[i[1]], spheres_[i[2]], s, keys) ==
          Sign::kPositive;
+}
+
+// Conflict in the flat of dimension k < 3, from the cell's k-simplex (its vertices that are
+// not virtual, the infinite one included).
+bool RegularTriangulation::in_conflict_flat(const Tds3::Cell& cell, CellId c,
+                                            std::uint32_t q) const {
+  std::array<VertexId, 4> real{};
+  int n = 0, inf = -1;
+  for (int i = 0; i < 4; ++i) {
+    const VertexId v = cell.v[at(i)];
+    if (is_virtual(v)) continue;
+    if (v == kInfiniteVertex) inf = i;
+    real[at(n++)] = v;
+  }
+  const WeightedPoint& s = spheres_[q];
+  // The apex of the finite simplex adjacent to an infinite one: the finite vertex of the
+  // neighbour across the facet opposite the infinite vertex that is not in this simplex.
+  auto across_infinite = [&]() {
+    const CellId d = tds_.neighbour(c, inf);
+    for (const VertexId v : tds_.cell(d).v) {
+      if (!is_virtual(v) && v != kInfiniteVertex &&
+          std::find(real.begin(), real.begin() + n, v) == real.begin() + n) {
+        return index_of(v);
+      }
+    }
+    throw std::logic_error("RegularTriangulation: an infinite simplex without a finite neighbour");
+  };
+  std::array<std::uint32_t, 3> f{};  // the finite vertices of the simplex, as sphere indices
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    if (real[at(i)] != kInfiniteVertex) f[at(m++)] = index_of(real[at(i)]);
+  }
+  switch (dimension_) {
+    case 0:
+      return inf < 0 && kernel::power_test_sos(spheres_[f[0]], s, {f[0], q}) == Sign::kPositive;
+    case 1: {
+      if (inf < 0) {
+        return kernel::power_test_sos(spheres_[f[0]], spheres_[f[1]], s, {f[0], f[1], q}) ==
+               Sign::kPositive;
+      }
+      const double a = spheres_[f[0]].p[line_axis_], x = s.p[line_axis_];
+      if (x == a) return kernel::power_test_sos(spheres_[f[0]], s, {f[0], q}) == Sign::kPositive;
+      const double b = spheres_[across_infinite()].p[line_axis_];
+      return (x > a) != (b > a);  // beyond the end a of the segment
+    }
+    case 2: {
+      if (inf < 0) {
+        return kernel::power_test_sos(spheres_[f[0]], spheres_[f[1]], spheres_[f[2]], s,
+                                      {f[0], f[1], f[2], q}) == Sign::kPositive;
+      }
+      const Point3 &a = spheres_[f[0]].p, &b = spheres_[f[1]].p;
+      const Sign side = kernel::orient2d(a, b, s.p, plane_drop_);
+      if (side != Sign::kZero) {
+        return side == -kernel::orient2d(a, b, spheres_[across_infinite()].p, plane_drop_);
+      }
+      return kernel::power_test_sos(spheres_[f[0]], spheres_[f[1]], s, {f[0], f[1], q}) ==
+             Sign::kPositive;
+    }
+    default:
+      return false;
+  }
 }
 
 bool RegularTriangulation::contains_closure(CellId c, std::uint32_t q) const {
@@ -314,6 +424,10 @@ void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint
       return;
     }
   }
+  fill_cavity(q, c);
+}
+
+void RegularTriangulation::fill_cavity(std::uint32_t q, CellId c) {
   // The conflict region, by breadth-first search from c (each cell tested once: marks 2e for
   // "in the region", 2e + 1 for "tested, not in conflict" in epoch e).
   if (visit_.size() < tds_.cell_slots())
@@ -347,6 +461,7 @@ void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint
   tds_.cone(region_, vertex_of(q), created_);
   stats_.cells_created += created_.size();
   stats_.cells_destroyed += region_.size();
+  ++stats_.cavities;
   state_[q] = State::kVertex;
   ++stats_.inserted;
   for (const VertexId t : touched_) {
@@ -370,13 +485,30 @@ std::vector<std::array<std::uint32_t, 4>> RegularTriangulation::finite_cells() c
   return out;
 }
 
+std::vector<std::vector<std::uint32_t>> RegularTriangulation::finite_simplices() const {
+  std::vector<std::vector<std::uint32_t>> out;
+  for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+    const CellId c{k};
+    if (!tds_.is_live(c) || tds_.is_infinite(c)) continue;
+    std::vector<std::uint32_t> simplex;
+    for (const VertexId v : tds_.cell(c).v) {
+      if (!is_virtual(v)) simplex.push_back(index_of(v));
+    }
+    std::sort(simplex.begin(), simplex.end());
+    out.push_back(simplex);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());  // 2^(3-k) copies in the join
+  return out;
+}
+
 std::size_t RegularTriangulation::redundant_count() const {
   return static_cast<std::size_t>(std::count(state_.begin(), state_.end(), State::kRedundant));
 }
 
 std::size_t RegularTriangulation::bytes() const {
   return tds_.bytes() + spheres_.capacity() * sizeof(WeightedPoint) + state_.capacity() +
-         pending_.capacity() * sizeof(std::uint32_t) + visit_.capacity() * sizeof(std::uint32_t) +
+         visit_.capacity() * sizeof(std::uint32_t) +
          (region_.capacity() + created_.capacity()) * sizeof(CellId) +
          touched_.capacity() * sizeof(VertexId);
 }
@@ -388,13 +520,14 @@ bool RegularTriangulation::is_valid(std::string* why) const {
   };
   std::string tds_why;
   if (!tds_.is_valid(&tds_why)) return bad("combinatorics: " + tds_why);
-  if (dimension_ < 3) {
+  if (dimension_ < 0) {
     for (std::uint32_t i = 0; i < state_.size(); ++i) {
       if (state_[i] != State::kPending)
         return bad("sphere " + std::to_string(i) + " placed without cells");
     }
     return true;
   }
+  if (dimension_ < 3) return flat_is_valid(why);
   for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
     const CellId c{k};
     if (!tds_.is_live(c)) continue;
@@ -436,6 +569,78 @@ bool RegularTriangulation::is_valid(std::string* why) const {
       return bad("redundant sphere " + std::to_string(q) + " lies outside the hull");
     if (in_conflict(c, q))
       return bad("redundant sphere " + std::to_string(q) + " conflicts with a cell");
+  }
+  return true;
+}
+
+// Validity below dimension 3: every facet locally regular (its opposite apex, if a sphere,
+// does not conflict), the finite triangles consistently oriented in the plane (dimension 2),
+// the edges joining consecutive vertices along the line (dimension 1), and redundancy exact
+// (a redundant sphere lies in the flat and conflicts with no cell; a vertex has cells).
+bool RegularTriangulation::flat_is_valid(std::string* why) const {
+  auto bad = [&](const std::string& what) {
+    if (why) *why = what;
+    return false;
+  };
+  int orientation = 0;
+  for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+    const CellId c{k};
+    if (!tds_.is_live(c)) continue;
+    for (int i = 0; i < 4; ++i) {
+      const VertexId apex = tds_.vertex(tds_.neighbour(c, i), tds_.mirror_index(c, i));
+      if (is_virtual(apex) || apex == kInfiniteVertex) continue;
+      if (in_conflict(c, index_of(apex))) {
+        return bad("facet " + std::to_string(i) + " of cell " + std::to_string(k) +
+                   " is not locally regular");
+      }
+    }
+    if (dimension_ == 2 && !tds_.is_infinite(c)) {
+      // The facet opposite the virtual vertex of pair 3 is the triangle; T3 and B3 see it
+      // from opposite sides.
+      int j = tds_.index_of(c, VertexId{5}), sign = 1;
+      if (j < 0) {
+        j = tds_.index_of(c, VertexId{6});
+        sign = -1;
+      }
+      const auto& f = kFacetVertex[at(j)];
+      const Sign o = kernel::orient2d(spheres_[index_of(tds_.vertex(c, f[0]))].p,
+                                      spheres_[index_of(tds_.vertex(c, f[1]))].p,
+                                      spheres_[index_of(tds_.vertex(c, f[2]))].p, plane_drop_);
+      if (o == Sign::kZero) return bad("cell " + std::to_string(k) + ": a flat triangle");
+      const int s = sign * to_int(o);
+      if (orientation == 0) orientation = s;
+      if (s != orientation) return bad("cell " + std::to_string(k) + ": a triangle folded over");
+    }
+  }
+  if (dimension_ == 1) {
+    std::vector<std::pair<double, std::uint32_t>> along;
+    for (std::uint32_t q = 0; q < state_.size(); ++q) {
+      if (state_[q] == State::kVertex) along.emplace_back(spheres_[q].p[line_axis_], q);
+    }
+    std::sort(along.begin(), along.end());
+    std::vector<std::vector<std::uint32_t>> expected;
+    for (std::size_t i = 0; i + 1 < along.size(); ++i) {
+      std::vector<std::uint32_t> e = {along[i].second, along[i + 1].second};
+      std::sort(e.begin(), e.end());
+      expected.push_back(e);
+    }
+    std::sort(expected.begin(), expected.end());
+    if (finite_simplices() != expected) return bad("the edges do not join consecutive vertices");
+  }
+  for (std::uint32_t q = 0; q < state_.size(); ++q) {
+    const bool has_cell = tds_.incident_cell(vertex_of(q)) != kNoCell;
+    if (state_[q] == State::kPending) return bad("sphere " + std::to_string(q) + " still pending");
+    if (state_[q] == State::kVertex) {
+      if (!has_cell) return bad("vertex " + std::to_string(q) + " has no cell");
+      continue;
+    }
+    if (has_cell) return bad("redundant sphere " + std::to_string(q) + " has cells");
+    if (!in_flat(q)) return bad("redundant sphere " + std::to_string(q) + " off the flat");
+    for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+      if (tds_.is_live(CellId{k}) && in_conflict(CellId{k}, q)) {
+        return bad("redundant sphere " + std::to_string(q) + " conflicts with a cell");
+      }
+    }
   }
   return true;
 }

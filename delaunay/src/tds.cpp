@@ -290,6 +290,42 @@ void Tds3::cone(std::span<const CellId> region, VertexId p, std::vector<CellId>&
   }
 }
 
+void Tds3::raise_dimension(VertexId top, VertexId bottom, VertexId p) {
+  if (p.value >= vertex_cell_.size() || vertex_cell_[p.value] != kNoCell) {
+    fail("raise_dimension: the new vertex must exist and be in no cell");
+  }
+  struct Glue {
+    CellId a;
+    int i;
+    CellId c;
+    int j;
+  };
+  std::vector<Glue> glue;
+  std::vector<CellId> doomed;
+  for (std::uint32_t k = 0; k < cells_.size(); ++k) {
+    const CellId c{k};
+    if (!live_[k]) continue;
+    const int it = index_of(c, top);
+    if (it >= 0) cells_[k].v[at(it)] = p;
+    const int ib = index_of(c, bottom), ii = index_of(c, kInfiniteVertex);
+    if (ib >= 0 && ii >= 0) {
+      doomed.push_back(c);
+      glue.push_back(
+          {neighbour(c, ib), mirror_index(c, ib), neighbour(c, ii), mirror_index(c, ii)});
+    }
+  }
+  for (const CellId c : doomed) kill_cell(c);
+  for (const Glue& g : glue) link(g.a, g.i, g.c, g.j);
+  vertex_cell_[top.value] = kNoCell;
+  vertex_cell_[bottom.value] = kNoCell;
+  for (std::uint32_t k = 0; k < cells_.size(); ++k) {
+    if (!live_[k]) continue;
+    const int ib = index_of(CellId{k}, bottom);
+    if (ib >= 0) cells_[k].v[at(ib)] = kInfiniteVertex;
+    for (const VertexId v : cells_[k].v) vertex_cell_[v.value] = CellId{k};
+  }
+}
+
 std::array<CellId, 4> Tds3::flip14(CellId c, VertexId p) {
   if (p.value >= vertex_cell_.size() || vertex_cell_[p.value] != kNoCell) {
     fail("flip14: the new vertex must exist and be in no cell");

@@ -119,9 +119,7 @@ TEST(RegularTriangulation, ValidAfterEveryInsertion) {
                             static_cast<std::uint64_t>(set)});
     for (const auto& b : s) {
       t.insert(b);
-      if (t.dimension() == 3) {
-        ASSERT_TRUE(valid(t)) << "set " << set << " after " << t.size() << " spheres";
-      }
+      ASSERT_TRUE(valid(t)) << "set " << set << " after " << t.size() << " spheres";
     }
     EXPECT_EQ(t.dimension(), 3);
   }
@@ -249,6 +247,145 @@ TEST(RegularTriangulation, HundredThousandRandomPoints) {
                 static_cast<long long>(c),
             0);  // with the infinite vertex: a triangulated 3-sphere
   std::cerr << "cells " << c << ", bytes per vertex " << t.bytes() / 100000 << "\n";
+}
+
+// Brute force in a plane: the triples of non-collinear centres whose smallest orthosphere no
+// other sphere conflicts with (4-point perturbed test); on a line, the pairs of distinct
+// centres whose orthosphere no other sphere conflicts with (3-point test).
+std::vector<std::vector<std::uint32_t>> brute_force_flat(std::span<const WeightedPoint> s,
+                                                         int dim) {
+  std::vector<std::vector<std::uint32_t>> out;
+  const auto n = static_cast<std::uint32_t>(s.size());
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for (std::uint32_t b = a + 1; b < n; ++b) {
+      if (dim == 1) {
+        if (s[a].p == s[b].p) continue;
+        bool empty = true;
+        for (std::uint32_t c = 0; c < n && empty; ++c) {
+          if (c != a && c != b)
+            empty = kernel::power_test_sos(s[a], s[b], s[c], {a, b, c}) != Sign::kPositive;
+        }
+        if (empty) out.push_back({a, b});
+        continue;
+      }
+      for (std::uint32_t c = b + 1; c < n; ++c) {
+        if (kernel::orient2d(s[a].p, s[b].p, s[c].p, kernel::Axis::kX) == Sign::kZero &&
+            kernel::orient2d(s[a].p, s[b].p, s[c].p, kernel::Axis::kY) == Sign::kZero &&
+            kernel::orient2d(s[a].p, s[b].p, s[c].p, kernel::Axis::kZ) == Sign::kZero) {
+          continue;
+        }
+        bool empty = true;
+        for (std::uint32_t d = 0; d < n && empty; ++d) {
+          if (d != a && d != b && d != c) {
+            empty = kernel::power_test_sos(s[a], s[b], s[c], s[d], {a, b, c, d}) != Sign::kPositive;
+          }
+        }
+        if (empty) out.push_back({a, b, c});
+      }
+    }
+  }
+  return out;
+}
+
+TEST(RegularTriangulation, OneTwoAndThreeBalls) {
+  RegularTriangulation one;
+  one.insert({{1, 2, 3}, 4});
+  EXPECT_EQ(one.dimension(), 0);
+  EXPECT_TRUE(valid(one));
+  EXPECT_EQ(one.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{0}}));
+  one.insert({{1, 2, 3}, 1});  // same centre, smaller: redundant
+  one.insert({{1, 2, 3}, 9});  // same centre, larger: hides the first
+  EXPECT_TRUE(valid(one));
+  EXPECT_EQ(one.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{2}}));
+  EXPECT_EQ(one.redundant_count(), 2u);
+
+  RegularTriangulation two;
+  two.insert({{0, 0, 0}, 1});
+  two.insert({{1, 0, 0}, 1});
+  EXPECT_EQ(two.dimension(), 1);
+  EXPECT_TRUE(valid(two));
+  EXPECT_EQ(two.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{0, 1}}));
+
+  RegularTriangulation three;
+  for (const Point3 p : {Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 1, 0}}) three.insert({p, 0.2});
+  EXPECT_EQ(three.dimension(), 2);
+  EXPECT_TRUE(valid(three));
+  EXPECT_EQ(three.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{0, 1, 2}}));
+
+  // Three collinear balls, the middle one small enough to be hidden: one edge.
+  RegularTriangulation line;
+  line.insert({{0, 0, 0}, 4});
+  line.insert({{2, 0, 0}, 4});
+  line.insert({{1, 0, 0}, 0.5});
+  EXPECT_EQ(line.dimension(), 1);
+  EXPECT_TRUE(valid(line));
+  EXPECT_EQ(line.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{0, 1}}));
+  EXPECT_EQ(line.state(2), RegularTriangulation::State::kRedundant);
+}
+
+TEST(RegularTriangulation, CollinearThenOffTheLineThenOffThePlane) {
+  auto rng = make_rng("RegularTriangulation.CollinearThenOffTheLineThenOffThePlane");
+  std::uniform_int_distribution<int> grid(-64, 64);
+  std::uniform_real_distribution<double> radius(0, 3);
+  for (int set = 0; set < 20; ++set) {
+    // Exactly collinear: multiples of the direction (1, 2, -1) at integer steps.
+    std::vector<WeightedPoint> s;
+    for (int i = 0; i < 25; ++i) {
+      const double t = grid(rng);
+      const double r = set % 2 ? radius(rng) : 0.0;
+      s.push_back({{3 + t, 1 + 2 * t, -t}, r * r});
+    }
+    RegularTriangulation t({set % 3 == 0 ? Locator::kDag : Locator::kWalk, InsertionOrder::kRandom,
+                            static_cast<std::uint64_t>(set)});
+    t.insert_all(s);
+    ASSERT_EQ(t.dimension(), 1);
+    ASSERT_TRUE(valid(t));
+    EXPECT_EQ(t.finite_simplices(), brute_force_flat(s, 1)) << "set " << set;
+    // Off the line (into the plane through it and (1, 0, 0)), then off that plane.
+    std::vector<WeightedPoint> more = s;
+    more.push_back({{4, 1, 0}, 0.5});
+    t.insert(more.back());
+    ASSERT_EQ(t.dimension(), 2);
+    ASSERT_TRUE(valid(t));
+    EXPECT_EQ(t.finite_simplices(), brute_force_flat(more, 2)) << "set " << set;
+    more.push_back({{0, 0, 7}, 0.5});
+    t.insert(more.back());
+    ASSERT_EQ(t.dimension(), 3);
+    ASSERT_TRUE(valid(t));
+    EXPECT_EQ(sorted_cells(t), brute_force_regular_cells(more)) << "set " << set;
+  }
+}
+
+TEST(RegularTriangulation, CoplanarPoints) {
+  auto rng = make_rng("RegularTriangulation.CoplanarPoints");
+  std::uniform_int_distribution<int> grid(-1000, 1000);
+  std::uniform_real_distribution<double> radius(0, 40);
+  for (const std::size_t n : {std::size_t{40}, std::size_t{500}}) {
+    for (const bool weighted : {false, true}) {
+      // Exactly coplanar: the plane z = x - 2y, integer coordinates.
+      std::vector<WeightedPoint> s;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double x = grid(rng), y = grid(rng), r = weighted ? radius(rng) : 0.0;
+        s.push_back({{x, y, x - 2 * y}, r * r});
+      }
+      RegularTriangulation t;
+      t.insert_all(s);
+      ASSERT_EQ(t.dimension(), 2);
+      ASSERT_TRUE(valid(t));
+      if (n <= 40) {
+        EXPECT_EQ(t.finite_simplices(), brute_force_flat(s, 2));
+      }
+      // Grows to 3D with the rest kept: equal to brute force on the small set.
+      t.insert({{0, 0, 5000}, 1});
+      ASSERT_EQ(t.dimension(), 3);
+      ASSERT_TRUE(valid(t));
+      if (n <= 40) {
+        auto all = s;
+        all.push_back({{0, 0, 5000}, 1});
+        EXPECT_EQ(sorted_cells(t), brute_force_regular_cells(all));
+      }
+    }
+  }
 }
 
 }  // namespace

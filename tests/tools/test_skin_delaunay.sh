@@ -48,7 +48,7 @@ check bad_order 2 "--order must be" -- "$dir/ok.xyzr" --order sideways
 check bad_count 2 "--random needs a non-negative integer" -- --random -5
 check two_inputs 2 "more than one input file" -- "$dir/ok.xyzr" "$dir/ok.xyzr"
 check no_input 2 "give either an INPUT file or --random N" --
-check collinear 1 "fewer than 3 dimensions" -- "$dir/line.xyzr"
+check collinear 0 "dimension      1" -- "$dir/line.xyzr" --check
 
 # JSON: every key of the contract, and valid true from the exact check.
 "$tool" --random 2000 --seed 3 --check --json >"$dir/json" 2>"$dir/err"

@@ -18,9 +18,22 @@
 // strictly beyond f, or on its plane and closer than orthogonal to the smallest orthosphere of
 // a, b, c (the 4-point power test), as in Devillers and Teillaud.
 //
-// Not in this version: inputs whose centres span less than 3 dimensions (the points are kept,
-// pending, until four affinely independent centres have arrived; a wholly coplanar input has no
-// cells yet), weight changes with undo, the explicit flip sequence. See the README's status.
+// Lower dimensions. Centres spanning k < 3 dimensions (one sphere, collinear or coplanar
+// centres, the first spheres of any input) get the regular triangulation of their k-flat. It
+// is stored as a 3-sphere all the same: the triangulated k-sphere (the k-simplices and the
+// infinite ones) joined with 3 - k pairs of virtual vertices (T_j, B_j), j = k+1..3, so that
+// every cell is one k-simplex and one virtual vertex of each remaining pair, and the same
+// combinatorial structure, cavity operation and validity check serve every dimension. Conflict
+// depends on the k-simplex only: the power test in the flat (5-, 4-, 3- or 2-point, perturbed)
+// or, for an infinite simplex, "beyond its hull face in the flat, or on it and in conflict".
+// The first sphere off the flat raises the dimension: T_{k+1} is renamed the new vertex,
+// B_{k+1} the infinite vertex, and the cells holding both B_{k+1} and the infinite vertex
+// collapse (Tds3::raise_dimension); no sphere becomes redundant by that (an off-flat centre
+// can always be separated from the flat's lower hull by tilting). In dimensions below 3 a
+// conflicting cell is found by scanning the cells (fine for the small and the planar inputs
+// that stay there; a huge wholly coplanar input is slow).
+//
+// Not in this version: weight changes with undo, the explicit flip sequence.
 //
 // Locators: a remembering stochastic walk (Devillers, Pion and Teillaud, "Walking in a
 // triangulation", 2002) from a hint cell, or the history DAG (every cell destroyed by an
@@ -36,6 +49,7 @@
 
 #include "skinmesh/delaunay/spatial_sort.hpp"
 #include "skinmesh/delaunay/tds.hpp"
+#include "skinmesh/kernel/predicates.hpp"
 #include "skinmesh/kernel/types.hpp"
 
 namespace skinmesh::delaunay {
@@ -52,6 +66,8 @@ struct TriangulationStats {
   std::uint64_t inserted = 0;
   std::uint64_t redundant_on_arrival = 0;
   std::uint64_t hidden_later = 0;  // vertices made redundant by a later sphere
+  std::uint64_t cavities = 0;      // insertions by cavity retriangulation
+  std::uint64_t raises = 0;        // insertions that raised the dimension
   std::uint64_t cells_created = 0;
   std::uint64_t cells_destroyed = 0;
   std::uint64_t walk_steps = 0;
@@ -62,6 +78,11 @@ class RegularTriangulation {
  public:
   enum class State : unsigned char { kPending, kVertex, kRedundant };
 
+  // Vertex ids: 0 is the infinite vertex, 1..6 the virtual vertices T1, B1, T2, B2, T3, B3 of
+  // the lower-dimensional representation, sphere i is vertex i + 7.
+  static constexpr std::uint32_t kFirstSphereVertex = 7;
+  static bool is_virtual(VertexId v) { return v.value >= 1 && v.value < kFirstSphereVertex; }
+
   explicit RegularTriangulation(TriangulationOptions options = {});
 
   // Inserts every sphere, in the order the options ask for. Indices are input positions.
@@ -71,17 +92,21 @@ class RegularTriangulation {
 
   // ---- access -------------------------------------------------------------------------------
   const Tds3& tds() const { return tds_; }
-  int dimension() const { return dimension_; }  // 3, or -1 before four independent centres
+  int dimension() const { return dimension_; }  // of the centres' affine hull; -1 when empty
   std::size_t size() const { return spheres_.size(); }
   const WeightedPoint& sphere(std::uint32_t index) const { return spheres_[index]; }
   State state(std::uint32_t index) const { return state_[index]; }
   // The vertex of input index i, and back.
-  static VertexId vertex_of(std::uint32_t index) { return VertexId{index + 1}; }
-  static std::uint32_t index_of(VertexId v) { return v.value - 1; }
+  static VertexId vertex_of(std::uint32_t index) { return VertexId{index + kFirstSphereVertex}; }
+  static std::uint32_t index_of(VertexId v) { return v.value - kFirstSphereVertex; }
   const TriangulationStats& stats() const { return stats_; }
 
-  // The finite cells as input-index quadruples in the cells' (positive) vertex order.
+  // The finite cells as input-index quadruples in the cells' (positive) vertex order (empty
+  // below dimension 3).
   std::vector<std::array<std::uint32_t, 4>> finite_cells() const;
+  // The finite simplices of the top dimension (tetrahedra, triangles, edges or the single
+  // vertex), each as sorted input indices, in increasing order.
+  std::vector<std::vector<std::uint32_t>> finite_simplices() const;
   std::size_t redundant_count() const;
   // Bytes held (cells, vertices, history, spheres, scratch space: capacity, not size). After
   // insert_all the scratch space is released and unused capacity returned.
@@ -100,8 +125,15 @@ class RegularTriangulation {
   bool in_conflict(CellId c, std::uint32_t q) const;
 
  private:
-  bool start_3d();
+  void insert_index(std::uint32_t index, std::optional<CellId> hint);
   void insert_3d(std::uint32_t index, std::optional<CellId> hint);
+  void insert_flat(std::uint32_t index);
+  void start(std::uint32_t index);
+  bool in_flat(std::uint32_t index) const;
+  void raise(std::uint32_t index);
+  void fill_cavity(std::uint32_t index, CellId first_conflict);
+  bool in_conflict_flat(const Tds3::Cell& cell, CellId c, std::uint32_t q) const;
+  bool flat_is_valid(std::string* why) const;
   CellId locate(std::uint32_t index, std::optional<CellId> hint);
   CellId walk(std::uint32_t index, CellId start);
   CellId walk_from(std::uint32_t index, CellId start, std::uint64_t& rng,
@@ -114,8 +146,10 @@ class RegularTriangulation {
   Tds3 tds_;
   std::vector<WeightedPoint> spheres_;
   std::vector<State> state_;
-  std::vector<std::uint32_t> pending_;
-  std::vector<CellId> roots_;  // the first cells (DAG roots)
+  std::uint32_t flat_[3] = {0, 0, 0};  // spheres spanning the current flat (dimension >= 0..2)
+  int line_axis_ = 0;                  // dimension 1: an axis along which the line varies
+  kernel::Axis plane_drop_ = kernel::Axis::kZ;  // dimension 2: a projection keeping the plane
+  std::vector<CellId> roots_;                   // the first cells (DAG roots)
   CellId last_cell_ = kNoCell;
   int dimension_ = -1;
   bool all_weights_zero_ = true;  // then the in-sphere path decides conflicts

@@ -148,6 +148,14 @@ class Tds3 {
   // `created` receives the new cells.
   void cone(std::span<const CellId> region, VertexId p, std::vector<CellId>& created);
 
+  // Raising the dimension of a suspended lower-dimensional triangulation (see
+  // regular_triangulation.hpp): `top` is renamed `p` everywhere; then every cell that holds
+  // both `bottom` and the infinite vertex is removed, the two cells across its facets opposite
+  // `bottom` and opposite the infinite vertex are glued together, and `bottom` is renamed the
+  // infinite vertex in the cells that remain. p must be in no cell. Removed cells get no
+  // history.
+  void raise_dimension(VertexId top, VertexId bottom, VertexId p);
+
   // ---- queries ------------------------------------------------------------------------------
   // All live cells that have v as a vertex (empty if none).
   std::vector<CellId> incident_cells(VertexId v) const;
