@@ -474,6 +474,82 @@ void RegularTriangulation::fill_cavity(std::uint32_t q, CellId c) {
   last_cell_ = created_.front();
 }
 
+RegularTriangulation::WeightChange RegularTriangulation::raise_weight(std::uint32_t q,
+                                                                      double weight) {
+  if (dimension_ != 3)
+    throw std::logic_error("raise_weight: the triangulation is not 3-dimensional");
+  if (!(weight >= spheres_[q].w)) throw std::logic_error("raise_weight: lower a weight by undo()");
+  WeightChange change;
+  change.index = q;
+  change.old_weight = spheres_[q].w;
+  spheres_[q].w = weight;
+  all_weights_zero_ &= weight == 0;
+  const State before = state_[q];
+  std::vector<CellId> seed;
+  if (before == State::kVertex) {
+    seed = tds_.incident_cells(vertex_of(q));
+  } else {
+    const CellId c = locate(q, std::nullopt);
+    if (in_conflict(c, q)) seed.push_back(c);
+  }
+  if (seed.empty()) return change;  // still redundant: nothing changes
+  // The region: the star (if any) and, from it, every cell the new sphere conflicts with.
+  if (visit_.size() < tds_.cell_slots())
+    visit_.resize(tds_.cell_slots() + tds_.cell_slots() / 2 + 16, 0);
+  ++epoch_;
+  const std::uint32_t in = 2 * epoch_, out = 2 * epoch_ + 1;
+  region_ = seed;
+  for (const CellId c : region_) visit_[c.value] = in;
+  for (std::size_t k = 0; k < region_.size(); ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const CellId d = tds_.neighbour(region_[k], i);
+      if (visit_[d.value] == in || visit_[d.value] == out) continue;
+      const bool take = in_conflict(d, q);
+      visit_[d.value] = take ? in : out;
+      if (take) region_.push_back(d);
+    }
+  }
+  for (const CellId c : region_) change.removed.push_back(tds_.cell(c).v);
+  touched_.clear();
+  for (const CellId c : region_) {
+    for (const VertexId t : tds_.cell(c).v) touched_.push_back(t);
+  }
+  tds_.cone(region_, vertex_of(q), created_);
+  change.created = created_.size();
+  if (before != State::kVertex) {
+    change.states.emplace_back(q, before);
+    state_[q] = State::kVertex;
+  }
+  for (const VertexId t : touched_) {
+    if (t == kInfiniteVertex || tds_.incident_cell(t) != kNoCell) continue;
+    const std::uint32_t i = index_of(t);
+    if (state_[i] == State::kVertex) {
+      change.states.emplace_back(i, State::kVertex);
+      state_[i] = State::kRedundant;
+    }
+  }
+  last_cell_ = created_.front();
+  return change;
+}
+
+// The cells a change created are exactly the cells incident to its sphere once every later
+// change is undone (the cone covers the sphere's whole star), so they are found by vertex,
+// not by id (ids change when later changes are undone).
+void RegularTriangulation::undo(const WeightChange& change) {
+  if (change.created != 0) {
+    const std::vector<CellId> now = tds_.incident_cells(vertex_of(change.index));
+    if (now.size() != change.created) {
+      throw std::logic_error("undo: changes must be undone in reverse order");
+    }
+    tds_.replace(now, change.removed);
+  }
+  spheres_[change.index].w = change.old_weight;
+  for (auto it = change.states.rbegin(); it != change.states.rend(); ++it)
+    state_[it->first] = it->second;
+  for (std::uint32_t k = 0; k < tds_.cell_slots() && !tds_.is_live(last_cell_); ++k)
+    last_cell_ = CellId{k};
+}
+
 std::vector<std::array<std::uint32_t, 4>> RegularTriangulation::finite_cells() const {
   std::vector<std::array<std::uint32_t, 4>> out;
   for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {

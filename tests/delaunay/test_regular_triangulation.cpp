@@ -388,5 +388,56 @@ TEST(RegularTriangulation, CoplanarPoints) {
   }
 }
 
+// Raising a weight gives the triangulation of the raised weights (unique: compared with one
+// built from scratch), and undoing restores the same cells and states, in reverse order too.
+TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
+  auto rng = make_rng("RegularTriangulation.RaisingAWeightAndUndoingIt");
+  std::uniform_real_distribution<double> factor(1.0, 3.0), extra(0.0, 0.01);
+  for (int set = 0; set < 6; ++set) {
+    auto s = random_spheres(rng, 300, 0.1);
+    RegularTriangulation t(
+        {set % 2 ? Locator::kDag : Locator::kWalk, InsertionOrder::kBrioHilbert, 1});
+    t.insert_all(s);
+    const auto cells0 = sorted_cells(t);
+    const auto redundant0 = redundant(t);
+    std::vector<RegularTriangulation::WeightChange> changes;
+    int hid = 0, revived = 0;
+    for (int k = 0; k < 40; ++k) {
+      const auto i = static_cast<std::uint32_t>(rng() % s.size());
+      const double w = s[i].w * factor(rng) + extra(rng);
+      changes.push_back(t.raise_weight(i, w));
+      s[i].w = w;
+      ASSERT_TRUE(valid(t)) << "set " << set << " change " << k;
+      for (const auto& [j, before] : changes.back().states) {
+        (before == RegularTriangulation::State::kVertex ? hid : revived) += 1;
+      }
+      if (k % 8 == 0) {
+        RegularTriangulation fresh;
+        fresh.insert_all(s);
+        EXPECT_EQ(sorted_cells(t), sorted_cells(fresh)) << "set " << set << " change " << k;
+        EXPECT_EQ(redundant(t), redundant(fresh));
+      }
+    }
+    // One change undone at once restores the state just before it.
+    {
+      const auto cells_before = sorted_cells(t);
+      const auto i = static_cast<std::uint32_t>(rng() % s.size());
+      const auto ch = t.raise_weight(i, s[i].w * 4 + 0.02);
+      t.undo(ch);
+      EXPECT_TRUE(valid(t));
+      EXPECT_EQ(sorted_cells(t), cells_before);
+    }
+    for (auto it = changes.rbegin(); it != changes.rend(); ++it) t.undo(*it);
+    EXPECT_TRUE(valid(t));
+    EXPECT_EQ(sorted_cells(t), cells0) << "set " << set;
+    EXPECT_EQ(redundant(t), redundant0) << "set " << set;
+    std::cerr << "set " << set << ": " << hid << " vertices hidden, " << revived
+              << " spheres revived\n";
+  }
+  RegularTriangulation flat;
+  flat.insert({{0, 0, 0}, 1});
+  EXPECT_THROW(flat.raise_weight(0, 2), std::logic_error);
+}
+
 }  // namespace
 }  // namespace skinmesh::delaunay

@@ -33,7 +33,15 @@
 // conflicting cell is found by scanning the cells (fine for the small and the planar inputs
 // that stay there; a huge wholly coplanar input is slow).
 //
-// Not in this version: weight changes with undo, the explicit flip sequence.
+// Weight changes (sliver exudation pumps vertices, thesis Alg. 5.3): raising the weight of a
+// sphere lowers its lifted point; the cells that change are its star and the cells its new
+// sphere conflicts with, and they are replaced by the cone from it over the boundary of their
+// union (a vertex can become hidden; a redundant sphere can become a vertex). The change is
+// recorded -- the cells removed, the cells created, the states changed -- so that undo()
+// restores the triangulation exactly (the same cells, neighbours and states; cell ids may
+// differ). Lowering a weight is done by undoing, in reverse order.
+//
+// Not in this version: the explicit flip sequence.
 //
 // Locators: a remembering stochastic walk (Devillers, Pion and Teillaud, "Walking in a
 // triangulation", 2002) from a hint cell, or the history DAG (every cell destroyed by an
@@ -111,6 +119,20 @@ class RegularTriangulation {
   // Bytes held (cells, vertices, history, spheres, scratch space: capacity, not size). After
   // insert_all the scratch space is released and unused capacity returned.
   std::size_t bytes() const;
+
+  // ---- weight changes (dimension 3) -------------------------------------------------------
+  struct WeightChange {
+    std::uint32_t index = 0;
+    double old_weight = 0;
+    std::vector<std::array<VertexId, 4>> removed;  // the cells replaced, as they were
+    std::size_t created = 0;  // how many cells replaced them (all incident to the sphere)
+    std::vector<std::pair<std::uint32_t, State>> states;  // spheres whose state changed, before
+  };
+  // Raises the weight of sphere `index` to `weight` (not below the current one) and restores
+  // regularity. Throws std::logic_error below dimension 3 or for a lower weight.
+  WeightChange raise_weight(std::uint32_t index, double weight);
+  // Undoes a change; changes must be undone in reverse order.
+  void undo(const WeightChange& change);
 
   // ---- checking -----------------------------------------------------------------------------
   // The exact validity check: the combinatorial one of Tds3; every finite cell positively
