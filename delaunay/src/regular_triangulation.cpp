@@ -550,6 +550,111 @@ void RegularTriangulation::undo(const WeightChange& change) {
     last_cell_ = CellId{k};
 }
 
+kernel::Orthosphere RegularTriangulation::orthosphere(CellId c) const {
+  const auto& v = tds_.cell(c).v;
+  return kernel::orthosphere(spheres_[index_of(v[0])], spheres_[index_of(v[1])],
+                             spheres_[index_of(v[2])], spheres_[index_of(v[3])]);
+}
+
+RegularTriangulation::PowerEdge RegularTriangulation::power_edge(CellId c, int i) const {
+  const CellId d = tds_.neighbour(c, i);
+  PowerEdge e;
+  const bool ci = tds_.is_infinite(c), di = tds_.is_infinite(d);
+  if (!ci && !di) {
+    e.from = orthosphere(c).centre;
+    e.to = orthosphere(d).centre;
+    return e;
+  }
+  // One side infinite: the ray leaves the finite cell's power vertex through the hull facet.
+  const CellId finite = ci ? d : c, infinite = ci ? c : d;
+  const int k = tds_.index_of(infinite, kInfiniteVertex);
+  const auto& f = kFacetVertex[static_cast<std::size_t>(k)];
+  const Point3& a = spheres_[index_of(tds_.vertex(infinite, f[0]))].p;
+  const Point3& b = spheres_[index_of(tds_.vertex(infinite, f[1]))].p;
+  const Point3& cc = spheres_[index_of(tds_.vertex(infinite, f[2]))].p;
+  e.from = orthosphere(finite).centre;
+  e.direction = cross(b - a, cc - a);  // the infinite vertex lies on the positive side: outward
+  e.ray = true;
+  return e;
+}
+
+std::vector<CellId> RegularTriangulation::incident_cells(std::uint32_t q) const {
+  return tds_.incident_cells(vertex_of(q));
+}
+
+std::vector<Tds3::Facet> RegularTriangulation::incident_facets(std::uint32_t q) const {
+  std::vector<Tds3::Facet> out;
+  const VertexId v = vertex_of(q);
+  for (const CellId c : tds_.incident_cells(v)) {
+    const int iv = tds_.index_of(c, v);
+    for (int i = 0; i < 4; ++i) {
+      if (i == iv) continue;
+      // Each facet through v is seen from two cells; keep the side with the smaller cell id.
+      const CellId d = tds_.neighbour(c, i);
+      if (c.value < d.value) out.push_back({c, i});
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> RegularTriangulation::adjacent_spheres(std::uint32_t q) const {
+  std::vector<std::uint32_t> out;
+  for (const VertexId w : tds_.adjacent_vertices(vertex_of(q))) {
+    if (w != kInfiniteVertex && !is_virtual(w)) out.push_back(index_of(w));
+  }
+  return out;
+}
+
+RegularTriangulation::PowerCell RegularTriangulation::power_cell(std::uint32_t q) const {
+  if (dimension_ != 3) throw std::logic_error("power_cell: the triangulation is not 3-dimensional");
+  PowerCell pc;
+  const VertexId v = vertex_of(q);
+  const std::vector<CellId> cells = tds_.incident_cells(v);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> corner_of;  // cell id -> corner index
+  for (const CellId c : cells) {
+    if (tds_.is_infinite(c)) {
+      pc.bounded = false;
+      continue;
+    }
+    corner_of.emplace_back(c.value, static_cast<std::uint32_t>(pc.vertices.size()));
+    pc.vertices.push_back(orthosphere(c).centre);
+    pc.cells.push_back(c);
+  }
+  std::sort(corner_of.begin(), corner_of.end());
+  auto corner = [&](CellId c) {
+    return std::lower_bound(corner_of.begin(), corner_of.end(), std::make_pair(c.value, 0u))
+        ->second;
+  };
+  for (const std::uint32_t u : adjacent_spheres(q)) {
+    // A cell holding the edge (v, u), then the rotation around the edge.
+    const VertexId w = vertex_of(u);
+    CellId start = kNoCell;
+    for (const CellId c : cells) {
+      if (tds_.has_vertex(c, w)) {
+        start = c;
+        break;
+      }
+    }
+    PowerFace face;
+    face.neighbour = u;
+    const auto star = tds_.edge_star(start, tds_.index_of(start, v), tds_.index_of(start, w));
+    // Start the polygon after an infinite cell, if any, so an open polygon is in order.
+    std::size_t first = 0;
+    for (std::size_t k = 0; k < star.size(); ++k) {
+      if (tds_.is_infinite(star[k])) {
+        first = (k + 1) % star.size();
+        face.bounded = false;
+      }
+    }
+    for (std::size_t k = 0; k < star.size(); ++k) {
+      const CellId c = star[(first + k) % star.size()];
+      if (!tds_.is_infinite(c)) face.corners.push_back(corner(c));
+    }
+    pc.faces.push_back(std::move(face));
+  }
+  return pc;
+}
+
 std::vector<std::array<std::uint32_t, 4>> RegularTriangulation::finite_cells() const {
   std::vector<std::array<std::uint32_t, 4>> out;
   for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {

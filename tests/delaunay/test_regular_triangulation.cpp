@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <random>
 
 #include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/kernel/constructions_exact.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/brute_force_regular.hpp"
 
@@ -437,6 +439,106 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
   RegularTriangulation flat;
   flat.insert({{0, 0, 0}, 1});
   EXPECT_THROW(flat.raise_weight(0, 2), std::logic_error);
+}
+
+// The power diagram queries, checked exactly: every power vertex (exact orthosphere of its
+// cell) is at equal power from its four spheres and not closer than orthogonal to any other;
+// a dual power edge is perpendicular to its facet (exactly, from exact orthocentres) and a
+// hull ray points away from the finite apex; a bounded power cell is a closed polytope
+// (V - E + F = 2), a hull vertex's is unbounded.
+TEST(RegularTriangulation, PowerDiagramQueries) {
+  auto rng = make_rng("RegularTriangulation.PowerDiagramQueries");
+  const auto s = random_spheres(rng, 80, 0.3);
+  RegularTriangulation t;
+  t.insert_all(s);
+  ASSERT_TRUE(valid(t));
+  auto exact_power = [](const kernel::ExactOrthosphere& o, const WeightedPoint& b) {
+    const mpq_class dx = o.centre.x - b.p.x, dy = o.centre.y - b.p.y, dz = o.centre.z - b.p.z;
+    return mpq_class(dx * dx + dy * dy + dz * dz - b.w);
+  };
+  std::size_t checked_edges = 0, rays = 0, bounded = 0, unbounded = 0;
+  for (std::uint32_t k = 0; k < t.tds().cell_slots(); ++k) {
+    const CellId c{k};
+    if (!t.tds().is_live(c) || t.tds().is_infinite(c)) continue;
+    const auto& v = t.tds().cell(c).v;
+    const auto o = kernel::orthosphere_exact(
+        s[RegularTriangulation::index_of(v[0])], s[RegularTriangulation::index_of(v[1])],
+        s[RegularTriangulation::index_of(v[2])], s[RegularTriangulation::index_of(v[3])]);
+    ASSERT_TRUE(o.has_value());
+    for (std::uint32_t q = 0; q < s.size(); ++q) {
+      const bool in_cell =
+          std::find(v.begin(), v.end(), RegularTriangulation::vertex_of(q)) != v.end();
+      const mpq_class pd = exact_power(*o, s[q]);
+      if (in_cell) {
+        EXPECT_EQ(pd, o->weight);
+      } else {
+        EXPECT_GE(pd, o->weight) << "sphere " << q << " closer than orthogonal to cell " << k;
+      }
+    }
+    const auto approx = t.orthosphere(c);
+    EXPECT_NEAR(approx.centre.x, o->centre.x.get_d(), 1e-9 * (1 + std::fabs(o->centre.x.get_d())));
+    for (int i = 0; i < 4; ++i) {
+      const auto e = t.power_edge(c, i);
+      const CellId d = t.tds().neighbour(c, i);
+      const auto& f = kFacetVertex[static_cast<std::size_t>(i)];
+      const Point3 &a = s[RegularTriangulation::index_of(v[static_cast<std::size_t>(f[0])])].p,
+                   &b = s[RegularTriangulation::index_of(v[static_cast<std::size_t>(f[1])])].p,
+                   &cc = s[RegularTriangulation::index_of(v[static_cast<std::size_t>(f[2])])].p;
+      if (e.ray) {
+        ++rays;
+        const Point3& apex = s[RegularTriangulation::index_of(v[static_cast<std::size_t>(i)])].p;
+        EXPECT_LT(dot(e.direction, apex - a), 0.0) << "a hull ray pointing inward";
+        continue;
+      }
+      const auto& w = t.tds().cell(d).v;
+      const auto o2 = kernel::orthosphere_exact(
+          s[RegularTriangulation::index_of(w[0])], s[RegularTriangulation::index_of(w[1])],
+          s[RegularTriangulation::index_of(w[2])], s[RegularTriangulation::index_of(w[3])]);
+      const mpq_class ux = o2->centre.x - o->centre.x, uy = o2->centre.y - o->centre.y,
+                      uz = o2->centre.z - o->centre.z;
+      const mpq_class nx = (mpq_class(b.y) - a.y) * (mpq_class(cc.z) - a.z) -
+                           (mpq_class(b.z) - a.z) * (mpq_class(cc.y) - a.y);
+      const mpq_class ny = (mpq_class(b.z) - a.z) * (mpq_class(cc.x) - a.x) -
+                           (mpq_class(b.x) - a.x) * (mpq_class(cc.z) - a.z);
+      const mpq_class nz = (mpq_class(b.x) - a.x) * (mpq_class(cc.y) - a.y) -
+                           (mpq_class(b.y) - a.y) * (mpq_class(cc.x) - a.x);
+      EXPECT_EQ(uy * nz - uz * ny, 0);
+      EXPECT_EQ(uz * nx - ux * nz, 0);
+      EXPECT_EQ(ux * ny - uy * nx, 0);
+      ++checked_edges;
+    }
+  }
+  for (std::uint32_t q = 0; q < s.size(); ++q) {
+    if (t.state(q) != RegularTriangulation::State::kVertex) continue;
+    const auto pc = t.power_cell(q);
+    EXPECT_EQ(pc.faces.size(), t.adjacent_spheres(q).size());
+    EXPECT_EQ(t.incident_facets(q).size() * 2, t.incident_cells(q).size() * 3);
+    std::size_t corners = 0;
+    bool all_faces_bounded = true;
+    for (const auto& face : pc.faces) {
+      corners += face.corners.size();
+      all_faces_bounded &= face.bounded;
+      for (const std::uint32_t k : face.corners) {
+        EXPECT_TRUE(
+            t.tds().has_vertex(pc.cells[k], RegularTriangulation::vertex_of(face.neighbour)));
+      }
+    }
+    EXPECT_EQ(all_faces_bounded, pc.bounded);
+    if (pc.bounded) {
+      ++bounded;
+      const auto v = static_cast<long long>(pc.vertices.size()),
+                 e = static_cast<long long>(corners / 2),
+                 f = static_cast<long long>(pc.faces.size());
+      EXPECT_EQ(corners % 2, 0u);
+      EXPECT_EQ(v - e + f, 2) << "power cell of " << q;
+    } else {
+      ++unbounded;
+    }
+  }
+  EXPECT_GT(checked_edges, 0u);
+  EXPECT_GT(rays, 0u);
+  EXPECT_GT(bounded, 0u);
+  EXPECT_GT(unbounded, 0u);
 }
 
 }  // namespace

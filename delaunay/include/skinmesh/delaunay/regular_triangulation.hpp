@@ -57,6 +57,7 @@
 
 #include "skinmesh/delaunay/spatial_sort.hpp"
 #include "skinmesh/delaunay/tds.hpp"
+#include "skinmesh/kernel/constructions.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "skinmesh/kernel/types.hpp"
 
@@ -119,6 +120,42 @@ class RegularTriangulation {
   // Bytes held (cells, vertices, history, spheres, scratch space: capacity, not size). After
   // insert_all the scratch space is released and unused capacity returned.
   std::size_t bytes() const;
+
+  // ---- the power diagram, dual to the triangulation (dimension 3) ---------------------------
+  // The orthosphere of a finite cell: its centre is the power vertex (the point of equal power
+  // distance to the cell's four spheres, thesis §2.1.3), its weight the squared radius.
+  kernel::Orthosphere orthosphere(CellId c) const;
+  // The power edge dual to facet i of cell c: the segment between the two cells' power
+  // vertices, or for a hull facet the ray from the finite cell's power vertex along the
+  // facet's outward normal (`ray` true, `direction` not normalized).
+  struct PowerEdge {
+    Point3 from;
+    Point3 to;       // the other end (segment)
+    Vec3 direction;  // (ray)
+    bool ray = false;
+  };
+  PowerEdge power_edge(CellId c, int i) const;
+  // The power cell of a vertex: its power vertices (one per incident finite cell) and one
+  // face per incident edge -- the polygon of the power vertices of the cells around that edge,
+  // in rotation order. A vertex on the hull has an unbounded cell: the faces of its hull edges
+  // are open polygons (their ends continue as rays), marked `bounded = false`.
+  struct PowerFace {
+    std::uint32_t neighbour;             // the sphere across the face
+    std::vector<std::uint32_t> corners;  // indices into PowerCell::vertices, in order
+    bool bounded = true;
+  };
+  struct PowerCell {
+    std::vector<Point3> vertices;
+    std::vector<CellId> cells;  // the cell of each power vertex
+    std::vector<PowerFace> faces;
+    bool bounded = true;
+  };
+  PowerCell power_cell(std::uint32_t index) const;
+  // The cells, the facets (cell, index of the opposite vertex; one side of each) and the
+  // adjacent spheres (edges) incident to a vertex; the infinite vertex is left out of the last.
+  std::vector<CellId> incident_cells(std::uint32_t index) const;
+  std::vector<Tds3::Facet> incident_facets(std::uint32_t index) const;
+  std::vector<std::uint32_t> adjacent_spheres(std::uint32_t index) const;
 
   // ---- weight changes (dimension 3) -------------------------------------------------------
   struct WeightChange {
