@@ -33,13 +33,13 @@ std::vector<WeightedPoint> spheres(std::size_t n, bool weighted) {
 }
 
 void BM_triangulate(benchmark::State& state, d::Locator locator, d::InsertionOrder order,
-                    bool weighted) {
+                    bool weighted, d::Insertion insertion = d::Insertion::kCavity) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto s = spheres(n, weighted);
   d::TriangulationStats stats;
   std::size_t bytes = 0, cells = 0, redundant = 0, history = 0;
   for (auto _ : state) {
-    d::RegularTriangulation t({locator, order, 1});
+    d::RegularTriangulation t({locator, order, 1, insertion});
     t.insert_all(s);
     stats = t.stats();
     bytes = t.bytes();
@@ -58,6 +58,9 @@ void BM_triangulate(benchmark::State& state, d::Locator locator, d::InsertionOrd
   state.counters["history_bytes_per_vertex"] = static_cast<double>(history) / nn;
   state.counters["redundant"] = static_cast<double>(redundant);
   state.counters["cells"] = static_cast<double>(cells);
+  const double flips = static_cast<double>(stats.flip23 + stats.flip32 + stats.flip41);
+  state.counters["flips_per_insert"] = flips / nn;
+  state.counters["flip_fallbacks"] = static_cast<double>(stats.flip_fallbacks);
 }
 
 void apply_sizes(benchmark::internal::Benchmark* b) {
@@ -85,6 +88,7 @@ BENCHMARK_CAPTURE(BM_triangulate, walk_random_weighted, d::Locator::kWalk,
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+BENCHMARK_CAPTURE(BM_triangulate, flips_walk_brio_weighted, d::Locator::kWalk, d::InsertionOrder::kBrioHilbert, true, d::Insertion::kFlips)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_triangulate, walk_input_weighted, d::Locator::kWalk, d::InsertionOrder::kInput,
                   true)
     ->Arg(10000)

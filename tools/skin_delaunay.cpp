@@ -27,6 +27,8 @@ INPUT            an .xyzr file: "x y z r" per line, # comments; the weight is r*
 --locate L       walk (default) or dag (the insertion-history DAG)
 --order O        brio (default: BRIO rounds sorted along a Hilbert curve), hilbert, random,
                  input
+--insert M       cavity (default: the conflict region re-coned at once) or flips
+                 (Edelsbrunner-Shah: split, then 2-3, 3-2 and 4-1 flips; same result)
 --check          run the exact validity check ("valid" in the report; exit 1 if invalid)
 --write-cells F  write every finite cell as its four 0-based input indices, one per line
 --json           print one JSON object on stdout
@@ -87,6 +89,11 @@ int main(int argc, char** argv) {
         options.order = d::InsertionOrder::kBrioHilbert;
       else
         cli::usage_error(kTool, "--order must be input, random, hilbert or brio, got '" + v + "'");
+    } else if (a == "--insert") {
+      const std::string v = value();
+      if (v == "cavity") options.insertion = d::Insertion::kCavity;
+      else if (v == "flips") options.insertion = d::Insertion::kFlips;
+      else cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
     } else if (a == "--write-cells") {
       cells_path = value();
     } else if (!a.empty() && a[0] == '-') {
@@ -163,7 +170,13 @@ int main(int argc, char** argv) {
   const auto& st = t.stats();
   if (json) {
     cli::JsonObject flips;
-    flips.number("cavity", st.cavities)
+    flips.number("1-4", st.flip14)
+        .number("2-3", st.flip23)
+        .number("3-2", st.flip32)
+        .number("4-1", st.flip41)
+        .number("2-6", st.split_facet)
+        .number("n-2n", st.split_edge)
+        .number("cavity", st.cavities)
         .number("raise_dimension", st.raises)
         .number("cells_created", st.cells_created)
         .number("cells_destroyed", st.cells_destroyed);
@@ -177,6 +190,7 @@ int main(int argc, char** argv) {
         .number("finite_edges", edges)
         .add("flips", flips.text())
         .string("locate", options.locator == d::Locator::kDag ? "dag" : "walk")
+        .string("insert", options.insertion == d::Insertion::kFlips ? "flips" : "cavity")
         .number("walk_steps_per_insertion",
                 static_cast<double>(st.walk_steps) / static_cast<double>(t.size()))
         .number("bytes_per_vertex", static_cast<double>(t.bytes()) / static_cast<double>(t.size()))

@@ -185,7 +185,9 @@ void RegularTriangulation::insert_flat(std::uint32_t q) {
   for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
     const CellId c{k};
     if (tds_.is_live(c) && in_conflict(c, q)) {
-      fill_cavity(q, c);
+      ++stats_.inserted;
+      ++stats_.cavities;
+      recone(q, {c}, nullptr);
       return;
     }
   }
@@ -424,54 +426,205 @@ void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint
       return;
     }
   }
-  fill_cavity(q, c);
+  if (options_.insertion == Insertion::kFlips) {
+    insert_by_flips(q, c);
+    return;
+  }
+  ++stats_.inserted;
+  ++stats_.cavities;
+  recone(q, {c}, nullptr);
 }
 
-void RegularTriangulation::fill_cavity(std::uint32_t q, CellId c) {
-  // The conflict region, by breadth-first search from c (each cell tested once: marks 2e for
-  // "in the region", 2e + 1 for "tested, not in conflict" in epoch e).
-  if (visit_.size() < tds_.cell_slots())
+// The region made of `seed` and every cell the sphere conflicts with that is reachable from it
+// through such cells, replaced by the cone from the sphere over the region's boundary. With
+// seed = one conflicting cell this is Bowyer-Watson insertion; with seed = the star of a
+// vertex it rebuilds that star after a weight change or an unfinished flip sequence. Vertices
+// left without cells are hidden (redundant). `record`, if given, receives what undo() needs.
+void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& seed,
+                                  WeightChange* record) {
+  if (visit_.size() < tds_.cell_slots()) {
     visit_.resize(tds_.cell_slots() + tds_.cell_slots() / 2 + 16, 0);
+  }
   if (epoch_ >= 0x7ffffffeu) {
     std::fill(visit_.begin(), visit_.end(), 0);
     epoch_ = 0;
   }
   ++epoch_;
   const std::uint32_t in = 2 * epoch_, out = 2 * epoch_ + 1;
-  region_.clear();
-  region_.push_back(c);
-  visit_[c.value] = in;
+  region_ = seed;
+  for (const CellId c : region_) visit_[c.value] = in;
   for (std::size_t k = 0; k < region_.size(); ++k) {
     const CellId r = region_[k];
     for (int i = 0; i < 4; ++i) {
       const CellId d = tds_.neighbour(r, i);
       if (visit_[d.value] == in || visit_[d.value] == out) continue;
-      if (in_conflict(d, q)) {
-        visit_[d.value] = in;
-        region_.push_back(d);
-      } else {
-        visit_[d.value] = out;
-      }
+      const bool take = in_conflict(d, q);
+      visit_[d.value] = take ? in : out;
+      if (take) region_.push_back(d);
     }
   }
   touched_.clear();
   for (const CellId r : region_) {
+    if (record) record->removed.push_back(tds_.cell(r).v);
     for (const VertexId t : tds_.cell(r).v) touched_.push_back(t);
   }
   tds_.cone(region_, vertex_of(q), created_);
   stats_.cells_created += created_.size();
   stats_.cells_destroyed += region_.size();
-  ++stats_.cavities;
-  state_[q] = State::kVertex;
-  ++stats_.inserted;
+  if (record) record->created = created_.size();
+  if (state_[q] != State::kVertex) {
+    if (record) record->states.emplace_back(q, state_[q]);
+    state_[q] = State::kVertex;
+  }
   for (const VertexId t : touched_) {
-    if (t != kInfiniteVertex && tds_.incident_cell(t) == kNoCell &&
-        state_[index_of(t)] == State::kVertex) {
-      state_[index_of(t)] = State::kRedundant;
+    if (t == kInfiniteVertex || tds_.incident_cell(t) != kNoCell) continue;
+    const std::uint32_t i = index_of(t);
+    if (state_[i] == State::kVertex) {
+      if (record) record->states.emplace_back(i, State::kVertex);
+      state_[i] = State::kRedundant;
       ++stats_.hidden_later;
     }
   }
   last_cell_ = created_.front();
+}
+
+// Edelsbrunner-Shah insertion by flips (see Insertion::kFlips). With the link facet (a, b, e)
+// of the new vertex p in table order (p on its positive side) and t the apex across, the line
+// p t meets the facet's plane inside the triangle iff orient3d(p, t, x, y) < 0 for its three
+// edges x y; one positive edge is reflex (3-2 flip if it has degree 3), two positive edges
+// make their common vertex reflex (4-1 flip if it has degree 4).
+void RegularTriangulation::insert_by_flips(std::uint32_t q, CellId c) {
+  const VertexId p = vertex_of(q);
+  const Point3& x = spheres_[q].p;
+  auto pos = [&](VertexId v) -> const Point3& { return spheres_[index_of(v)].p; };
+  if (tds_.is_infinite(c)) {
+    recone(q, {c}, nullptr);  // outside the hull: the hull flips are left to the cavity
+    ++stats_.inserted;
+    ++stats_.flip_fallbacks;
+    ++stats_.cavities;
+    return;
+  }
+  int zero[4], zeros = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& f = kFacetVertex[at(i)];
+    if (kernel::orient3d(pos(tds_.vertex(c, f[0])), pos(tds_.vertex(c, f[1])),
+                         pos(tds_.vertex(c, f[2])), x) == Sign::kZero) {
+      zero[zeros++] = i;
+    }
+  }
+  if (zeros == 0) {
+    tds_.flip14(c, p);
+    ++stats_.flip14;
+    stats_.cells_created += 4;
+    stats_.cells_destroyed += 1;
+  } else if (zeros == 1) {
+    stats_.cells_created += tds_.split_facet(c, zero[0], p).size();
+    stats_.cells_destroyed += 2;
+    ++stats_.split_facet;
+  } else if (zeros == 2) {
+    int e[2], n = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (i != zero[0] && i != zero[1]) e[n++] = i;
+    }
+    const auto made = tds_.split_edge(c, e[0], e[1], p);
+    stats_.cells_created += made.size();
+    stats_.cells_destroyed += made.size() / 2;
+    ++stats_.split_edge;
+  } else {
+    recone(q, {c}, nullptr);  // the centre of a vertex: the old vertex is hidden
+    ++stats_.inserted;
+    ++stats_.flip_fallbacks;
+    ++stats_.cavities;
+    return;
+  }
+  state_[q] = State::kVertex;
+  ++stats_.inserted;
+  std::vector<Tds3::Facet> stack;
+  auto push_star = [&](std::span<const CellId> cells) {
+    for (const CellId n : cells) {
+      const int ip = tds_.index_of(n, p);
+      if (ip >= 0) stack.push_back({n, ip});
+    }
+  };
+  push_star(tds_.incident_cells(p));
+  bool left = false;
+  while (!stack.empty()) {
+    const auto [cell, i] = stack.back();
+    stack.pop_back();
+    if (!tds_.is_live(cell) || tds_.vertex(cell, i) != p) continue;
+    const CellId d = tds_.neighbour(cell, i);
+    if (!in_conflict(d, q)) continue;
+    if (tds_.is_infinite(cell) || tds_.is_infinite(d)) {
+      left = true;
+      continue;
+    }
+    const VertexId t = tds_.vertex(d, tds_.mirror_index(cell, i));
+    const auto& f = kFacetVertex[at(i)];
+    const VertexId v[3] = {tds_.vertex(cell, f[0]), tds_.vertex(cell, f[1]),
+                           tds_.vertex(cell, f[2])};
+    Sign side[3];
+    int positive = 0;
+    bool degenerate = false;
+    for (int k = 0; k < 3; ++k) {
+      side[k] = kernel::orient3d(x, pos(t), pos(v[k]), pos(v[(k + 1) % 3]));
+      positive += side[k] == Sign::kPositive;
+      degenerate |= side[k] == Sign::kZero;
+    }
+    if (degenerate) {
+      left = true;
+      continue;
+    }
+    if (positive == 0) {
+      const auto out = tds_.flip23(cell, i);
+      push_star(out);
+      ++stats_.flip23;
+      stats_.cells_created += 3;
+      stats_.cells_destroyed += 2;
+    } else if (positive == 1) {
+      int k = 0;
+      while (side[k] != Sign::kPositive) ++k;
+      const int ia = tds_.index_of(cell, v[k]), ib = tds_.index_of(cell, v[(k + 1) % 3]);
+      if (tds_.edge_star(cell, ia, ib).size() == 3) {
+        const auto out = tds_.flip32(cell, ia, ib);
+        push_star(out);
+        ++stats_.flip32;
+        stats_.cells_created += 2;
+        stats_.cells_destroyed += 3;
+      } else {
+        left = true;
+      }
+    } else {
+      // The vertex shared by the two reflex edges k-1 and k is v[k].
+      int k = 0;
+      while (!(side[k] == Sign::kPositive && side[(k + 2) % 3] == Sign::kPositive)) ++k;
+      const VertexId w = v[k];
+      if (tds_.incident_cells(w).size() == 4) {
+        const CellId out = tds_.flip41(cell, tds_.index_of(cell, w));
+        state_[index_of(w)] = State::kRedundant;
+        ++stats_.hidden_later;
+        const CellId one[1] = {out};
+        push_star(one);
+        ++stats_.flip41;
+        stats_.cells_created += 1;
+        stats_.cells_destroyed += 4;
+      } else {
+        left = true;
+      }
+    }
+  }
+  if (left) {
+    // Some link facet may still be non-regular: rebuild the star with the cavity if so.
+    const std::vector<CellId> star = tds_.incident_cells(p);
+    bool regular = true;
+    for (const CellId n : star) {
+      regular &= !in_conflict(tds_.neighbour(n, tds_.index_of(n, p)), q);
+    }
+    if (!regular) {
+      recone(q, star, nullptr);
+      ++stats_.flip_fallbacks;
+    }
+  }
+  last_cell_ = tds_.incident_cell(p);
 }
 
 RegularTriangulation::WeightChange RegularTriangulation::raise_weight(std::uint32_t q,
@@ -493,42 +646,7 @@ RegularTriangulation::WeightChange RegularTriangulation::raise_weight(std::uint3
     if (in_conflict(c, q)) seed.push_back(c);
   }
   if (seed.empty()) return change;  // still redundant: nothing changes
-  // The region: the star (if any) and, from it, every cell the new sphere conflicts with.
-  if (visit_.size() < tds_.cell_slots())
-    visit_.resize(tds_.cell_slots() + tds_.cell_slots() / 2 + 16, 0);
-  ++epoch_;
-  const std::uint32_t in = 2 * epoch_, out = 2 * epoch_ + 1;
-  region_ = seed;
-  for (const CellId c : region_) visit_[c.value] = in;
-  for (std::size_t k = 0; k < region_.size(); ++k) {
-    for (int i = 0; i < 4; ++i) {
-      const CellId d = tds_.neighbour(region_[k], i);
-      if (visit_[d.value] == in || visit_[d.value] == out) continue;
-      const bool take = in_conflict(d, q);
-      visit_[d.value] = take ? in : out;
-      if (take) region_.push_back(d);
-    }
-  }
-  for (const CellId c : region_) change.removed.push_back(tds_.cell(c).v);
-  touched_.clear();
-  for (const CellId c : region_) {
-    for (const VertexId t : tds_.cell(c).v) touched_.push_back(t);
-  }
-  tds_.cone(region_, vertex_of(q), created_);
-  change.created = created_.size();
-  if (before != State::kVertex) {
-    change.states.emplace_back(q, before);
-    state_[q] = State::kVertex;
-  }
-  for (const VertexId t : touched_) {
-    if (t == kInfiniteVertex || tds_.incident_cell(t) != kNoCell) continue;
-    const std::uint32_t i = index_of(t);
-    if (state_[i] == State::kVertex) {
-      change.states.emplace_back(i, State::kVertex);
-      state_[i] = State::kRedundant;
-    }
-  }
-  last_cell_ = created_.front();
+  recone(q, seed, &change);
   return change;
 }
 

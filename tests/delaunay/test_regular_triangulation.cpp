@@ -541,5 +541,69 @@ TEST(RegularTriangulation, PowerDiagramQueries) {
   EXPECT_GT(unbounded, 0u);
 }
 
+// Insertion by flips gives the same triangulation as by cavities (the regular triangulation
+// is unique), on random, weighted, grid and cube-corner input, and is valid after every
+// insertion; every kind of flip occurs, and the fallback is rare on input in general position.
+TEST(RegularTriangulation, FlipsAndCavitiesAgree) {
+  auto rng = make_rng("RegularTriangulation.FlipsAndCavitiesAgree");
+  TriangulationStats total;
+  auto add = [&](const TriangulationStats& st) {
+    total.flip14 += st.flip14;
+    total.flip23 += st.flip23;
+    total.flip32 += st.flip32;
+    total.flip41 += st.flip41;
+    total.split_facet += st.split_facet;
+    total.split_edge += st.split_edge;
+    total.flip_fallbacks += st.flip_fallbacks;
+    total.inserted += st.inserted;
+  };
+  std::vector<std::vector<WeightedPoint>> inputs;
+  for (int k = 0; k < 8; ++k) inputs.push_back(random_spheres(rng, 400, k % 2 ? 0.08 : 0.0));
+  std::vector<WeightedPoint> grid;
+  for (int i = 0; i < 216; ++i) {
+    grid.push_back({{static_cast<double>(i % 6), static_cast<double>((i / 6) % 6),
+                     static_cast<double>(i / 36)},
+                    0.0});
+  }
+  inputs.push_back(grid);
+  for (auto& g : grid) g.w = 0.3;  // equal weights: the same cells, through the power test
+  inputs.push_back(grid);
+  for (const auto& s : inputs) {
+    RegularTriangulation cavity(
+        {Locator::kWalk, InsertionOrder::kBrioHilbert, 2, Insertion::kCavity});
+    cavity.insert_all(s);
+    RegularTriangulation flips(
+        {Locator::kWalk, InsertionOrder::kBrioHilbert, 2, Insertion::kFlips});
+    flips.insert_all(s);
+    ASSERT_TRUE(valid(flips));
+    EXPECT_EQ(sorted_cells(flips), sorted_cells(cavity));
+    EXPECT_EQ(redundant(flips), redundant(cavity));
+    add(flips.stats());
+  }
+  // Valid after every single insertion, with the DAG as well.
+  for (int k = 0; k < 10; ++k) {
+    const auto s = random_spheres(rng, 150, k % 2 ? 0.15 : 0.0);
+    RegularTriangulation t(
+        {k % 3 ? Locator::kWalk : Locator::kDag, InsertionOrder::kInput, 3, Insertion::kFlips});
+    for (const auto& b : s) {
+      t.insert(b);
+      ASSERT_TRUE(valid(t)) << "set " << k << " after " << t.size();
+    }
+    RegularTriangulation cavity({Locator::kWalk, InsertionOrder::kRandom, 4, Insertion::kCavity});
+    cavity.insert_all(s);
+    EXPECT_EQ(sorted_cells(t), sorted_cells(cavity));
+    add(t.stats());
+  }
+  std::cerr << "1-4 " << total.flip14 << ", 2-3 " << total.flip23 << ", 3-2 " << total.flip32
+            << ", 4-1 " << total.flip41 << ", 2-6 " << total.split_facet << ", n-2n "
+            << total.split_edge << ", fallbacks " << total.flip_fallbacks << " of "
+            << total.inserted << " insertions\n";
+  EXPECT_GT(total.flip14, 0u);
+  EXPECT_GT(total.flip23, 0u);
+  EXPECT_GT(total.flip32, 0u);
+  EXPECT_GT(total.flip41, 0u);
+  EXPECT_GT(total.split_facet + total.split_edge, 0u);
+}
+
 }  // namespace
 }  // namespace skinmesh::delaunay

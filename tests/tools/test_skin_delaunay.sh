@@ -45,6 +45,7 @@ check empty 2 "empty.xyzr: no spheres" -- "$dir/empty.xyzr"
 check only_comments 2 "comment.xyzr: no spheres" -- "$dir/comment.xyzr"
 check missing 2 "cannot open file" -- "$dir/nope.xyzr"
 check bad_order 2 "--order must be" -- "$dir/ok.xyzr" --order sideways
+check bad_insert 2 "--insert must be" -- "$dir/ok.xyzr" --insert sideways
 check bad_count 2 "--random needs a non-negative integer" -- --random -5
 check two_inputs 2 "more than one input file" -- "$dir/ok.xyzr" "$dir/ok.xyzr"
 check no_input 2 "give either an INPUT file or --random N" --
@@ -59,7 +60,7 @@ if grep -q '"valid": true' "$dir/json"; then pass=$((pass + 1)); else echo "FAIL
 
 # --write-cells: one line per finite cell, four distinct indices in range; same cells from
 # every locator and order (as sets of sorted quadruples).
-for mode in "--locate walk --order brio" "--locate dag --order random" "--locate walk --order input"; do
+for mode in "--locate walk --order brio" "--locate dag --order random" "--locate walk --order input" "--insert flips --order hilbert"; do
   # shellcheck disable=SC2086
   "$tool" --random 3000 --seed 5 $mode --json --write-cells "$dir/cells" >"$dir/json" 2>"$dir/err"
   n=$(sed -n 's/.*"finite_cells": \([0-9]*\).*/\1/p' "$dir/json")

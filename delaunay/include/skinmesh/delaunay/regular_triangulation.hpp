@@ -65,10 +65,21 @@ namespace skinmesh::delaunay {
 
 enum class Locator { kWalk, kDag };
 
+// How a sphere enters a 3-dimensional triangulation (both give the same, unique result):
+//   kCavity  the conflict region replaced by one cone (Tds3::cone): the fast path;
+//   kFlips   Edelsbrunner and Shah's algorithm: split the cell (1-4), facet (2-6) or edge
+//            (n-2n) that holds the centre, then flip non-regular link facets by 2-3, 3-2 and
+//            4-1 flips (a 4-1 flip hides a vertex). A facet whose flip would involve the
+//            infinite vertex or a zero orientation (degenerate input), or that no flip can fix
+//            yet, is left; if any remain when no flip applies, the star and the cells still in
+//            conflict are re-coned exactly as in kCavity (counted as a fallback).
+enum class Insertion { kCavity, kFlips };
+
 struct TriangulationOptions {
   Locator locator = Locator::kWalk;
   InsertionOrder order = InsertionOrder::kBrioHilbert;
   std::uint64_t seed = 0;  // for the random orders and the stochastic walk
+  Insertion insertion = Insertion::kCavity;
 };
 
 struct TriangulationStats {
@@ -77,6 +88,9 @@ struct TriangulationStats {
   std::uint64_t hidden_later = 0;  // vertices made redundant by a later sphere
   std::uint64_t cavities = 0;      // insertions by cavity retriangulation
   std::uint64_t raises = 0;        // insertions that raised the dimension
+  // Insertion::kFlips: local operations by kind, and fallbacks to a cavity.
+  std::uint64_t flip14 = 0, flip23 = 0, flip32 = 0, flip41 = 0, split_facet = 0, split_edge = 0;
+  std::uint64_t flip_fallbacks = 0;
   std::uint64_t cells_created = 0;
   std::uint64_t cells_destroyed = 0;
   std::uint64_t walk_steps = 0;
@@ -190,7 +204,8 @@ class RegularTriangulation {
   void start(std::uint32_t index);
   bool in_flat(std::uint32_t index) const;
   void raise(std::uint32_t index);
-  void fill_cavity(std::uint32_t index, CellId first_conflict);
+  void recone(std::uint32_t index, const std::vector<CellId>& seed, WeightChange* record);
+  void insert_by_flips(std::uint32_t index, CellId holder);
   bool in_conflict_flat(const Tds3::Cell& cell, CellId c, std::uint32_t q) const;
   bool flat_is_valid(std::string* why) const;
   CellId locate(std::uint32_t index, std::optional<CellId> hint);
