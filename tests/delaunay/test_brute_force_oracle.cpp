@@ -17,16 +17,10 @@
 
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/brute_force_regular.hpp"
+#include "support/test_random.hpp"
 
 namespace skinmesh::test {
 namespace {
-
-std::mt19937_64 make_rng(const char* test) {
-  std::uint64_t seed = 11;
-  if (const char* env = std::getenv("SKINMESH_TEST_SEED")) seed = std::strtoull(env, nullptr, 10);
-  std::cerr << test << ": seed=" << seed << "\n";
-  return std::mt19937_64(seed);
-}
 
 // det[b - a; c - a; d - a] exactly.
 mpq_class det3(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
@@ -110,7 +104,7 @@ mpq_class det3(const Point3& a, const Point3& b, const Point3& c, const Point3& 
 }
 
 TEST(BruteForceRegular, RandomWeightedAndUnweightedSetsTriangulateTheirHull) {
-  auto rng = make_rng("BruteForceRegular.RandomWeightedAndUnweightedSetsTriangulateTheirHull");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   std::uniform_real_distribution<double> unit(0, 1), radius(0.0, 0.6);
   int redundant_seen = 0;
   for (int set = 0; set < 24; ++set) {

@@ -15,19 +15,13 @@
 #include "skinmesh/kernel/constructions_exact.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "support/brute_force_regular.hpp"
+#include "support/test_random.hpp"
 
 namespace skinmesh::delaunay {
 namespace {
 
 using test::brute_force_regular_cells;
 using test::CellQuad;
-
-std::mt19937_64 make_rng(const char* name) {
-  std::uint64_t seed = 13;
-  if (const char* env = std::getenv("SKINMESH_TEST_SEED")) seed = std::strtoull(env, nullptr, 10);
-  std::cerr << name << ": seed=" << seed << "\n";
-  return std::mt19937_64(seed);
-}
 
 std::vector<WeightedPoint> random_spheres(std::mt19937_64& rng, std::size_t n, double max_radius) {
   std::uniform_real_distribution<double> unit(0, 1), radius(0, max_radius);
@@ -95,7 +89,7 @@ long long finite_euler(const RegularTriangulation& t) {
 }
 
 TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
-  auto rng = make_rng("RegularTriangulation.EqualsBruteForceOnSmallSets");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   int with_redundant = 0;
   for (int set = 0; set < 60; ++set) {
     const bool weighted = set % 3 != 0;
@@ -113,7 +107,7 @@ TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
 }
 
 TEST(RegularTriangulation, ValidAfterEveryInsertion) {
-  auto rng = make_rng("RegularTriangulation.ValidAfterEveryInsertion");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   for (int set = 0; set < 50; ++set) {
     const bool weighted = set % 2 == 0;
     const auto s = random_spheres(rng, 20 + rng() % 181, weighted ? 0.3 : 0.0);
@@ -182,7 +176,7 @@ TEST(RegularTriangulation, DegenerateFamilies) {
   }
   // Duplicate centres with different weights: the smaller is redundant, whichever comes first.
   {
-    auto rng = make_rng("RegularTriangulation.DegenerateFamilies.duplicates");
+    auto rng = std::mt19937_64(skinmesh::test::test_seed());
     auto s = random_spheres(rng, 20, 0.2);
     std::vector<WeightedPoint> d = s;
     for (std::size_t i = 0; i < 10; ++i) d.push_back({s[i].p, s[i].w + 0.01});
@@ -204,7 +198,7 @@ TEST(RegularTriangulation, DegenerateFamilies) {
   }
   // A large ball containing 100 small ones.
   {
-    auto rng = make_rng("RegularTriangulation.DegenerateFamilies.big-ball");
+    auto rng = std::mt19937_64(skinmesh::test::test_seed());
     auto s = random_spheres(rng, 100, 0.05);
     s.push_back({{0.5, 0.5, 0.5}, 4.0});
     RegularTriangulation t;
@@ -215,7 +209,7 @@ TEST(RegularTriangulation, DegenerateFamilies) {
 }
 
 TEST(RegularTriangulation, EveryLocatorAndOrderGivesTheSameCells) {
-  auto rng = make_rng("RegularTriangulation.EveryLocatorAndOrderGivesTheSameCells");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   for (int set = 0; set < 6; ++set) {
     const auto s = random_spheres(rng, 500, set % 2 ? 0.08 : 0.0);
     std::vector<CellQuad> reference;
@@ -237,7 +231,7 @@ TEST(RegularTriangulation, EveryLocatorAndOrderGivesTheSameCells) {
 }
 
 TEST(RegularTriangulation, HundredThousandRandomPoints) {
-  auto rng = make_rng("RegularTriangulation.HundredThousandRandomPoints");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   const auto s = random_spheres(rng, 100000, 0.0);
   RegularTriangulation t;
   t.insert_all(s);
@@ -326,7 +320,7 @@ TEST(RegularTriangulation, OneTwoAndThreeBalls) {
 }
 
 TEST(RegularTriangulation, CollinearThenOffTheLineThenOffThePlane) {
-  auto rng = make_rng("RegularTriangulation.CollinearThenOffTheLineThenOffThePlane");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   std::uniform_int_distribution<int> grid(-64, 64);
   std::uniform_real_distribution<double> radius(0, 3);
   for (int set = 0; set < 20; ++set) {
@@ -359,7 +353,7 @@ TEST(RegularTriangulation, CollinearThenOffTheLineThenOffThePlane) {
 }
 
 TEST(RegularTriangulation, CoplanarPoints) {
-  auto rng = make_rng("RegularTriangulation.CoplanarPoints");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   std::uniform_int_distribution<int> grid(-1000, 1000);
   std::uniform_real_distribution<double> radius(0, 40);
   for (const std::size_t n : {std::size_t{40}, std::size_t{500}}) {
@@ -393,7 +387,7 @@ TEST(RegularTriangulation, CoplanarPoints) {
 // Raising a weight gives the triangulation of the raised weights (unique: compared with one
 // built from scratch), and undoing restores the same cells and states, in reverse order too.
 TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
-  auto rng = make_rng("RegularTriangulation.RaisingAWeightAndUndoingIt");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   std::uniform_real_distribution<double> factor(1.0, 3.0), extra(0.0, 0.01);
   for (int set = 0; set < 6; ++set) {
     auto s = random_spheres(rng, 300, 0.1);
@@ -447,7 +441,7 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
 // hull ray points away from the finite apex; a bounded power cell is a closed polytope
 // (V - E + F = 2), a hull vertex's is unbounded.
 TEST(RegularTriangulation, PowerDiagramQueries) {
-  auto rng = make_rng("RegularTriangulation.PowerDiagramQueries");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   const auto s = random_spheres(rng, 80, 0.3);
   RegularTriangulation t;
   t.insert_all(s);
@@ -545,7 +539,7 @@ TEST(RegularTriangulation, PowerDiagramQueries) {
 // is unique), on random, weighted, grid and cube-corner input, and is valid after every
 // insertion; every kind of flip occurs, and the fallback is rare on input in general position.
 TEST(RegularTriangulation, FlipsAndCavitiesAgree) {
-  auto rng = make_rng("RegularTriangulation.FlipsAndCavitiesAgree");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   TriangulationStats total;
   auto add = [&](const TriangulationStats& st) {
     total.flip14 += st.flip14;

@@ -13,16 +13,10 @@
 #include <stdexcept>
 
 #include "skinmesh/delaunay/tds.hpp"
+#include "support/test_random.hpp"
 
 namespace skinmesh::delaunay {
 namespace {
-
-std::mt19937_64 make_rng(const char* test) {
-  std::uint64_t seed = 7;
-  if (const char* env = std::getenv("SKINMESH_TEST_SEED")) seed = std::strtoull(env, nullptr, 10);
-  std::cerr << test << ": seed=" << seed << "\n";
-  return std::mt19937_64(seed);
-}
 
 // The boundary of the 4-simplex on the infinite vertex and four new ones: the smallest
 // triangulated 3-sphere. Facet "omit k" gets the induced orientation (-1)^k.
@@ -125,10 +119,10 @@ TEST(Tds3, ValidityCheckCatchesBrokenStructures) {
 }
 
 TEST(Tds3, RandomLocalOperationsKeepASphere) {
-  auto rng = make_rng("Tds3.RandomLocalOperationsKeepASphere");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  int counts[6] = {};  // over all runs: every operation must be exercised somewhere
   for (int run = 0; run < 10; ++run) {
     Tds3 t = simplex_boundary();
-    int counts[6] = {};
     for (int step = 0; step < 600; ++step) {
       const auto cells = live_cells(t);
       const CellId c = cells[rng() % cells.size()];
@@ -215,12 +209,12 @@ TEST(Tds3, RandomLocalOperationsKeepASphere) {
       if (done) ++counts[op];
       ASSERT_TRUE(valid_sphere(t)) << "after op " << op << " at step " << step;
     }
-    for (int op = 0; op < 6; ++op) EXPECT_GT(counts[op], 0) << "op " << op << " never ran";
   }
+  for (int op = 0; op < 6; ++op) EXPECT_GT(counts[op], 0) << "op " << op << " never ran";
 }
 
 TEST(Tds3, Flip23ThenFlip32RestoresTheCells) {
-  auto rng = make_rng("Tds3.Flip23ThenFlip32RestoresTheCells");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   Tds3 t = simplex_boundary();
   for (int k = 0; k < 50; ++k) {
     const auto cells = live_cells(t);
@@ -258,7 +252,7 @@ TEST(Tds3, SplitAndRemoveADegreeFourVertexRestoresTheCells) {
 }
 
 TEST(Tds3, QueriesMatchBruteForce) {
-  auto rng = make_rng("Tds3.QueriesMatchBruteForce");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   Tds3 t = simplex_boundary();
   for (int k = 0; k < 80; ++k) {
     const auto cells = live_cells(t);

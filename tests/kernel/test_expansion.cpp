@@ -10,6 +10,7 @@
 #include <random>
 
 #include "detail/expansion.hpp"
+#include "support/test_random.hpp"
 
 namespace skinmesh::kernel::detail {
 namespace {
@@ -51,15 +52,6 @@ mpq_class exact_value(const Expansion& e) {
   return ::testing::AssertionSuccess();
 }
 
-// A seeded engine; SKINMESH_TEST_SEED overrides the fixed default, and the seed is printed so
-// that any failure can be replayed.
-std::mt19937_64 make_rng(const char* test) {
-  std::uint64_t seed = 20261213;
-  if (const char* env = std::getenv("SKINMESH_TEST_SEED")) seed = std::strtoull(env, nullptr, 10);
-  std::cerr << test << ": seed=" << seed << "\n";
-  return std::mt19937_64(seed);
-}
-
 // A random double with a random exponent in [lo, hi] and random sign.
 double random_double(std::mt19937_64& rng, int lo, int hi) {
   std::uniform_int_distribution<int> ex(lo, hi);
@@ -69,7 +61,7 @@ double random_double(std::mt19937_64& rng, int lo, int hi) {
 }
 
 TEST(Expansion, TwoSumTwoDiffTwoProductAreExact) {
-  auto rng = make_rng("Expansion.TwoSumTwoDiffTwoProductAreExact");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   for (int i = 0; i < 20000; ++i) {
     const double a = random_double(rng, -60, 60), b = random_double(rng, -60, 60);
     double x, y;
@@ -84,7 +76,7 @@ TEST(Expansion, TwoSumTwoDiffTwoProductAreExact) {
 }
 
 TEST(Expansion, RandomExpressionsAreExactAndWellFormed) {
-  auto rng = make_rng("Expansion.RandomExpressionsAreExactAndWellFormed");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   for (int trial = 0; trial < 3000; ++trial) {
     // Build expansions from exact differences, as the predicates do, then combine them.
     Expansion e[4];
@@ -127,7 +119,7 @@ TEST(Expansion, SignSurvivesCatastrophicCancellation) {
 // Long expansions (components spread over the exponent range) spill from the inline buffer to
 // the heap; sums, products, copies and moves keep the exact value.
 TEST(Expansion, LongExpansionsStayExact) {
-  auto rng = make_rng("Expansion.LongExpansionsStayExact");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   Expansion acc;
   mpq_class q = 0;
   for (int i = 0; i < 30; ++i) {

@@ -11,16 +11,10 @@
 #include <sstream>
 
 #include "skinmesh/skin/sphere_io.hpp"
+#include "support/test_random.hpp"
 
 namespace skinmesh::skin {
 namespace {
-
-std::mt19937_64 make_rng(const char* name) {
-  std::uint64_t seed = 17;
-  if (const char* env = std::getenv("SKINMESH_TEST_SEED")) seed = std::strtoull(env, nullptr, 10);
-  std::cerr << name << ": seed=" << seed << "\n";
-  return std::mt19937_64(seed);
-}
 
 std::vector<WeightedPoint> read(const std::string& text) {
   std::istringstream in(text);
@@ -37,7 +31,7 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Xyzr, DoublesRoundTripExactly) {
-  auto rng = make_rng("Xyzr.DoublesRoundTripExactly");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   std::uniform_real_distribution<double> exponent(-300, 300), unit(-1, 1);
   std::vector<WeightedPoint> s(500);
   std::ostringstream text;
@@ -93,7 +87,7 @@ void must_not_crash(const std::string& bytes) {
 }
 
 TEST(Xyzr, FuzzRandomAndMutatedBytes) {
-  auto rng = make_rng("Xyzr.FuzzRandomAndMutatedBytes");
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
   const std::string valid = "0.5 1.25 -3 1.7\n# c\n2 2 2 0\n1e-3 -1e3 4 2.5 # x\n";
   const std::string alphabet = "0123456789.eE+- \t\n#naifNAIF\r\x01\xff";
   for (int trial = 0; trial < 20000; ++trial) {
