@@ -368,8 +368,10 @@ CellId RegularTriangulation::descend_dag(std::uint32_t q) {
       break;
     }
   }
+  std::uint64_t depth = 0;
   while (!tds_.is_live(c)) {
     ++stats_.dag_steps;
+    ++depth;
     const auto kids = tds_.children(c);
     CellId next = kids.front();
     for (const CellId k : kids) {
@@ -380,6 +382,7 @@ CellId RegularTriangulation::descend_dag(std::uint32_t q) {
     }
     c = next;
   }
+  stats_.dag_max_depth = std::max(stats_.dag_max_depth, depth);
   return c;
 }
 

@@ -95,6 +95,7 @@ struct TriangulationStats {
   std::uint64_t cells_destroyed = 0;
   std::uint64_t walk_steps = 0;
   std::uint64_t dag_steps = 0;
+  std::uint64_t dag_max_depth = 0;  // the longest descent from a root to a live cell
 };
 
 class RegularTriangulation {
