@@ -435,6 +435,37 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
   EXPECT_THROW(flat.raise_weight(0, 2), std::logic_error);
 }
 
+// Insertion with a hint cell (the epsilon-sampling mesher inserts next to a known edge): the
+// same triangulation, and a walk that starts next to the point is short.
+TEST(RegularTriangulation, InsertionWithAHintCell) {
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  const auto s = random_spheres(rng, 2000, 0.02);
+  RegularTriangulation base({Locator::kWalk, InsertionOrder::kInput, 1});
+  base.insert_all(std::span(s).first(1500));
+  RegularTriangulation hinted = base, plain = base;
+  std::uint64_t hinted_steps = 0, plain_steps = 0;
+  for (std::size_t i = 1500; i < s.size(); ++i) {
+    // A cell at a vertex near the new centre: the nearest earlier centre, found by brute force.
+    std::uint32_t nearest = 0;
+    for (std::uint32_t j = 0; j < i; ++j) {
+      if (squared_distance(s[j].p, s[i].p) < squared_distance(s[nearest].p, s[i].p) &&
+          hinted.state(j) == RegularTriangulation::State::kVertex) {
+        nearest = j;
+      }
+    }
+    const auto before_h = hinted.stats().walk_steps, before_p = plain.stats().walk_steps;
+    hinted.insert(s[i], hinted.tds().incident_cell(RegularTriangulation::vertex_of(nearest)));
+    plain.insert(s[i], plain.tds().incident_cell(RegularTriangulation::vertex_of(0)));
+    hinted_steps += hinted.stats().walk_steps - before_h;
+    plain_steps += plain.stats().walk_steps - before_p;
+  }
+  EXPECT_TRUE(valid(hinted));
+  EXPECT_EQ(sorted_cells(hinted), sorted_cells(plain));
+  std::cerr << "walk steps with a near hint " << hinted_steps << ", from a far cell " << plain_steps
+            << "\n";
+  EXPECT_LT(hinted_steps * 3, plain_steps);
+}
+
 // The power diagram queries, checked exactly: every power vertex (exact orthosphere of its
 // cell) is at equal power from its four spheres and not closer than orthogonal to any other;
 // a dual power edge is perpendicular to its facet (exactly, from exact orthocentres) and a
