@@ -284,16 +284,19 @@ bool RegularTriangulation::in_conflict_flat(const Tds3::Cell& cell, CellId c,
   }
 }
 
-bool RegularTriangulation::contains_closure(CellId c, std::uint32_t q) const {
+// Which side of facet i of c the point p lies on: positive on the side of v_i (the cell's
+// side), negative across. Facet i must be finite.
+Sign RegularTriangulation::facet_side(CellId c, int i, const Point3& p) const {
   const Tds3::Cell& cell = tds_.cell(c);
-  const Point3& p = spheres_[q].p;
+  const auto& f = kFacetVertex[at(i)];
+  return kernel::orient3d(spheres_[index_of(cell.v[at(f[0])])].p,
+                          spheres_[index_of(cell.v[at(f[1])])].p,
+                          spheres_[index_of(cell.v[at(f[2])])].p, p);
+}
+
+bool RegularTriangulation::contains_closure(CellId c, std::uint32_t q) const {
   for (int i = 0; i < 4; ++i) {
-    const auto& f = kFacetVertex[at(i)];
-    if (kernel::orient3d(spheres_[index_of(cell.v[at(f[0])])].p,
-                         spheres_[index_of(cell.v[at(f[1])])].p,
-                         spheres_[index_of(cell.v[at(f[2])])].p, p) == Sign::kNegative) {
-      return false;
-    }
+    if (facet_side(c, i, spheres_[q].p) == Sign::kNegative) return false;
   }
   return true;
 }
@@ -315,17 +318,13 @@ CellId RegularTriangulation::walk_from(std::uint32_t q, CellId c, std::uint64_t&
   for (std::uint64_t step = 0; step < limit; ++step) {
     if (steps) ++*steps;
     if (tds_.is_infinite(c)) return c;
-    const Tds3::Cell& cell = tds_.cell(c);
     const int start = static_cast<int>(next_random(rng) & 3u);
     bool moved = false;
     for (int k = 0; k < 4 && !moved; ++k) {
       const int i = (start + k) & 3;
       const CellId next = tds_.neighbour(c, i);
       if (next == previous) continue;
-      const auto& f = kFacetVertex[at(i)];
-      if (kernel::orient3d(spheres_[index_of(cell.v[at(f[0])])].p,
-                           spheres_[index_of(cell.v[at(f[1])])].p,
-                           spheres_[index_of(cell.v[at(f[2])])].p, p) == Sign::kNegative) {
+      if (facet_side(c, i, p) == Sign::kNegative) {
         previous = c;
         c = next;
         moved = true;
@@ -355,11 +354,7 @@ CellId RegularTriangulation::descend_dag(std::uint32_t q) {
   auto qualifies = [&](CellId x) {
     const int inf = tds_.index_of(x, kInfiniteVertex);
     if (inf < 0) return contains_closure(x, q);
-    const Tds3::Cell& cell = tds_.cell(x);
-    const auto& f = kFacetVertex[at(inf)];
-    return kernel::orient3d(spheres_[index_of(cell.v[at(f[0])])].p,
-                            spheres_[index_of(cell.v[at(f[1])])].p,
-                            spheres_[index_of(cell.v[at(f[2])])].p, p) == Sign::kPositive;
+    return facet_side(x, inf, p) == Sign::kPositive;  // beyond the hull facet
   };
   CellId c = roots_[0];
   for (const CellId r : roots_) {
@@ -509,11 +504,7 @@ void RegularTriangulation::insert_by_flips(std::uint32_t q, CellId c) {
   }
   int zero[4], zeros = 0;
   for (int i = 0; i < 4; ++i) {
-    const auto& f = kFacetVertex[at(i)];
-    if (kernel::orient3d(pos(tds_.vertex(c, f[0])), pos(tds_.vertex(c, f[1])),
-                         pos(tds_.vertex(c, f[2])), x) == Sign::kZero) {
-      zero[zeros++] = i;
-    }
+    if (facet_side(c, i, x) == Sign::kZero) zero[zeros++] = i;
   }
   if (zeros == 0) {
     tds_.flip14(c, p);

@@ -19,8 +19,9 @@ namespace skinmesh::delaunay {
 namespace {
 
 // The boundary of the 4-simplex on the infinite vertex and four new ones: the smallest
-// triangulated 3-sphere. Facet "omit k" gets the induced orientation (-1)^k.
-Tds3 simplex_boundary() {
+// triangulated 3-sphere. Facet "omit k" gets the induced orientation (-1)^k; `invert_last`
+// gets it wrong on purpose, `linked` false leaves the neighbours unset (for the validity tests).
+Tds3 simplex_boundary(bool invert_last = false, bool linked = true) {
   Tds3 t;
   std::array<VertexId, 5> v = {kInfiniteVertex, t.add_vertex(), t.add_vertex(), t.add_vertex(),
                                t.add_vertex()};
@@ -30,9 +31,10 @@ Tds3 simplex_boundary() {
     for (int m = 0, n = 0; m < 5; ++m) {
       if (m != k) q[static_cast<std::size_t>(n++)] = v[static_cast<std::size_t>(m)];
     }
-    if (k % 2 == 1) std::swap(q[0], q[1]);
+    if (k % 2 == 1 || (invert_last && k == 4)) std::swap(q[0], q[1]);
     c[static_cast<std::size_t>(k)] = t.create_cell(q);
   }
+  if (!linked) return t;
   for (std::size_t k = 0; k < 5; ++k) {
     for (std::size_t m = k + 1; m < 5; ++m) {
       t.link(c[k], t.index_of(c[k], v[m]), c[m], t.index_of(c[m], v[k]));
@@ -94,27 +96,11 @@ TEST(Tds3, SimplexBoundaryIsAValidSphere) {
 }
 
 TEST(Tds3, ValidityCheckCatchesBrokenStructures) {
-  // The same complex with one cell inverted: orientations no longer match across facets.
-  Tds3 t;
-  std::array<VertexId, 5> v = {kInfiniteVertex, t.add_vertex(), t.add_vertex(), t.add_vertex(),
-                               t.add_vertex()};
-  std::array<CellId, 5> c;
-  for (int k = 0; k < 5; ++k) {
-    std::array<VertexId, 4> q;
-    for (int m = 0, n = 0; m < 5; ++m) {
-      if (m != k) q[static_cast<std::size_t>(n++)] = v[static_cast<std::size_t>(m)];
-    }
-    if (k % 2 == 1 || k == 4) std::swap(q[0], q[1]);  // k == 4 inverted on purpose
-    c[static_cast<std::size_t>(k)] = t.create_cell(q);
-  }
   std::string why;
-  EXPECT_FALSE(t.is_valid(&why));  // unlinked neighbours
-  for (std::size_t k = 0; k < 5; ++k) {
-    for (std::size_t m = k + 1; m < 5; ++m) {
-      t.link(c[k], t.index_of(c[k], v[m]), c[m], t.index_of(c[m], v[k]));
-    }
-  }
-  EXPECT_FALSE(t.is_valid(&why));
+  EXPECT_FALSE(simplex_boundary(false, false).is_valid(&why));  // unlinked neighbours
+  EXPECT_NE(why.find("neighbour"), std::string::npos) << why;
+  // One cell inverted: orientations no longer match across its facets.
+  EXPECT_FALSE(simplex_boundary(true).is_valid(&why));
   EXPECT_NE(why.find("orientation"), std::string::npos) << why;
 }
 

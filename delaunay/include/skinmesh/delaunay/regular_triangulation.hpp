@@ -215,6 +215,7 @@ class RegularTriangulation {
                    std::uint64_t* steps) const;
   CellId descend_dag(std::uint32_t index);
   bool contains_closure(CellId c, std::uint32_t q) const;
+  Sign facet_side(CellId c, int i, const Point3& p) const;
   void release_scratch();
 
   TriangulationOptions options_;
