@@ -435,6 +435,28 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
   EXPECT_THROW(flat.raise_weight(0, 2), std::logic_error);
 }
 
+// Scaling every centre by 2^k and every weight by 2^2k is exact in binary floating point and
+// leaves the regular triangulation unchanged; at 2^-300 and 2^+300 the filters cannot decide
+// (their scale windows) and the exact stages carry the whole construction.
+TEST(RegularTriangulation, InvariantUnderExactScalingToHugeAndTinyCoordinates) {
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  const auto s = random_spheres(rng, 300, 0.1);
+  RegularTriangulation reference;
+  reference.insert_all(s);
+  for (const int k : {-300, -60, 60, 300}) {
+    std::vector<WeightedPoint> scaled = s;
+    for (auto& b : scaled) {
+      b.p = {std::ldexp(b.p.x, k), std::ldexp(b.p.y, k), std::ldexp(b.p.z, k)};
+      b.w = std::ldexp(b.w, 2 * k);
+    }
+    RegularTriangulation t;
+    t.insert_all(scaled);
+    EXPECT_TRUE(valid(t)) << "scale 2^" << k;
+    EXPECT_EQ(sorted_cells(t), sorted_cells(reference)) << "scale 2^" << k;
+    EXPECT_EQ(redundant(t), redundant(reference)) << "scale 2^" << k;
+  }
+}
+
 // Insertion with a hint cell (the epsilon-sampling mesher inserts next to a known edge): the
 // same triangulation, and a walk that starts next to the point is short.
 TEST(RegularTriangulation, InsertionWithAHintCell) {
