@@ -121,8 +121,11 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
     return std::find(old_cells.begin(), old_cells.end(), c) != old_cells.end();
   };
   // The boundary of the old region: facets whose other side is outside it.
-  std::vector<FacetSlot> boundary;
-  std::vector<std::pair<CellId, int>> outside;  // the cell and facet across each boundary facet
+  // Scratch vectors kept per thread: replace() runs once per flip, and allocation dominated it.
+  thread_local std::vector<FacetSlot> boundary;
+  thread_local std::vector<std::pair<CellId, int>> outside;  // the cell, facet across each
+  boundary.clear();
+  outside.clear();
   for (const CellId c : old_cells) {
     for (int i = 0; i < 4; ++i) {
       const CellId d = neighbour(c, i);
@@ -132,7 +135,8 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
       outside.emplace_back(d, mirror_index(c, i));
     }
   }
-  std::vector<FacetSlot> slots;
+  thread_local std::vector<FacetSlot> slots;
+  slots.clear();
   slots.reserve(4 * new_cells.size());
   for (std::size_t a = 0; a < new_cells.size(); ++a) {
     const Cell probe{new_cells[a], {}};
@@ -156,8 +160,10 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
     std::uint32_t b;  // new cell, or boundary entry
     int j;
   };
-  std::vector<Link> links;
-  std::vector<unsigned char> boundary_used(boundary.size(), 0);
+  thread_local std::vector<Link> links;
+  thread_local std::vector<unsigned char> boundary_used;
+  links.clear();
+  boundary_used.assign(boundary.size(), 0);
   for (std::size_t s = 0; s < slots.size();) {
     std::size_t e = s + 1;
     while (e < slots.size() && slots[e].key.v == slots[s].key.v) ++e;
@@ -186,7 +192,8 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
   }
 
   // Commit.
-  std::vector<VertexId> old_vertices;
+  thread_local std::vector<VertexId> old_vertices;
+  old_vertices.clear();
   for (const CellId c : old_cells) {
     for (const VertexId v : cells_[c.value].v) old_vertices.push_back(v);
     kill_cell(c);
