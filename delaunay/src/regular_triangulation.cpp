@@ -55,6 +55,7 @@ void RegularTriangulation::release_scratch() {
   visit_ = {};
   epoch_ = 0;
   region_ = {};
+  boundary_ = {};
   created_ = {};
   touched_ = {};
   tds_.shrink_to_fit();
@@ -462,11 +463,15 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
     }
   }
   touched_.clear();
+  boundary_.clear();
   for (const CellId r : region_) {
     if (record) record->removed.push_back(tds_.cell(r).v);
-    for (const VertexId t : tds_.cell(r).v) touched_.push_back(t);
+    for (int i = 0; i < 4; ++i) {
+      touched_.push_back(tds_.vertex(r, i));
+      if (visit_[tds_.neighbour(r, i).value] != in) boundary_.push_back({r, i});
+    }
   }
-  tds_.cone(region_, vertex_of(q), created_);
+  tds_.cone(region_, boundary_, vertex_of(q), created_);
   stats_.cells_created += created_.size();
   stats_.cells_destroyed += region_.size();
   if (record) record->created = created_.size();

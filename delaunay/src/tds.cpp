@@ -54,14 +54,6 @@ VertexId Tds3::add_vertex() {
   return VertexId{static_cast<std::uint32_t>(vertex_cell_.size() - 1)};
 }
 
-int Tds3::index_of(CellId c, VertexId v) const {
-  const Cell& cl = cells_[c.value];
-  for (int i = 0; i < 4; ++i) {
-    if (cl.v[at(i)] == v) return i;
-  }
-  return -1;
-}
-
 CellId Tds3::allocate_cell() {
   CellId c;
   if (!free_.empty()) {
@@ -226,16 +218,10 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
   return ids;
 }
 
-void Tds3::cone(std::span<const CellId> region, VertexId p, std::vector<CellId>& created) {
+void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, VertexId p,
+                std::vector<CellId>& created) {
   created.clear();
-  if (mark_.size() < cells_.size()) mark_.resize(cells_.size() + cells_.size() / 2 + 16, 0);
-  if (++epoch_ == 0) {
-    std::fill(mark_.begin(), mark_.end(), 0);
-    epoch_ = 1;
-  }
-  for (const CellId c : region) mark_[c.value] = epoch_;
-  // Boundary facets: (region cell, facet index) whose neighbour lies outside the region. The
-  // new cells are allocated after the region dies, so copy what is needed first.
+  // The new cells are allocated after the region dies, so copy what is needed first.
   struct Boundary {
     std::array<VertexId, 4> v;
     int facet;
@@ -244,14 +230,11 @@ void Tds3::cone(std::span<const CellId> region, VertexId p, std::vector<CellId>&
   };
   thread_local std::vector<Boundary> boundary;
   boundary.clear();
-  for (const CellId c : region) {
-    for (int i = 0; i < 4; ++i) {
-      const CellId d = neighbour(c, i);
-      if (mark_[d.value] == epoch_) continue;
-      Boundary b{cells_[c.value].v, i, d, mirror_index(c, i)};
-      b.v[at(i)] = p;
-      boundary.push_back(b);
-    }
+  for (const Facet& f : facets) {
+    Boundary b{cells_[f.cell.value].v, f.index, neighbour(f.cell, f.index),
+               mirror_index(f.cell, f.index)};
+    b.v[at(f.index)] = p;
+    boundary.push_back(b);
   }
   for (const CellId c : region) {
     for (const VertexId v : cells_[c.value].v) vertex_cell_[v.value] = kNoCell;
@@ -584,14 +567,12 @@ void Tds3::shrink_to_fit() {
   free_.shrink_to_fit();
   vertex_cell_.shrink_to_fit();
   edge_table_ = {};
-  mark_ = {};
-  epoch_ = 0;
 }
 
 std::size_t Tds3::bytes() const {
   return cells_.capacity() * sizeof(Cell) + live_.capacity() + free_.capacity() * sizeof(CellId) +
          vertex_cell_.capacity() * sizeof(CellId) + edge_table_.capacity() * sizeof(EdgeSlot) +
-         mark_.capacity() * sizeof(std::uint32_t) + history_bytes();
+         history_bytes();
 }
 
 }  // namespace skinmesh::delaunay

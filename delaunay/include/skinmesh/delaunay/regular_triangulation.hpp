@@ -235,6 +235,7 @@ class RegularTriangulation {
   std::vector<std::uint32_t> visit_;
   std::uint32_t epoch_ = 0;
   std::vector<CellId> region_, created_;
+  std::vector<Tds3::Facet> boundary_;
   std::vector<VertexId> touched_;
 };
 

@@ -101,7 +101,13 @@ class Tds3 {
     return static_cast<int>(cells_[c.value].n[static_cast<std::size_t>(i)] & 3u);
   }
   // The local index of v in c, or -1.
-  int index_of(CellId c, VertexId v) const;
+  int index_of(CellId c, VertexId v) const {
+    const Cell& cl = cells_[c.value];
+    for (int i = 0; i < 4; ++i) {
+      if (cl.v[static_cast<std::size_t>(i)] == v) return i;
+    }
+    return -1;
+  }
   bool has_vertex(CellId c, VertexId v) const { return index_of(c, v) >= 0; }
   bool is_infinite(CellId c) const { return has_vertex(c, kInfiniteVertex); }
 
@@ -146,7 +152,10 @@ class Tds3 {
   // region cell with its apex across a boundary facet replaced by p, so orientations carry
   // over. Unchecked (the fast path of insertion; the tests check its results exhaustively);
   // `created` receives the new cells.
-  void cone(std::span<const CellId> region, VertexId p, std::vector<CellId>& created);
+  // `boundary` lists the region's boundary facets (region cell, index of the facet), as the
+  // caller found them while growing the region.
+  void cone(std::span<const CellId> region, std::span<const Facet> boundary, VertexId p,
+            std::vector<CellId>& created);
 
   // Raising the dimension of a suspended lower-dimensional triangulation (see
   // regular_triangulation.hpp): `top` is renamed `p` everywhere; then every cell that holds
@@ -205,8 +214,6 @@ class Tds3 {
     int facet;
   };
   std::vector<EdgeSlot> edge_table_;
-  std::vector<std::uint32_t> mark_;
-  std::uint32_t epoch_ = 0;
 
   std::vector<Cell> cells_;
   std::vector<unsigned char> live_;
