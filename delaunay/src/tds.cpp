@@ -562,8 +562,12 @@ std::size_t Tds3::history_bytes() const {
 }
 
 void Tds3::shrink_to_fit() {
-  cells_.shrink_to_fit();
-  live_.shrink_to_fit();
+  // Copying the cells costs as much as a few percent of a construction: only when the slack
+  // is worth it.
+  if (cells_.capacity() > cells_.size() + cells_.size() / 16) {
+    cells_.shrink_to_fit();
+    live_.shrink_to_fit();
+  }
   free_.shrink_to_fit();
   vertex_cell_.shrink_to_fit();
   edge_table_ = {};
