@@ -8,12 +8,13 @@
 // triangulation is the regular triangulation of the perturbed weights: one answer for every
 // input, whatever the insertion order or the locator.
 //
-// Insertion (this version). A new sphere p is located (a cell whose orthosphere p conflicts
-// with), and if it conflicts with none it is redundant and recorded as such. Otherwise the cells
-// in conflict with p -- connected, and star-shaped from p in the lifted sense -- are replaced by
-// the cone from p over the boundary of their union: the composite of the 1-4, 2-3, 3-2 and 4-1
-// flips that Edelsbrunner and Shah's algorithm would perform, done as one Tds3::replace. A
-// vertex all of whose cells conflict with p drops out: it becomes redundant (the 4-1 flips).
+// Insertion. A new sphere p is located (a cell whose orthosphere p conflicts with), and if it
+// conflicts with none it is redundant and recorded as such. Otherwise, by default
+// (Insertion::kCavity), the cells in conflict with p -- connected, and star-shaped from p in the
+// lifted sense -- are replaced by the cone from p over the boundary of their union
+// (Tds3::cone): the composite of the 1-4, 2-3, 3-2 and 4-1 flips that Edelsbrunner and Shah's
+// algorithm performs, which Insertion::kFlips performs one by one (see there). A vertex all of
+// whose cells conflict with p drops out: it becomes redundant (the 4-1 flips).
 // Conflict with an infinite cell (the hull facet f = abc seen from outside) means p lies
 // strictly beyond f, or on its plane and closer than orthogonal to the smallest orthosphere of
 // a, b, c (the 4-point power test), as in Devillers and Teillaud.
