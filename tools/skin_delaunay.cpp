@@ -8,7 +8,7 @@
 
 #include "cli.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
-#include "skinmesh/skin/sphere_io.hpp"
+#include "skinmesh/skin/molecule_io.hpp"
 
 namespace {
 
@@ -20,7 +20,14 @@ constexpr const char* kHelp = R"(usage: skin-delaunay INPUT [options]
 The regular (weighted Delaunay) triangulation of spheres, exact and unique for any input
 (ties broken by a symbolic perturbation keyed by the input index).
 
-INPUT            an .xyzr file: "x y z r" per line, # comments; the weight is r*r
+INPUT            .xyzr ("x y z r" per line, # comments; the weight is r*r), .pqr (radius from
+                 the file) or .pdb/.ent (radius from a table); molecules get the thesis's
+                 molecular skin radius sqrt(2) * (r_vdw + probe)
+--probe P        probe radius for molecules, default 1.4 (A); 0 for van der Waals balls
+--radius-scale F default sqrt(2); 1 for van der Waals balls
+--radii T        bondi (default) or rowland-taylor
+--model N        the PDB model to read (default: the first)
+--hydrogens      keep hydrogens; --waters  keep waters
 --random N       N random spheres instead: centres uniform in the unit cube, radii uniform
                  in [0, 0.5 N^(-1/3)] (about half the mean spacing); --seed S (default 1)
 --unweighted     ignore the radii (Delaunay triangulation of the centres)
@@ -49,6 +56,7 @@ int main(int argc, char** argv) {
   bool unweighted = false, check = false, json = false, random = false;
   unsigned long long n_random = 0, seed = 1;
   d::TriangulationOptions options;
+  skin::MoleculeOptions molecule;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -91,9 +99,34 @@ int main(int argc, char** argv) {
         cli::usage_error(kTool, "--order must be input, random, hilbert or brio, got '" + v + "'");
     } else if (a == "--insert") {
       const std::string v = value();
-      if (v == "cavity") options.insertion = d::Insertion::kCavity;
-      else if (v == "flips") options.insertion = d::Insertion::kFlips;
-      else cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
+      if (v == "cavity")
+        options.insertion = d::Insertion::kCavity;
+      else if (v == "flips")
+        options.insertion = d::Insertion::kFlips;
+      else
+        cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
+    } else if (a == "--probe" || a == "--radius-scale") {
+      const std::string v = value();
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0) {
+        cli::usage_error(kTool, a + " needs a non-negative number, got '" + v + "'");
+      }
+      (a == "--probe" ? molecule.probe : molecule.radius_scale) = x;
+    } else if (a == "--radii") {
+      const std::string v = value();
+      if (v == "bondi")
+        molecule.table = skin::RadiusTable::kBondi;
+      else if (v == "rowland-taylor")
+        molecule.table = skin::RadiusTable::kRowlandTaylor;
+      else
+        cli::usage_error(kTool, "--radii must be bondi or rowland-taylor, got '" + v + "'");
+    } else if (a == "--model") {
+      molecule.model = static_cast<int>(cli::parse_count(kTool, a, value()));
+    } else if (a == "--hydrogens") {
+      molecule.hydrogens = true;
+    } else if (a == "--waters") {
+      molecule.waters = true;
     } else if (a == "--write-cells") {
       cells_path = value();
     } else if (!a.empty() && a[0] == '-') {
@@ -122,7 +155,13 @@ int main(int argc, char** argv) {
     }
   } else {
     try {
-      spheres = skin::read_xyzr_file(input);
+      skin::MoleculeReport report;
+      spheres = skin::read_spheres_file(input, molecule, &report);
+      for (const auto& w : report.warnings) std::cerr << kTool << ": warning: " << w << "\n";
+      if (report.duplicates_removed > 0) {
+        std::cerr << kTool << ": " << report.duplicates_removed
+                  << " exactly duplicated atoms kept once\n";
+      }
     } catch (const skin::InputError& e) {
       std::cerr << kTool << ": " << e.what() << "\n";
       return 2;

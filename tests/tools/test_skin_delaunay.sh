@@ -31,6 +31,19 @@ printf '0 0 0 1e200\n' >"$dir/huge_radius.xyzr"
 printf '# only a comment\n' >"$dir/comment.xyzr"
 printf '0 0 0 1\n1 0 0 1\n2 0 0 1\n' >"$dir/line.xyzr"
 
+pdbline() { printf '%-6s%5d %-4s %-3s A%4d    %8.3f%8.3f%8.3f  1.00  0.00          %2s\n' "$@"; }
+{ pdbline ATOM 1 " N" ALA 1 0 0 0 N; pdbline ATOM 2 " CA" ALA 1 1.5 0 0 C; pdbline ATOM 3 " C" ALA 1 1.5 1.5 0 C
+  pdbline ATOM 4 " O" ALA 1 0 1.5 1.5 O; pdbline ATOM 5 " H" ALA 1 0.5 0.5 0.5 H; } >"$dir/mol.pdb"
+{ pdbline ATOM 1 " N" ALA 1 0 0 0 N; printf 'ATOM      2  CA  ALA A   1       1.500   x.000   0.000  1.00  0.00           C\n'; } >"$dir/bad.pdb"
+printf 'ATOM 1 N ALA 1 0 0 0 -0.3 1.85\nATOM 2 CA ALA 1 1.5 0 0 0.1 2.0\nATOM 3 C ALA 1 1.5 1.5 0 0.5 2.0\nATOM 4 O ALA 1 0 1.5 1.5 -0.5 1.6\n' >"$dir/mol.pqr"
+printf 'ATOM 1 N ALA 1 0 0 0 -0.3 0\n' >"$dir/zero.pqr"
+check pdb 0 "spheres        4" -- "$dir/mol.pdb" --check
+check pdb_hydrogens 0 "spheres        5" -- "$dir/mol.pdb" --hydrogens --check
+check pdb_bad 2 "bad.pdb:2: field y is not a number: 'x.000'" -- "$dir/bad.pdb"
+check pqr 0 "spheres        4" -- "$dir/mol.pqr" --check
+check pqr_zero 2 "zero.pqr:1: zero radius" -- "$dir/zero.pqr"
+check bad_extension 2 "unknown format" -- "$dir/mol.txt"
+check bad_probe 2 "--probe needs a non-negative number" -- "$dir/mol.pdb" --probe -1
 check help 0 "usage: skin-delaunay" -- --help
 check ok 0 "valid          yes" -- "$dir/ok.xyzr" --check
 check not_a_number 2 "nan1.xyzr:2: field z is not a number: 'x'" -- "$dir/nan1.xyzr"

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// Molecules as spheres: PDB and PQR readers, van der Waals radii tables, and the molecular
+// skin convention of the thesis (§6.1): an atom of van der Waals radius r_vdw becomes the
+// sphere of radius scale * (r_vdw + probe), scale = sqrt(2) and probe = 1.4 A by default, so that
+// the skin with shrink factor 1/2 approximates the molecular surface. `--probe 0
+// --radius-scale 1` gives plain van der Waals balls.
+//
+// PDB (fixed columns, wwPDB format v3.3): ATOM and HETATM records of the first model (or the
+// model asked for); alternate locations blank or the first letter met in the file; hydrogens
+// (element H or D) and waters (HOH, WAT, H2O, DOD, TIP, TIP3, SOL) skipped unless asked for;
+// the element from columns 77-78, else from the atom name (columns 13-14: a name starting in
+// column 13 with two letters is a two-letter element, one starting in column 14 a one-letter
+// one). Radii from the chosen table; an element not in it gets kDefaultRadius and a warning.
+// PQR (PDB2PQR output, whitespace-separated): the last five fields of an ATOM/HETATM line are
+// x y z charge radius, so coordinates of any width parse; the radius is the file's.
+//
+// Errors are InputErrors naming file, line and field: a line too short for its coordinates, a
+// non-numeric or non-finite coordinate, a negative radius, a zero radius (on an atom that is
+// kept: PARSE-style zero-radius hydrogens are skipped with the other hydrogens by default), a
+// file with no atoms. Exactly duplicated atoms (same centre and radius) are kept once and
+// counted in the report.
+#pragma once
+
+#include <cstddef>
+#include <istream>
+#include <string>
+#include <vector>
+
+#include "skinmesh/kernel/types.hpp"
+#include "skinmesh/skin/sphere_io.hpp"
+
+namespace skinmesh::skin {
+
+enum class RadiusTable {
+  kBondi,          // Bondi, J. Phys. Chem. 68:441, 1964 (H 1.20, C 1.70, N 1.55, O 1.52, ...)
+  kRowlandTaylor,  // Rowland and Taylor, J. Phys. Chem. 100:7384, 1996; Bondi where absent
+};
+
+// The radius given to an element missing from the table (A), with a warning.
+inline constexpr double kDefaultRadius = 1.8;
+
+struct MoleculeOptions {
+  int model = 0;  // 0: the first model in the file; otherwise the MODEL with that serial
+  bool hydrogens = false;
+  bool waters = false;
+  RadiusTable table = RadiusTable::kBondi;
+  double probe = 1.4;                        // A
+  double radius_scale = 1.4142135623730951;  // sqrt(2), thesis §6.1
+};
+
+struct MoleculeReport {
+  std::size_t atoms = 0;  // kept
+  std::size_t hydrogens_skipped = 0, waters_skipped = 0, altloc_skipped = 0,
+              other_models_skipped = 0, duplicates_removed = 0;
+  std::vector<std::string> warnings;  // e.g. unknown elements, once each
+};
+
+struct Atom {
+  Point3 centre;
+  double radius = 0;  // van der Waals (PDB, from the table) or the file's (PQR)
+  std::string element, name, residue;
+  std::size_t line = 0;
+};
+
+// The van der Waals radius of an element symbol (case-insensitive), or a negative value when the
+// table does not know it.
+double vdw_radius(const std::string& element, RadiusTable table);
+
+std::vector<Atom> read_pdb(std::istream& in, const std::string& name,
+                           const MoleculeOptions& options, MoleculeReport* report = nullptr);
+std::vector<Atom> read_pqr(std::istream& in, const std::string& name,
+                           const MoleculeOptions& options, MoleculeReport* report = nullptr);
+
+// The spheres of a molecule: radius scale * (r + probe), weight its square.
+std::vector<WeightedPoint> molecular_spheres(const std::vector<Atom>& atoms,
+                                             const MoleculeOptions& options);
+
+// Any supported file by its extension: .xyzr (radii as they are: no probe, no scale), .pqr,
+// .pdb / .ent (molecular convention). An unknown extension is an InputError.
+std::vector<WeightedPoint> read_spheres_file(const std::string& path,
+                                             const MoleculeOptions& options,
+                                             MoleculeReport* report = nullptr);
+
+}  // namespace skinmesh::skin
