@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
     } else if (a == "--random") {
       random = true;
       n_random = cli::parse_count(kTool, a, value());
+      if (n_random == 0) cli::usage_error(kTool, "--random needs at least one sphere");
     } else if (a == "--seed") {
       seed = cli::parse_count(kTool, a, value());
     } else if (a == "--locate") {

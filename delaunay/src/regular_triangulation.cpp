@@ -774,6 +774,7 @@ RegularTriangulation::PowerCell RegularTriangulation::power_cell(std::uint32_t q
 
 std::vector<std::array<std::uint32_t, 4>> RegularTriangulation::finite_cells() const {
   std::vector<std::array<std::uint32_t, 4>> out;
+  if (dimension_ < 3) return out;  // below 3D the cells hold virtual vertices, not spheres
   for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
     const CellId c{k};
     if (!tds_.is_live(c) || tds_.is_infinite(c)) continue;

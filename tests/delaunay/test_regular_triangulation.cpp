@@ -289,8 +289,9 @@ TEST(RegularTriangulation, OneTwoAndThreeBalls) {
   EXPECT_EQ(one.dimension(), 0);
   EXPECT_TRUE(valid(one));
   EXPECT_EQ(one.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{0}}));
-  one.insert({{1, 2, 3}, 1});  // same centre, smaller: redundant
-  one.insert({{1, 2, 3}, 9});  // same centre, larger: hides the first
+  EXPECT_TRUE(one.finite_cells().empty());  // no tetrahedra below 3D (and no virtual vertices)
+  one.insert({{1, 2, 3}, 1});               // same centre, smaller: redundant
+  one.insert({{1, 2, 3}, 9});               // same centre, larger: hides the first
   EXPECT_TRUE(valid(one));
   EXPECT_EQ(one.finite_simplices(), (std::vector<std::vector<std::uint32_t>>{{2}}));
   EXPECT_EQ(one.redundant_count(), 2u);

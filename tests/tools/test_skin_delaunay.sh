@@ -63,6 +63,9 @@ check bad_count 2 "--random needs a non-negative integer" -- --random -5
 check two_inputs 2 "more than one input file" -- "$dir/ok.xyzr" "$dir/ok.xyzr"
 check no_input 2 "give either an INPUT file or --random N" --
 check collinear 0 "dimension      1" -- "$dir/line.xyzr" --check
+check no_spheres 2 "--random needs at least one sphere" -- --random 0
+check low_dimension_cells 0 "finite cells   0" -- "$dir/line.xyzr" --write-cells "$dir/line.cells"
+if [ -f "$dir/line.cells" ] && [ ! -s "$dir/line.cells" ]; then pass=$((pass + 1)); else echo "FAIL cells file of a line"; fail=$((fail + 1)); fi
 
 # JSON: every key of the contract, and valid true from the exact check.
 "$tool" --random 2000 --seed 3 --check --json >"$dir/json" 2>"$dir/err"
