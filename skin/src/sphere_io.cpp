@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "skinmesh/skin/sphere_io.hpp"
 
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -77,6 +78,10 @@ std::vector<WeightedPoint> read_xyzr(std::istream& in, const std::string& name) 
     if (v[3] < 0) throw InputError(name, line, "negative radius " + std::to_string(v[3]));
     const WeightedPoint s = WeightedPoint::from_radius({v[0], v[1], v[2]}, v[3]);
     if (!std::isfinite(s.w)) throw InputError(name, line, "radius too large: its square overflows");
+    // A square below the normal range would lose digits or vanish: refuse it rather than
+    // triangulate a different sphere.
+    if (v[3] > 0 && s.w < DBL_MIN)
+      throw InputError(name, line, "radius too small: its square underflows");
     out.push_back(s);
   }
   if (in.bad()) throw InputError(name, line, "read error");

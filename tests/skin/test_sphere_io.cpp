@@ -61,6 +61,7 @@ TEST(Xyzr, BadLinesNameTheLineAndField) {
   EXPECT_EQ(error_of("1 -inf 3 4\n"), "test.xyzr:1: field y is not finite: '-inf'");
   EXPECT_EQ(error_of("1 2 3 1e400\n"), "test.xyzr:1: field r is out of range: '1e400'");
   EXPECT_EQ(error_of("1 2 3 1e300\n"), "test.xyzr:1: radius too large: its square overflows");
+  EXPECT_EQ(error_of("1 2 3 1e-300\n"), "test.xyzr:1: radius too small: its square underflows");
   EXPECT_EQ(error_of("\n\n1 2 3\n"), "test.xyzr:3: expected 4 fields (x y z r), found 3");
   EXPECT_EQ(error_of("1 2 3 4 5\n"), "test.xyzr:1: expected 4 fields (x y z r), found more: '5'");
   EXPECT_EQ(error_of("1 2 3 4x\n"), "test.xyzr:1: field r is not a number: '4x'");

@@ -6,8 +6,8 @@
 //
 // Hostile input never crashes and never loses data silently: every problem is an InputError
 // naming the file, the line and the offending field -- a field that is not a number, a
-// non-finite value, a negative radius, a radius whose square overflows, a line without exactly
-// four fields, a file with no spheres.
+// non-finite value, a negative radius, a radius whose square overflows or underflows, a line
+// without exactly four fields, a file with no spheres.
 #pragma once
 
 #include <cstddef>
