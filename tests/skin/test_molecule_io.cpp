@@ -194,27 +194,10 @@ TEST(MoleculeReaders, FuzzRandomAndMutatedBytes) {
   for (int trial = 0; trial < 6000; ++trial) {
     std::string s;
     if (trial % 3 == 0) {
-      s.resize(rng() % 300);
-      for (char& c : s) c = static_cast<char>(rng() & 0xff);
+      s = skinmesh::test::random_bytes(rng, 300);
       if (rng() & 1) s = "ATOM  " + s;
     } else {
-      s = trial % 3 == 1 ? pdb_text : pqr_text;
-      const int edits = 1 + static_cast<int>(rng() % 8);
-      for (int e = 0; e < edits; ++e) {
-        const std::size_t at = rng() % (s.size() + 1);
-        const char c = alphabet[rng() % alphabet.size()];
-        switch (rng() % 3) {
-          case 0:
-            s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c);
-            break;
-          case 1:
-            if (at < s.size()) s[at] = c;
-            break;
-          default:
-            if (at < s.size()) s.erase(at, 1 + rng() % 4);
-            break;
-        }
-      }
+      s = skinmesh::test::mutated(rng, trial % 3 == 1 ? pdb_text : pqr_text, alphabet, 8);
     }
     for (const bool as_pqr : {false, true}) {
       std::istringstream in(s);

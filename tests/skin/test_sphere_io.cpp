@@ -92,29 +92,8 @@ TEST(Xyzr, FuzzRandomAndMutatedBytes) {
   const std::string valid = "0.5 1.25 -3 1.7\n# c\n2 2 2 0\n1e-3 -1e3 4 2.5 # x\n";
   const std::string alphabet = "0123456789.eE+- \t\n#naifNAIF\r\x01\xff";
   for (int trial = 0; trial < 20000; ++trial) {
-    std::string s;
-    if (trial % 2 == 0) {
-      s.resize(rng() % 200);
-      for (char& c : s) c = static_cast<char>(rng() & 0xff);
-    } else {
-      s = valid;
-      const int edits = 1 + static_cast<int>(rng() % 6);
-      for (int e = 0; e < edits; ++e) {
-        const std::size_t at = rng() % (s.size() + 1);
-        const char c = alphabet[rng() % alphabet.size()];
-        switch (rng() % 3) {
-          case 0:
-            s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c);
-            break;
-          case 1:
-            if (at < s.size()) s[at] = c;
-            break;
-          default:
-            if (at < s.size()) s.erase(at, 1 + rng() % 3);
-            break;
-        }
-      }
-    }
+    const std::string s = trial % 2 == 0 ? skinmesh::test::random_bytes(rng, 200)
+                                         : skinmesh::test::mutated(rng, valid, alphabet, 6);
     must_not_crash(s);
   }
 }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <random>
 #include <span>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -186,5 +187,11 @@ std::string hex(const WeightedPoint& q);
 // Coordinates times s, weights times s^2 (exact when s is a power of two and nothing under- or
 // overflows): the predicates' signs are invariant under this scaling.
 void scale_input(Input& in, double s);
+
+// Fuzzing input for the readers: up to max_len random bytes, and a text mutated by up to
+// max_edits random insertions, replacements and deletions drawn from `alphabet`.
+std::string random_bytes(std::mt19937_64& rng, std::size_t max_len);
+std::string mutated(std::mt19937_64& rng, std::string text, std::string_view alphabet,
+                    int max_edits);
 
 }  // namespace skinmesh::test
