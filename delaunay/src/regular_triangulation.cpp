@@ -369,6 +369,10 @@ CellId RegularTriangulation::descend_dag(std::uint32_t q) {
     ++stats_.dag_steps;
     ++depth;
     const auto kids = tds_.children(c);
+    // Every cell killed by an insertion has children; the cells a dimension change removed
+    // have none, but the roots restart after it, so the descent never meets them.
+    if (kids.empty())
+      throw std::logic_error("RegularTriangulation: a history cell without children");
     CellId next = kids.front();
     for (const CellId k : kids) {
       if (qualifies(k)) {
@@ -399,31 +403,14 @@ CellId RegularTriangulation::locate(std::uint32_t q, std::optional<CellId> hint)
 
 void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint) {
   CellId c = locate(q, hint);
+  // The located cell decides: the walk returns an infinite cell only after crossing its hull
+  // facet strictly (then q conflicts with it), and a finite cell whose closure holds q conflicts
+  // with q exactly when every cell holding q does -- a centre on a hull facet included, whose
+  // 4-point test above the facet has the same perturbed sign as the cell below it.
   if (!in_conflict(c, q)) {
-    // A centre on the hull's boundary may conflict with a neighbouring hull cell instead; look
-    // among the infinite cells around before calling the sphere redundant.
-    bool found = false;
-    if (tds_.is_infinite(c)) {
-      std::vector<CellId> seen = {c};
-      for (std::size_t k = 0; k < seen.size() && !found; ++k) {
-        for (int i = 0; i < 4; ++i) {
-          const CellId d = tds_.neighbour(seen[k], i);
-          if (!tds_.is_infinite(d) || std::find(seen.begin(), seen.end(), d) != seen.end())
-            continue;
-          if (in_conflict(d, q)) {
-            c = d;
-            found = true;
-            break;
-          }
-          seen.push_back(d);
-        }
-      }
-    }
-    if (!found) {
-      state_[q] = State::kRedundant;
-      ++stats_.redundant_on_arrival;
-      return;
-    }
+    state_[q] = State::kRedundant;
+    ++stats_.redundant_on_arrival;
+    return;
   }
   if (options_.insertion == Insertion::kFlips) {
     insert_by_flips(q, c);
