@@ -2,3 +2,5 @@
 # The command-line programs: one thin main each.
 add_executable(skin-delaunay skin_delaunay.cpp)
 target_link_libraries(skin-delaunay PRIVATE skinmesh::skin skinmesh::delaunay skinmesh::options)
+add_executable(skin-alpha skin_alpha.cpp)
+target_link_libraries(skin-alpha PRIVATE skinmesh::skin skinmesh::delaunay skinmesh::options)

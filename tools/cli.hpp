@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <functional>
 #include <iostream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace skinmesh::cli {
@@ -36,6 +38,25 @@ inline unsigned long long parse_count(const std::string& tool, const std::string
   return v;
 }
 
+// A JSON number: integers as they are, doubles in the shortest form that reads back to the
+// same value; a non-finite double (no JSON form) as null.
+template <class T>
+std::string json_number(T value) {
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(value)) return "null";
+  }
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, r.ptr);
+}
+
+// [a, b, ...] from items already in JSON form.
+inline std::string json_array(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out + "]";
+}
+
 // {"key": value, ...} in insertion order; values are written as given (numbers, true/false,
 // or quoted strings via str()).
 class JsonObject {
@@ -44,12 +65,9 @@ class JsonObject {
     items_.emplace_back(key, raw);
     return *this;
   }
-  // Integers as they are; doubles in the shortest form that reads back to the same value.
   template <class T>
   JsonObject& number(const std::string& key, T value) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, value);
-    return add(key, std::string(buf, r.ptr));
+    return add(key, json_number(value));
   }
   JsonObject& boolean(const std::string& key, bool value) {
     return add(key, value ? "true" : "false");

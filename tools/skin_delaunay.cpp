@@ -3,34 +3,26 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <random>
 #include <string>
 
 #include "cli.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
-#include "skinmesh/skin/molecule_io.hpp"
+#include "sphere_input.hpp"
 
 namespace {
 
 constexpr const char* kTool = "skin-delaunay";
 
-constexpr const char* kHelp = R"(usage: skin-delaunay INPUT [options]
+constexpr const char* kUsage = R"(usage: skin-delaunay INPUT [options]
        skin-delaunay --random N [--seed S] [options]
 
 The regular (weighted Delaunay) triangulation of spheres, exact and unique for any input
 (ties broken by a symbolic perturbation keyed by the input index).
 
-INPUT            .xyzr ("x y z r" per line, # comments; the weight is r*r), .pqr (radius from
-                 the file) or .pdb/.ent (radius from a table); molecules get the thesis's
-                 molecular skin radius sqrt(2) * (r_vdw + probe)
---probe P        probe radius for molecules, default 1.4 (A); 0 for van der Waals balls
---radius-scale F default sqrt(2); 1 for van der Waals balls
---radii T        bondi (default) or rowland-taylor
---model N        the PDB model to read (default: the first)
---hydrogens      keep hydrogens; --waters  keep waters
---random N       N random spheres instead: centres uniform in the unit cube, radii uniform
-                 in [0, 0.5 N^(-1/3)] (about half the mean spacing); --seed S (default 1)
---unweighted     ignore the radii (Delaunay triangulation of the centres)
+)";
+
+constexpr const char* kOptions =
+    R"(--unweighted     ignore the radii (Delaunay triangulation of the centres)
 --locate L       walk (default) or dag (the insertion-history DAG)
 --order O        brio (default: BRIO rounds sorted along a Hilbert curve), hilbert, random,
                  input
@@ -52,11 +44,10 @@ Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad inpu
 int main(int argc, char** argv) {
   using namespace skinmesh;
   namespace d = skinmesh::delaunay;
-  std::string input, cells_path;
-  bool unweighted = false, check = false, json = false, random = false;
-  unsigned long long n_random = 0, seed = 1;
+  std::string cells_path;
+  bool unweighted = false, check = false, json = false;
+  cli::SphereInput in;
   d::TriangulationOptions options;
-  skin::MoleculeOptions molecule;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -64,7 +55,7 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--help" || a == "-h") {
-      std::cout << kHelp;
+      std::cout << kUsage << cli::SphereInput::kHelp << kOptions;
       return 0;
     } else if (a == "--unweighted") {
       unweighted = true;
@@ -72,12 +63,6 @@ int main(int argc, char** argv) {
       check = true;
     } else if (a == "--json") {
       json = true;
-    } else if (a == "--random") {
-      random = true;
-      n_random = cli::parse_count(kTool, a, value());
-      if (n_random == 0) cli::usage_error(kTool, "--random needs at least one sphere");
-    } else if (a == "--seed") {
-      seed = cli::parse_count(kTool, a, value());
     } else if (a == "--locate") {
       const std::string v = value();
       if (v == "walk")
@@ -106,68 +91,14 @@ int main(int argc, char** argv) {
         options.insertion = d::Insertion::kFlips;
       else
         cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
-    } else if (a == "--probe" || a == "--radius-scale") {
-      const std::string v = value();
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0) {
-        cli::usage_error(kTool, a + " needs a non-negative number, got '" + v + "'");
-      }
-      (a == "--probe" ? molecule.probe : molecule.radius_scale) = x;
-    } else if (a == "--radii") {
-      const std::string v = value();
-      if (v == "bondi")
-        molecule.table = skin::RadiusTable::kBondi;
-      else if (v == "rowland-taylor")
-        molecule.table = skin::RadiusTable::kRowlandTaylor;
-      else
-        cli::usage_error(kTool, "--radii must be bondi or rowland-taylor, got '" + v + "'");
-    } else if (a == "--model") {
-      molecule.model = static_cast<int>(cli::parse_count(kTool, a, value()));
-    } else if (a == "--hydrogens") {
-      molecule.hydrogens = true;
-    } else if (a == "--waters") {
-      molecule.waters = true;
     } else if (a == "--write-cells") {
       cells_path = value();
-    } else if (!a.empty() && a[0] == '-') {
+    } else if (!in.parse(kTool, a, value)) {
       cli::usage_error(kTool, "unknown option " + a);
-    } else if (input.empty()) {
-      input = a;
-    } else {
-      cli::usage_error(kTool, "more than one input file");
     }
   }
-  if (random == !input.empty()) cli::usage_error(kTool, "give either an INPUT file or --random N");
-  options.seed = seed;
-
-  std::vector<WeightedPoint> spheres;
-  if (random) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> unit(0, 1);
-    const double rmax =
-        0.5 / std::cbrt(static_cast<double>(std::max<unsigned long long>(n_random, 1)));
-    std::uniform_real_distribution<double> radius(0, rmax);
-    spheres.resize(n_random);
-    for (auto& s : spheres) {
-      s.p = {unit(rng), unit(rng), unit(rng)};
-      const double r = radius(rng);
-      s.w = r * r;
-    }
-  } else {
-    try {
-      skin::MoleculeReport report;
-      spheres = skin::read_spheres_file(input, molecule, &report);
-      for (const auto& w : report.warnings) std::cerr << kTool << ": warning: " << w << "\n";
-      if (report.duplicates_removed > 0) {
-        std::cerr << kTool << ": " << report.duplicates_removed
-                  << " exactly duplicated atoms kept once\n";
-      }
-    } catch (const skin::InputError& e) {
-      std::cerr << kTool << ": " << e.what() << "\n";
-      return 2;
-    }
-  }
+  options.seed = in.seed;
+  std::vector<WeightedPoint> spheres = in.load(kTool);
   if (unweighted) {
     for (auto& s : spheres) s.w = 0;
   }
