@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
         if (v.bounded) {
           std::cout << "  void " << i + 1 << ": ";
         } else {
-          std::cout << "  outside: ";
+          std::cout << "  outside (with the pockets open to it): ";
         }
         std::cout << v.tetrahedra.size() << " tetrahedra, volume " << v.volume;
         if (v.has_interior_point) {

@@ -580,7 +580,7 @@ Topology AlphaComplex::topology(const Subcomplex& k, bool list_voids) const {
           const auto& x = tetrahedra_[c];
           v.volume += tetrahedron_volume(spheres_[x[0]].p, spheres_[x[1]].p, spheres_[x[2]].p,
                                          spheres_[x[3]].p);
-          if (birth_[3][c] > best) {
+          if (v.bounded && birth_[3][c] > best) {
             best = birth_[3][c];
             v.interior_point = orthosphere(3, c).centre;
             v.has_interior_point = true;
@@ -592,6 +592,11 @@ Topology AlphaComplex::topology(const Subcomplex& k, bool list_voids) const {
                        [](const Void& a, const Void& b) { return a.volume > b.volume; });
       t.voids = std::move(voids);
     }
+  }
+  if (dimension_ < 3 && list_voids) {  // a flat complex: only the outside, no tetrahedra
+    Void outside;
+    outside.bounded = false;
+    t.voids.push_back(outside);
   }
   t.betti[2] = bounded;
   t.betti[1] = t.betti[0] + t.betti[2] - t.euler;

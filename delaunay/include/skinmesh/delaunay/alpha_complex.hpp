@@ -80,7 +80,7 @@ struct Void {
   double volume = 0;                      // of those tetrahedra (the void of the complex)
   // The power vertex of the void's tetrahedron with the largest birth: a point outside
   // every ball (pi >= that birth > alpha for every sphere), in the void of the union of balls
-  // that corresponds to this one. For the unbounded component without tetrahedra: none.
+  // that corresponds to this one. Bounded voids only.
   Point3 interior_point;
   bool has_interior_point = false;
   bool bounded = true;  // false for the component holding the outside of the hull
@@ -91,8 +91,8 @@ struct Topology {
   long long euler = 0;
   // Per input sphere: its component of K (0..b0-1), or kOutside when it is not a vertex of K.
   std::vector<std::uint32_t> component;
-  // Bounded voids first (b2 of them), then the unbounded component when it has tetrahedra or
-  // is asked for; filled only when voids are requested.
+  // When voids are requested: the bounded voids (b2 of them, the largest first), then the
+  // unbounded component (always present; without tetrahedra below dimension 3).
   std::vector<Void> voids;
 };
 
