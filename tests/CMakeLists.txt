@@ -6,7 +6,9 @@ add_library(skinmesh_test_support STATIC
   support/brute_force_regular.cpp
   support/gmp_oracle.cpp
   support/kernel_dispatch.cpp
-  support/test_random.cpp)
+  support/power_cell_oracle.cpp
+  support/test_random.cpp
+  support/z2_homology.cpp)
 target_include_directories(skinmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skinmesh_test_support
   PUBLIC skinmesh::kernel skinmesh::gmpxx GTest::gtest
@@ -31,7 +33,11 @@ target_link_libraries(test_delaunay PRIVATE skinmesh::delaunay)
 # The tools, run as a user runs them.
 add_test(NAME tools.skin_delaunay
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_delaunay.sh $<TARGET_FILE:skin-delaunay>)
+add_test(NAME tools.skin_alpha
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_alpha.sh $<TARGET_FILE:skin-alpha>)
 
 file(GLOB skin_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/skin/*.cpp)
 skinmesh_add_test_suite(test_skin ${skin_tests})
-target_link_libraries(test_skin PRIVATE skinmesh::skin)
+target_link_libraries(test_skin PRIVATE skinmesh::skin skinmesh::delaunay)
+# Real molecules beside the checkout (../shared/data), used when present.
+target_compile_definitions(test_skin PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

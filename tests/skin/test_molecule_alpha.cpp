@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+// The dual complex of real molecules (thesis §6.1 convention: Bondi radii, r = sqrt(2) (r_vdw +
+// 1.4)): Debian's pymol-data structures (installed by the README's set-up) and the shared test
+// set beside the checkout, each skipped cleanly when absent. Checked against the ball-overlap
+// graph (decided exactly), the incremental Betti numbers and, for the small ones, GF(2) ranks.
+#include <gmpxx.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "skinmesh/delaunay/alpha_complex.hpp"
+#include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/delaunay/union_find.hpp"
+#include "skinmesh/skin/molecule_io.hpp"
+#include "support/z2_homology.hpp"
+
+namespace skinmesh {
+namespace {
+
+namespace d = delaunay;
+
+std::vector<std::filesystem::path> molecule_files() {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const char* p :
+       {"/usr/share/pymol/data/demo/pept.pdb", "/usr/share/pymol/data/tut/1hpv.pdb",
+        "/usr/share/pymol/data/demo/il2.pdb", "/usr/share/pymol/data/demo/1tii.pdb"}) {
+    if (std::filesystem::exists(p, ec)) files.emplace_back(p);
+  }
+  const auto shared = std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
+  if (std::filesystem::is_directory(shared, ec)) {
+    for (const auto& e : std::filesystem::directory_iterator(shared, ec)) {
+      const auto ext = e.path().extension().string();
+      if (ext == ".pdb" || ext == ".pqr") files.push_back(e.path());
+    }
+  }
+  return files;
+}
+
+// Components of the union of closed balls, over a grid of cells twice the largest radius
+// (only balls in neighbouring cells can meet); each pair decided exactly in rationals.
+long long overlap_components(const std::vector<WeightedPoint>& s) {
+  double rmax = 0;
+  for (const auto& b : s) rmax = std::max(rmax, std::sqrt(b.w));
+  const double h = std::max(2 * rmax, 1e-9);
+  std::map<std::tuple<long, long, long>, std::vector<std::uint32_t>> grid;
+  auto key = [&](const Point3& p) {
+    return std::tuple{std::lround(std::floor(p.x / h)), std::lround(std::floor(p.y / h)),
+                      std::lround(std::floor(p.z / h))};
+  };
+  for (std::uint32_t i = 0; i < s.size(); ++i) grid[key(s[i].p)].push_back(i);
+  d::UnionFind uf(s.size());
+  for (std::uint32_t i = 0; i < s.size(); ++i) {
+    const auto [x, y, z] = key(s[i].p);
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({x + dx, y + dy, z + dz});
+          if (it == grid.end()) continue;
+          for (const std::uint32_t j : it->second) {
+            if (j <= i) continue;
+            // A double filter with a wide margin, then the exact decision in rationals.
+            const double dist2 = squared_distance(s[i].p, s[j].p);
+            const double reach = std::sqrt(s[i].w) + std::sqrt(s[j].w);
+            if (dist2 > reach * reach * (1 + 1e-6)) continue;
+            if (dist2 < reach * reach * (1 - 1e-6)) {
+              uf.unite(i, j);
+              continue;
+            }
+            const mpq_class ex = mpq_class(s[i].p.x) - s[j].p.x,
+                            ey = mpq_class(s[i].p.y) - s[j].p.y,
+                            ez = mpq_class(s[i].p.z) - s[j].p.z;
+            const mpq_class dd = ex * ex + ey * ey + ez * ez - s[i].w - s[j].w;
+            if (dd <= 0 || dd * dd <= 4 * mpq_class(s[i].w) * s[j].w) uf.unite(i, j);
+          }
+        }
+  }
+  std::set<std::uint32_t> roots;
+  for (std::uint32_t i = 0; i < s.size(); ++i) roots.insert(uf.find(i));
+  return static_cast<long long>(roots.size());
+}
+
+TEST(MoleculeAlpha, DualComplexOfRealMolecules) {
+  int done = 0;
+  for (const auto& f : molecule_files()) {
+    std::vector<WeightedPoint> s;
+    try {
+      s = skin::read_spheres_file(f.string(), {});
+    } catch (const skin::InputError&) {
+      continue;  // a structure file without atoms; the readers' tests cover that
+    }
+    if (s.size() > 6000) continue;  // keeps the suite fast; bench_alpha runs them all
+    d::RegularTriangulation rt;
+    rt.insert_all(s);
+    const d::AlphaComplex ac(rt);
+    const d::Subcomplex k = ac.dual_complex();
+    const d::Topology t = ac.topology(k, true);
+    test::oracle::SimplicialComplex m;
+    for (std::size_t i = 0; i < ac.vertices().size(); ++i)
+      if (k.member[0][i]) m.vertices.push_back(ac.vertices()[i]);
+    for (std::size_t i = 0; i < ac.edges().size(); ++i)
+      if (k.member[1][i]) m.edges.push_back(ac.edges()[i]);
+    for (std::size_t i = 0; i < ac.triangles().size(); ++i)
+      if (k.member[2][i]) m.triangles.push_back(ac.triangles()[i]);
+    for (std::size_t i = 0; i < ac.tetrahedra().size(); ++i)
+      if (k.member[3][i]) m.tetrahedra.push_back(ac.tetrahedra()[i]);
+    EXPECT_EQ(test::oracle::first_missing_face(m), "") << f;
+    EXPECT_EQ(t.betti[0], overlap_components(s)) << f;
+    // The incremental Betti numbers (no Euler characteristic involved) at alpha = 0.
+    std::array<long long, 3> incremental{};
+    for (const d::BettiStep& st : ac.betti_curve()) {
+      if (st.alpha > 0) break;
+      incremental = st.betti;
+    }
+    EXPECT_EQ(incremental, t.betti) << f;
+    if (s.size() <= 400) {
+      const auto z = test::oracle::z2_betti(m);
+      EXPECT_EQ((std::array{z[0], z[1], z[2]}), t.betti) << f;
+    }
+    // Every bounded void has tetrahedra and a point outside every ball.
+    ASSERT_EQ(t.voids.size(), static_cast<std::size_t>(t.betti[2]) + 1) << f;
+    for (long long v = 0; v < t.betti[2]; ++v) {
+      const d::Void& vd = t.voids[static_cast<std::size_t>(v)];
+      ASSERT_TRUE(vd.has_interior_point) << f;
+      for (const auto& b : s) EXPECT_GT(power_distance(vd.interior_point, b), 0) << f;
+    }
+    std::cerr << f.filename().string() << ": " << s.size() << " spheres, betti " << t.betti[0]
+              << " " << t.betti[1] << " " << t.betti[2] << "\n";
+    ++done;
+  }
+  if (done == 0) GTEST_SKIP() << "no molecule files present (install pymol-data)";
+}
+
+}  // namespace
+}  // namespace skinmesh
