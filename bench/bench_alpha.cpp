@@ -9,10 +9,10 @@
 
 #include <chrono>
 #include <filesystem>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "random_spheres.hpp"
 #include "skinmesh/delaunay/alpha_complex.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
@@ -22,21 +22,6 @@ namespace {
 using skinmesh::WeightedPoint;
 namespace d = skinmesh::delaunay;
 using clock_type = std::chrono::steady_clock;
-
-// As bench_triangulation and skin-delaunay --random: centres uniform in the unit cube, radii
-// uniform in [0, 0.5 n^(-1/3)].
-std::vector<WeightedPoint> random_spheres(std::size_t n) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> unit(0, 1);
-  std::uniform_real_distribution<double> radius(0, 0.5 / std::cbrt(static_cast<double>(n)));
-  std::vector<WeightedPoint> s(n);
-  for (auto& b : s) {
-    b.p = {unit(rng), unit(rng), unit(rng)};
-    const double r = radius(rng);
-    b.w = r * r;
-  }
-  return s;
-}
 
 double seconds_since(clock_type::time_point t) {
   return std::chrono::duration<double>(clock_type::now() - t).count();
@@ -76,13 +61,13 @@ void run(benchmark::State& state, const std::vector<WeightedPoint>& s, bool curv
 }
 
 void BM_alpha_random(benchmark::State& state) {
-  run(state, random_spheres(static_cast<std::size_t>(state.range(0))), false);
+  run(state, skinmesh::bench::random_spheres(static_cast<std::size_t>(state.range(0))), false);
 }
 BENCHMARK(BM_alpha_random)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_alpha_random)->Arg(1000000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_betti_curve_random(benchmark::State& state) {
-  run(state, random_spheres(static_cast<std::size_t>(state.range(0))), true);
+  run(state, skinmesh::bench::random_spheres(static_cast<std::size_t>(state.range(0))), true);
 }
 BENCHMARK(BM_betti_curve_random)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(3);
 

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "random_spheres.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/kernel/predicate_stats.hpp"
 
@@ -17,26 +18,10 @@ namespace {
 using skinmesh::WeightedPoint;
 namespace d = skinmesh::delaunay;
 
-// Centres uniform in the unit cube; weighted: radii uniform in [0, 0.5 n^(-1/3)] (about half
-// the mean spacing), so that some spheres are redundant, as in molecules.
-std::vector<WeightedPoint> spheres(std::size_t n, bool weighted) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> unit(0, 1);
-  const double rmax = weighted ? 0.5 / std::cbrt(static_cast<double>(n)) : 0.0;
-  std::uniform_real_distribution<double> radius(0, rmax);
-  std::vector<WeightedPoint> s(n);
-  for (auto& b : s) {
-    b.p = {unit(rng), unit(rng), unit(rng)};
-    const double r = radius(rng);
-    b.w = r * r;
-  }
-  return s;
-}
-
 void BM_triangulate(benchmark::State& state, d::Locator locator, d::InsertionOrder order,
                     bool weighted, d::Insertion insertion = d::Insertion::kCavity) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  const auto s = spheres(n, weighted);
+  const auto s = skinmesh::bench::random_spheres(n, weighted);
   d::TriangulationStats stats;
   std::size_t bytes = 0, cells = 0, redundant = 0, history = 0, dag_nodes = 0;
   skinmesh::kernel::reset_predicate_counters();

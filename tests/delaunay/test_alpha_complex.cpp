@@ -17,6 +17,7 @@
 #include "skinmesh/delaunay/alpha_complex.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/delaunay/union_find.hpp"
+#include "support/alpha_members.hpp"
 #include "support/power_cell_oracle.hpp"
 #include "support/test_random.hpp"
 #include "support/z2_homology.hpp"
@@ -48,20 +49,6 @@ void add_shell(std::vector<WeightedPoint>& s, Point3 c, double big_r, int n, dou
     s.push_back(
         ball(c.x + big_r * rad * std::cos(t), c.y + big_r * y, c.z + big_r * rad * std::sin(t), r));
   }
-}
-
-// The members of a subcomplex, as the Z2 oracle takes them.
-test::oracle::SimplicialComplex members(const AlphaComplex& ac, const Subcomplex& k) {
-  test::oracle::SimplicialComplex out;
-  for (std::size_t i = 0; i < ac.vertices().size(); ++i)
-    if (k.member[0][i]) out.vertices.push_back(ac.vertices()[i]);
-  for (std::size_t i = 0; i < ac.edges().size(); ++i)
-    if (k.member[1][i]) out.edges.push_back(ac.edges()[i]);
-  for (std::size_t i = 0; i < ac.triangles().size(); ++i)
-    if (k.member[2][i]) out.triangles.push_back(ac.triangles()[i]);
-  for (std::size_t i = 0; i < ac.tetrahedra().size(); ++i)
-    if (k.member[3][i]) out.tetrahedra.push_back(ac.tetrahedra()[i]);
-  return out;
 }
 
 // Components of the union of the balls: union-find over the pairs of closed balls that meet,
@@ -97,7 +84,7 @@ std::array<long long, 3> curve_at(const std::vector<BettiStep>& curve, double al
 std::array<long long, 3> checked_betti(const AlphaComplex& ac, bool z2 = true) {
   const Subcomplex k = ac.dual_complex();
   const Topology t = ac.topology(k);
-  const auto m = members(ac, k);
+  const auto m = test::members(ac, k);
   EXPECT_EQ(test::oracle::first_missing_face(m), "") << "K_0 is not closed under faces";
   EXPECT_EQ(t.euler, k.euler());
   EXPECT_EQ(t.betti[0] - t.betti[1] + t.betti[2], t.euler);
@@ -305,7 +292,7 @@ TEST(AlphaComplex, AlphaComplexesAlongTheFiltration) {
       alphas.push_back(0.5 * (curve[i].alpha + curve[i + 1].alpha));
     for (const double a : alphas) {
       const Subcomplex k = b.ac.complex_at(a);
-      const auto m = members(b.ac, k);
+      const auto m = test::members(b.ac, k);
       ASSERT_EQ(test::oracle::first_missing_face(m), "") << "alpha " << a;
       const Topology t = b.ac.topology(k);
       EXPECT_EQ(t.betti, curve_at(curve, a)) << "alpha " << a;

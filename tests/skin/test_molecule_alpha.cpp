@@ -19,6 +19,7 @@
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/delaunay/union_find.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
+#include "support/alpha_members.hpp"
 #include "support/z2_homology.hpp"
 
 namespace skinmesh {
@@ -102,15 +103,7 @@ TEST(MoleculeAlpha, DualComplexOfRealMolecules) {
     const d::AlphaComplex ac(rt);
     const d::Subcomplex k = ac.dual_complex();
     const d::Topology t = ac.topology(k, true);
-    test::oracle::SimplicialComplex m;
-    for (std::size_t i = 0; i < ac.vertices().size(); ++i)
-      if (k.member[0][i]) m.vertices.push_back(ac.vertices()[i]);
-    for (std::size_t i = 0; i < ac.edges().size(); ++i)
-      if (k.member[1][i]) m.edges.push_back(ac.edges()[i]);
-    for (std::size_t i = 0; i < ac.triangles().size(); ++i)
-      if (k.member[2][i]) m.triangles.push_back(ac.triangles()[i]);
-    for (std::size_t i = 0; i < ac.tetrahedra().size(); ++i)
-      if (k.member[3][i]) m.tetrahedra.push_back(ac.tetrahedra()[i]);
+    const auto m = test::members(ac, k);
     EXPECT_EQ(test::oracle::first_missing_face(m), "") << f;
     EXPECT_EQ(t.betti[0], overlap_components(s)) << f;
     // The incremental Betti numbers (no Euler characteristic involved) at alpha = 0.
