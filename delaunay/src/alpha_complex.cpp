@@ -189,6 +189,8 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
       if (new_of[k] != kOutside) new_of[k] = bucket[new_of[k]]++;
     }
   }
+  if (live >= (std::size_t{1} << 30))  // neighbour references pack a cell id with 2 bits
+    throw std::length_error("alpha complex: more than 2^30 cells");
   std::vector<LocalCell> cells(live);
   for (std::uint32_t k = 0; k < slots; ++k) {
     if (new_of[k] == kOutside) continue;

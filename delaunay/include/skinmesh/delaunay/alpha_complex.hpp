@@ -89,7 +89,8 @@ struct Void {
 struct Topology {
   std::array<long long, 3> betti{};  // b0, b1, b2
   long long euler = 0;
-  // Per input sphere: its component of K (0..b0-1), or kOutside when it is not a vertex of K.
+  // Per input sphere: its component of K (0..b0-1), or kOutside when it is not a vertex of K
+  // (a redundant sphere is covered by others but is no vertex: look up a ball covering it).
   std::vector<std::uint32_t> component;
   // When voids are requested: the bounded voids (b2 of them, the largest first), then the
   // unbounded component (always present; without tetrahedra below dimension 3).
