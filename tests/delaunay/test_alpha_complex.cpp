@@ -18,6 +18,7 @@
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/delaunay/union_find.hpp"
 #include "support/alpha_members.hpp"
+#include "support/gmp_oracle.hpp"
 #include "support/power_cell_oracle.hpp"
 #include "support/test_random.hpp"
 #include "support/z2_homology.hpp"
@@ -51,17 +52,13 @@ void add_shell(std::vector<WeightedPoint>& s, Point3 c, double big_r, int n, dou
   }
 }
 
-// Components of the union of the balls: union-find over the pairs of closed balls that meet,
-// decided exactly: ||p - q||^2 <= (r + s)^2 iff D = ||p - q||^2 - r^2 - s^2 <= 0 or
-// D^2 <= 4 r^2 s^2 (in rationals: the weights are the squared radii).
+// Components of the union of the balls: union-find over the pairs of closed balls that meet
+// (decided exactly).
 long long overlap_components(const std::vector<WeightedPoint>& s) {
   UnionFind uf(s.size());
   for (std::uint32_t i = 0; i < s.size(); ++i) {
     for (std::uint32_t j = i + 1; j < s.size(); ++j) {
-      const mpq_class dx = mpq_class(s[i].p.x) - s[j].p.x, dy = mpq_class(s[i].p.y) - s[j].p.y,
-                      dz = mpq_class(s[i].p.z) - s[j].p.z;
-      const mpq_class d = dx * dx + dy * dy + dz * dz - s[i].w - s[j].w;
-      if (d <= 0 || d * d <= 4 * mpq_class(s[i].w) * s[j].w) uf.unite(i, j);
+      if (test::oracle::closed_balls_meet(s[i], s[j])) uf.unite(i, j);
     }
   }
   std::set<std::uint32_t> roots;

@@ -20,6 +20,7 @@
 #include "skinmesh/delaunay/union_find.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "support/alpha_members.hpp"
+#include "support/gmp_oracle.hpp"
 #include "support/z2_homology.hpp"
 
 namespace skinmesh {
@@ -46,7 +47,7 @@ std::vector<std::filesystem::path> molecule_files() {
 }
 
 // Components of the union of closed balls, over a grid of cells twice the largest radius
-// (only balls in neighbouring cells can meet); each pair decided exactly in rationals.
+// (only balls in neighbouring cells can meet); each pair decided exactly.
 long long overlap_components(const std::vector<WeightedPoint>& s) {
   double rmax = 0;
   for (const auto& b : s) rmax = std::max(rmax, std::sqrt(b.w));
@@ -67,19 +68,7 @@ long long overlap_components(const std::vector<WeightedPoint>& s) {
           if (it == grid.end()) continue;
           for (const std::uint32_t j : it->second) {
             if (j <= i) continue;
-            // A double filter with a wide margin, then the exact decision in rationals.
-            const double dist2 = squared_distance(s[i].p, s[j].p);
-            const double reach = std::sqrt(s[i].w) + std::sqrt(s[j].w);
-            if (dist2 > reach * reach * (1 + 1e-6)) continue;
-            if (dist2 < reach * reach * (1 - 1e-6)) {
-              uf.unite(i, j);
-              continue;
-            }
-            const mpq_class ex = mpq_class(s[i].p.x) - s[j].p.x,
-                            ey = mpq_class(s[i].p.y) - s[j].p.y,
-                            ez = mpq_class(s[i].p.z) - s[j].p.z;
-            const mpq_class dd = ex * ex + ey * ey + ez * ez - s[i].w - s[j].w;
-            if (dd <= 0 || dd * dd <= 4 * mpq_class(s[i].w) * s[j].w) uf.unite(i, j);
+            if (test::oracle::closed_balls_meet(s[i], s[j])) uf.unite(i, j);
           }
         }
   }

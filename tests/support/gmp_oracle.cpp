@@ -549,4 +549,15 @@ std::optional<RationalSphere> orthosphere(std::span<const WeightedPoint> spheres
   return r;
 }
 
+bool closed_balls_meet(const WeightedPoint& a, const WeightedPoint& b) {
+  const double dist2 = squared_distance(a.p, b.p);
+  const double reach = std::sqrt(a.w) + std::sqrt(b.w);
+  if (dist2 > reach * reach * (1 + 1e-6)) return false;
+  if (dist2 < reach * reach * (1 - 1e-6)) return true;
+  const mpq_class dx = mpq_class(a.p.x) - b.p.x, dy = mpq_class(a.p.y) - b.p.y,
+                  dz = mpq_class(a.p.z) - b.p.z;
+  const mpq_class d = dx * dx + dy * dy + dz * dz - a.w - b.w;
+  return d <= 0 || d * d <= 4 * mpq_class(a.w) * b.w;
+}
+
 }  // namespace skinmesh::test::oracle

@@ -96,4 +96,10 @@ std::optional<RationalSphere> orthosphere(std::span<const WeightedPoint> spheres
 // The exact value of a double.
 mpq_class to_rational(double x);
 
+// Do the closed balls a and b (weights = squared radii, not negative) have a common point?
+// Exact: ||p - q||^2 <= (r + s)^2 iff D = ||p - q||^2 - r^2 - s^2 <= 0 or D^2 <= 4 r^2 s^2,
+// in rationals; a double comparison with a margin of 1e-6 (far above its rounding) settles
+// the clear cases first.
+bool closed_balls_meet(const WeightedPoint& a, const WeightedPoint& b);
+
 }  // namespace skinmesh::test::oracle
