@@ -158,7 +158,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
     for (std::size_t r = 0; r < order.size(); ++r) sorted_globals[r] = global_of[order[r]];
     global_of = std::move(sorted_globals);
   }
-  std::vector<std::uint32_t> local_of(n, kOutside);
+  LargeVector<std::uint32_t> local_of(n, kOutside);
   std::vector<WeightedPoint> ls(global_of.size());
   for (std::uint32_t r = 0; r < global_of.size(); ++r) {
     local_of[global_of[r]] = r;
@@ -166,7 +166,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
   }
   // Local cell ids: the live cells sorted by their smallest local vertex (a counting sort).
   const std::size_t nv = global_of.size();
-  std::vector<std::uint32_t> new_of(slots, kOutside);
+  LargeVector<std::uint32_t> new_of(slots, kOutside);
   std::size_t live = 0;
   {
     std::vector<std::uint32_t> bucket(nv + 1, 0);
@@ -191,7 +191,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
   }
   if (live >= (std::size_t{1} << 30))  // neighbour references pack a cell id with 2 bits
     throw std::length_error("alpha complex: more than 2^30 cells");
-  std::vector<LocalCell> cells(live);
+  LargeVector<LocalCell> cells(live);
   for (std::uint32_t k = 0; k < slots; ++k) {
     if (new_of[k] == kOutside) continue;
     const Tds3::Cell& tc = tds.cell(CellId{k});
@@ -284,7 +284,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
     for (const std::uint32_t v : cells[k].v) ++first[v + 1];
   }
   for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
-  std::vector<std::uint32_t> star(first[nv]);
+  LargeVector<std::uint32_t> star(first[nv]);
   {
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
     for (std::uint32_t k = 0; k < cells.size(); ++k) {
@@ -383,8 +383,8 @@ void AlphaComplex::build_from_simplices(std::span<const std::vector<std::uint32_
 
   for (int k = d; k >= 0; --k) {
     const std::size_t dim = at(k);
-    std::vector<double>& birth = birth_[dim];
-    std::vector<unsigned char>& flags = flags_[dim];
+    auto& birth = birth_[dim];
+    auto& flags = flags_[dim];
     for (std::size_t i = 0; i < level.size(); ++i) {
       double coface_birth = kInf;
       bool coface_member = false;

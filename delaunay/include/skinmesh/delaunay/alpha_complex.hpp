@@ -56,6 +56,7 @@
 #include <span>
 #include <vector>
 
+#include "skinmesh/delaunay/large_array.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/kernel/types.hpp"
 
@@ -171,17 +172,16 @@ class AlphaComplex {
                          bool coface_member);
   void build_from_cells(const RegularTriangulation& rt);
   void build_from_simplices(std::span<const std::vector<std::uint32_t>> top);
-  void finish_vertices(const std::vector<std::vector<std::uint32_t>>& neighbours);
 
   int dimension_ = -1;
   std::vector<WeightedPoint> spheres_;
-  std::vector<std::uint32_t> vertices_;
-  std::vector<std::array<std::uint32_t, 2>> edges_;
-  std::vector<std::array<std::uint32_t, 3>> triangles_;
-  std::vector<std::array<std::uint32_t, 4>> tetrahedra_;
-  std::vector<std::array<std::uint32_t, 2>> cofaces_;
-  std::array<std::vector<double>, 4> birth_;
-  std::array<std::vector<unsigned char>, 4> flags_;
+  LargeVector<std::uint32_t> vertices_;
+  LargeVector<std::array<std::uint32_t, 2>> edges_;
+  LargeVector<std::array<std::uint32_t, 3>> triangles_;
+  LargeVector<std::array<std::uint32_t, 4>> tetrahedra_;
+  LargeVector<std::array<std::uint32_t, 2>> cofaces_;
+  std::array<LargeVector<double>, 4> birth_;
+  std::array<LargeVector<unsigned char>, 4> flags_;
 };
 
 }  // namespace skinmesh::delaunay
