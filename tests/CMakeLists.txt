@@ -7,6 +7,7 @@ add_library(skinmesh_test_support STATIC
   support/gmp_oracle.cpp
   support/kernel_dispatch.cpp
   support/power_cell_oracle.cpp
+  support/skin_oracle.cpp
   support/test_random.cpp
   support/z2_homology.cpp)
 target_include_directories(skinmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
