@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// Private representation of the mixed complex (skin.hpp): per simplex its orthosphere, its
+// facets and its cofaces with their link spheres, and a grid of start cells for the walk.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "skinmesh/skin/skin.hpp"
+
+namespace skinmesh::skin {
+
+// The affine frame of a Delaunay simplex: its first centre v0, edge vectors e_k = v_k - v0
+// and their dual basis (the gradients of the barycentric coordinates 1..d within the flat),
+// so that P_delta v = sum_k (e_k . v) dual_k.
+struct Frame {
+  int dim = 0;
+  Point3 v0, z;
+  double w = 0;
+  Vec3 edge[3], dual[3];
+  Vec3 delta_part(Vec3 v) const;
+};
+
+struct Skin::Impl {
+  struct Link {
+    std::uint32_t cell;  // coface index (dimension + 1)
+    std::uint32_t link;  // the sphere it adds
+  };
+  struct Cofaces {
+    std::vector<std::uint32_t> offset;
+    std::vector<Link> entry;
+  };
+
+  std::array<std::vector<Point3>, 4> centre;  // z_X
+  std::array<std::vector<double>, 4> weight;  // w_X
+  // faces[d][(d+1) i + k]: the facet of simplex i opposite its k-th vertex (d >= 1).
+  std::array<std::vector<std::uint32_t>, 4> faces;
+  std::array<Cofaces, 3> cofaces;  // by dimension 0..2
+  std::vector<std::uint32_t> vertex_of_sphere;
+  double tol = 0;
+
+  // Start cells: a vertex cell per bucket of a uniform grid over the centres.
+  std::vector<std::uint32_t> grid;
+  int grid_n = 0;
+  Point3 grid_lo;
+  double grid_inv_h = 0;
+  std::size_t bucket(const Point3& p) const;
+
+  mutable std::atomic<std::size_t> n_locate{0}, n_steps{0}, n_stochastic{0}, n_brute{0};
+
+  Frame frame(const Skin& skin, MixedCell c) const;
+  // Per-thread scratch for the half-spaces of a cell.
+  static std::vector<CellPlane>& scratch() {
+    thread_local std::vector<CellPlane> buf;
+    return buf;
+  }
+};
+
+}  // namespace skinmesh::skin
