@@ -25,6 +25,7 @@ include(cmake/Warnings.cmake)
 add_subdirectory(kernel)
 add_subdirectory(delaunay)
 add_subdirectory(skin)
+add_subdirectory(morse)
 add_subdirectory(tools)
 
 if(SKINMESH_BUILD_TESTS)

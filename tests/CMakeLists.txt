@@ -42,3 +42,8 @@ skinmesh_add_test_suite(test_skin ${skin_tests})
 target_link_libraries(test_skin PRIVATE skinmesh::skin skinmesh::delaunay)
 # Real molecules beside the checkout (../shared/data), used when present.
 target_compile_definitions(test_skin PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+file(GLOB morse_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/morse/*.cpp)
+skinmesh_add_test_suite(test_morse ${morse_tests})
+target_link_libraries(test_morse PRIVATE skinmesh::morse skinmesh::skin)
+target_compile_definitions(test_morse PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
