@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: MIT
+// skin-info: the skin surface of a set of spheres -- its mixed complex, components, Euler
+// characteristic (Lemma 3.2.1) checked against the critical points of a height function
+// (thesis §3.2), and its bounding box.
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "cli.hpp"
+#include "skinmesh/morse/critical_points.hpp"
+#include "skinmesh/skin/skin.hpp"
+#include "sphere_input.hpp"
+
+namespace {
+
+constexpr const char* kTool = "skin-info";
+
+constexpr const char* kUsage = R"(usage: skin-info INPUT [options]
+       skin-info --random N [--seed S] [options]
+
+The skin surface of the spheres for a shrink factor s: the mixed cells (one per simplex of
+the weighted Delaunay triangulation), the components of the skin (the outer skin of every
+component of the dual complex and the skin of every void, each with a point on it and the
+outward normal there), the Euler characteristic of the skin (twice that of the dual complex,
+Lemma 3.2.1), the minima, saddles and maxima of a height function on it (their alternating
+sum must equal the Euler characteristic), and the skin's bounding box.
+
+)";
+
+constexpr const char* kOptions =
+    R"(--shrink S       the shrink factor s, 0 < s < 1 (default 0.5, the molecular skin)
+--direction X,Y,Z   the height direction for the critical points (default 0,1,0: the
+                 thesis's y); degenerate critical points are reported, and then counted
+                 for a direction tilted by about 1e-6 rad
+--json           print one JSON object on stdout
+--help           this text
+
+Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad input or usage.
+)";
+
+std::string vec_json(double x, double y, double z) {
+  using skinmesh::cli::json_number;
+  return skinmesh::cli::json_array({json_number(x), json_number(y), json_number(z)});
+}
+
+double parse_double(const std::string& option, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x)) {
+    skinmesh::cli::usage_error(kTool, option + " needs a finite number, got '" + v + "'");
+  }
+  return x;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace skinmesh;
+  cli::SphereInput in;
+  bool json = false;
+  double shrink = 0.5;
+  Vec3 direction{0, 1, 0};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) cli::usage_error(kTool, a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage << cli::SphereInput::kHelp << kOptions;
+      return 0;
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "--shrink") {
+      shrink = parse_double(a, value());
+      if (!(shrink > 0 && shrink < 1)) {
+        cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1, got " +
+                                    std::to_string(shrink));
+      }
+    } else if (a == "--direction") {
+      const std::string v = value();
+      std::stringstream ss(v);
+      std::string part;
+      double c[3];
+      int k = 0;
+      while (std::getline(ss, part, ',')) {
+        if (k == 3)
+          cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
+        c[k++] = parse_double("--direction", part);
+      }
+      if (k != 3) cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
+      direction = {c[0], c[1], c[2]};
+      if (!(norm(direction) > 0)) cli::usage_error(kTool, "--direction must not be zero");
+    } else if (!in.parse(kTool, a, value)) {
+      cli::usage_error(kTool, "unknown option " + a);
+    }
+  }
+  const std::vector<WeightedPoint> spheres = in.load(kTool);
+  const bool progress = spheres.size() > 100000;
+
+  using clock = std::chrono::steady_clock;
+  auto secs = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const auto t0 = clock::now();
+  if (progress) std::cerr << kTool << ": mixed complex of " << spheres.size() << " spheres...\n";
+  const skin::Skin sk(spheres, {shrink});
+  const auto t1 = clock::now();
+  if (progress) std::cerr << kTool << ": critical points and bounding box...\n";
+  const morse::CriticalCounts cc = morse::count_critical_points(sk, direction);
+  const morse::Box box = morse::skin_bounding_box(sk);
+  const auto t2 = clock::now();
+
+  const auto cells = sk.mixed_cells();
+  const auto& topo = sk.dual_topology();
+  // A singular skin (tangent balls, zero radii) is no surface: the identities are not checked.
+  const bool singular = !sk.singular_points().empty();
+  const bool consistent = cc.euler() == sk.euler();
+  const std::size_t expected_components = static_cast<std::size_t>(topo.betti[0] + topo.betti[2]);
+
+  if (json) {
+    cli::JsonObject o;
+    std::vector<std::string> comps;
+    for (const skin::SkinComponent& c : sk.components()) {
+      cli::JsonObject co;
+      co.string("kind", c.kind == skin::SkinComponent::Kind::kOuter ? "outer" : "cavity")
+          .number("body", c.body)
+          .add("void", c.region == skin::kNone ? "null" : cli::json_number(c.region))
+          .add("seed", vec_json(c.seed.x, c.seed.y, c.seed.z))
+          .add("normal", vec_json(c.normal.x, c.normal.y, c.normal.z))
+          .add("cell",
+               cli::json_array({cli::json_number(c.cell.dim), cli::json_number(c.cell.index)}));
+      comps.push_back(co.text());
+    }
+    std::vector<std::string> cell_items, k_items, betti_items;
+    for (const std::size_t n : cells) cell_items.push_back(cli::json_number(n));
+    for (const std::size_t n : sk.dual_complex().counts) k_items.push_back(cli::json_number(n));
+    for (const long long b : topo.betti) betti_items.push_back(cli::json_number(b));
+    cli::JsonObject crit;
+    crit.number("min", cc.min)
+        .number("saddle", cc.saddle)
+        .number("max", cc.max)
+        .number("degenerate", cc.degenerate)
+        .number("euler", cc.euler())
+        .add("direction", vec_json(cc.direction.x, cc.direction.y, cc.direction.z))
+        .boolean("perturbed", cc.perturbed);
+    cli::JsonObject bb;
+    bb.add("min", vec_json(box.lo.x, box.lo.y, box.lo.z))
+        .add("max", vec_json(box.hi.x, box.hi.y, box.hi.z));
+    const skin::SkinStats st = sk.stats();
+    o.number("spheres", spheres.size())
+        .number("redundant", sk.redundant())
+        .number("dimension", sk.triangulation().dimension())
+        .number("shrink", shrink)
+        .add("mixed_cells", cli::json_array(cell_items))
+        .number("components", sk.components().size())
+        .add("component_list", cli::json_array(comps))
+        .add("dual_complex_simplices", cli::json_array(k_items))
+        .add("dual_complex_betti", cli::json_array(betti_items))
+        .number("dual_complex_euler", sk.dual_complex().euler())
+        .number("euler", sk.euler())
+        .add("critical_points", crit.text())
+        .add("consistent", singular ? "null" : (consistent ? "true" : "false"))
+        .number("singular_points", sk.singular_points().size())
+        .add("bounding_box", box.empty ? "null" : bb.text())
+        .number("bytes", sk.bytes())
+        .number("locate_brute_force", st.brute_force)
+        .number("seconds_build", secs(t0, t1))
+        .number("seconds_critical", secs(t1, t2))
+        .number("seconds", secs(t0, t2));
+    std::cout << o.text() << "\n";
+  } else {
+    std::cout << "spheres          " << spheres.size() << " (" << sk.redundant()
+              << " redundant), shrink " << shrink << "\n"
+              << "mixed cells      " << cells[0] << " vertex, " << cells[1] << " edge, " << cells[2]
+              << " triangle, " << cells[3] << " tetrahedron\n"
+              << "dual complex     betti " << topo.betti[0] << " " << topo.betti[1] << " "
+              << topo.betti[2] << ", euler " << sk.dual_complex().euler() << "\n"
+              << "skin             " << sk.components().size() << " components, euler "
+              << sk.euler() << "\n";
+    for (const skin::SkinComponent& c : sk.components()) {
+      std::cout << "  " << (c.kind == skin::SkinComponent::Kind::kOuter ? "outer " : "cavity")
+                << " of body " << c.body << ": seed (" << c.seed.x << ", " << c.seed.y << ", "
+                << c.seed.z << "), normal (" << c.normal.x << ", " << c.normal.y << ", "
+                << c.normal.z << ")\n";
+    }
+    std::cout << "critical points  " << cc.min << " min, " << cc.saddle << " saddle, " << cc.max
+              << " max (sum " << cc.euler() << ")";
+    if (cc.degenerate) std::cout << "; " << cc.degenerate << " degenerate, counted tilted";
+    std::cout << "\n";
+    if (singular) std::cout << "singular points  " << sk.singular_points().size() << "\n";
+    if (!box.empty) {
+      std::cout << "bounding box     (" << box.lo.x << ", " << box.lo.y << ", " << box.lo.z
+                << ") - (" << box.hi.x << ", " << box.hi.y << ", " << box.hi.z << ")\n";
+    }
+    std::cout << "seconds          " << secs(t0, t2) << " (build " << secs(t0, t1)
+              << ", critical points " << secs(t1, t2) << ")\n";
+  }
+  if (singular) {
+    std::cerr << kTool << ": the skin has " << sk.singular_points().size()
+              << " singular point(s) (tangent balls or zero radii), where it is no smooth "
+                 "surface; its Euler characteristic and components are not checked\n";
+    return 0;
+  }
+  if (!consistent) {
+    std::cerr << kTool << ": the critical points sum to " << cc.euler()
+              << " but the skin's Euler characteristic is " << sk.euler() << "\n";
+    return 1;
+  }
+  if (sk.components().size() != expected_components) {
+    std::cerr << kTool << ": found " << sk.components().size() << " skin components, expected "
+              << expected_components << " (b0 + b2 of the dual complex)\n";
+    return 1;
+  }
+  return 0;
+}
