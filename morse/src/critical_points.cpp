@@ -46,7 +46,7 @@ void scan_cell(const skin::Skin& skin, skin::MixedCell c, Vec3 d, double tol,
   const Point3 z = skin.centre(c);
   for (const double t : {t0, -t0}) {
     const Point3 x = z + t * g;
-    const double margin = skin.margin(c, x);
+    const double margin = skin.margin(c, x, -tol);
     if (margin < -tol) continue;
     CriticalPoint cp;
     cp.point = x;

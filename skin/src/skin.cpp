@@ -289,8 +289,9 @@ Vec3 Frame::delta_part(Vec3 v) const {
 
 Vec3 Skin::delta_part(MixedCell c, Vec3 v) const { return impl_->frame(*this, c).delta_part(v); }
 
-void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
-  out.clear();
+// Calls f(plane) for each half-space of mu_X, facets first, until f returns false.
+template <class F>
+void Skin::for_each_plane(MixedCell c, F&& fn) const {
   const Impl& m = *impl_;
   const Frame f = m.frame(*this, c);
   const auto ids = cell_spheres(c);
@@ -320,8 +321,9 @@ void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
       const double lz = (k == 0 ? 1.0 : 0.0) + dot(gk, f.z - f.v0);  // lambda_k(z_X)
       const Vec3 n = gk / len;
       // signed distance of x to the face: ((1-s) lambda_k(z) + g.(x - z)) / |g|
-      out.push_back({n, (1 - s) * lz / len - dot(n, f.z - Point3{}),
-                     MixedCell{static_cast<std::uint8_t>(c.dim - 1), facet[k]}});
+      if (!fn(CellPlane{n, (1 - s) * lz / len - dot(n, f.z - Point3{}),
+                        MixedCell{static_cast<std::uint8_t>(c.dim - 1), facet[k]}}))
+        return;
     }
   }
   // Link vertices: pi_j(q) - pi_i(q) >= 0 with q = z + P_nu(x - z)/s.
@@ -335,17 +337,27 @@ void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
       const double len = norm(u);
       const double g = squared_distance(f.z, bj.p) - bj.w - f.w;  // pi_j(z) - w_X
       const Vec3 n = u / len;
-      out.push_back({n, s * g / (2 * len) - dot(n, f.z - Point3{}),
-                     MixedCell{static_cast<std::uint8_t>(c.dim + 1), cf.entry[k].cell}});
+      if (!fn(CellPlane{n, s * g / (2 * len) - dot(n, f.z - Point3{}),
+                        MixedCell{static_cast<std::uint8_t>(c.dim + 1), cf.entry[k].cell}}))
+        return;
     }
   }
 }
 
-double Skin::margin(MixedCell c, const Point3& x) const {
-  std::vector<CellPlane>& buf = impl_->scratch();
-  planes(c, buf);
+void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
+  out.clear();
+  for_each_plane(c, [&](const CellPlane& p) {
+    out.push_back(p);
+    return true;
+  });
+}
+
+double Skin::margin(MixedCell c, const Point3& x, double floor) const {
   double best = kInf;
-  for (const CellPlane& p : buf) best = std::min(best, dot(p.n, x - Point3{}) + p.c);
+  for_each_plane(c, [&](const CellPlane& p) {
+    best = std::min(best, dot(p.n, x - Point3{}) + p.c);
+    return best >= floor;
+  });
   return best;
 }
 
@@ -368,39 +380,39 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
   if (m.grid.empty()) return {};
   m.n_locate.fetch_add(1, std::memory_order_relaxed);
   MixedCell cur = hint.valid() ? hint : MixedCell{0, m.grid[m.bucket(x)]};
-  std::vector<CellPlane>& buf = m.scratch();
   std::uint64_t rng = 0x9e3779b97f4a7c15ull;
   constexpr int kGreedySteps = 256;
   constexpr int kMaxSteps = 20000;
   for (int step = 0; step < kMaxSteps; ++step) {
-    planes(cur, buf);
     double worst = -m.tol;
-    std::size_t pick = buf.size();
+    MixedCell pick;
     std::size_t violated = 0;
-    for (std::size_t i = 0; i < buf.size(); ++i) {
-      const double v = dot(buf[i].n, x - Point3{}) + buf[i].c;
+    const bool greedy = step < kGreedySteps;
+    for_each_plane(cur, [&](const CellPlane& p) {
+      const double v = dot(p.n, x - Point3{}) + p.c;
       if (v < -m.tol) {
         ++violated;
-        if (step < kGreedySteps) {
+        if (greedy) {
           if (v < worst) {
             worst = v;
-            pick = i;
+            pick = p.across;
           }
         } else {
           // Reservoir choice among the violated half-spaces: a stochastic walk.
           rng ^= rng << 13;
           rng ^= rng >> 7;
           rng ^= rng << 17;
-          if (rng % violated == 0) pick = i;
+          if (rng % violated == 0) pick = p.across;
         }
       }
-    }
-    if (pick == buf.size()) {
+      return true;
+    });
+    if (!pick.valid()) {
       m.n_steps.fetch_add(static_cast<std::size_t>(step), std::memory_order_relaxed);
       return cur;
     }
     if (step == kGreedySteps) m.n_stochastic.fetch_add(1, std::memory_order_relaxed);
-    cur = buf[pick].across;
+    cur = pick;
   }
   // Fall back to every cell: the one x violates least.
   m.n_brute.fetch_add(1, std::memory_order_relaxed);

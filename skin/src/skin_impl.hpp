@@ -51,11 +51,6 @@ struct Skin::Impl {
   mutable std::atomic<std::size_t> n_locate{0}, n_steps{0}, n_stochastic{0}, n_brute{0};
 
   Frame frame(const Skin& skin, MixedCell c) const;
-  // Per-thread scratch for the half-spaces of a cell.
-  static std::vector<CellPlane>& scratch() {
-    thread_local std::vector<CellPlane> buf;
-    return buf;
-  }
 };
 
 }  // namespace skinmesh::skin

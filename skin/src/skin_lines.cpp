@@ -178,13 +178,44 @@ std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& dire
   return std::move(w.out);
 }
 
+// The nearest crossing of the line: segments [x - L d, x + L d] of doubling length L (from a
+// tenth of the local length scale), so that the cost is that of the cells near the answer;
+// beyond the box of the balls, the two rays.
 std::optional<Crossing> Skin::project(const Point3& x, const Vec3& direction) const {
-  const auto fwd = intersect_ray(x, direction, 1);
-  const auto bwd = intersect_ray(x, -direction, 1);
+  const double dl = norm(direction);
+  if (!(dl > 0)) return std::nullopt;
+  const Vec3 d = direction / dl;
+  const MixedCell c0 = locate(x);
+  if (!c0.valid()) return std::nullopt;
+  const double far = norm(x - box_min_) + norm(x - box_max_) + scale_;
+  double len = std::max(0.1 * local_length_scale_in(c0, x), 1e-6 * scale_);
+  for (; len < far; len *= 4) {
+    const std::vector<Crossing> xs = intersect_segment(x - len * d, x + len * d);
+    const Crossing* best = nullptr;
+    double best_dist = kInf;
+    for (const Crossing& c : xs) {
+      const double dist = std::abs(c.t * 2 * len - len);
+      if (dist < best_dist) {
+        best_dist = dist;
+        best = &c;
+      }
+    }
+    if (best) {
+      Crossing out = *best;
+      out.t = (best->t * 2 - 1) * len / dl;  // along the caller's direction from x
+      return out;
+    }
+  }
+  const auto fwd = intersect_ray(x, d, 1);
+  const auto bwd = intersect_ray(x, -d, 1);
   if (fwd.empty() && bwd.empty()) return std::nullopt;
-  if (bwd.empty() || (!fwd.empty() && fwd[0].t <= bwd[0].t)) return fwd[0];
+  if (bwd.empty() || (!fwd.empty() && fwd[0].t <= bwd[0].t)) {
+    Crossing out = fwd[0];
+    out.t /= dl;
+    return out;
+  }
   Crossing c = bwd[0];
-  c.t = -c.t;
+  c.t = -c.t / dl;
   c.entering = !c.entering;
   return c;
 }

@@ -37,6 +37,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -138,7 +139,9 @@ class Skin {
   // The half-spaces bounding mu_X (unbounded cells have fewer).
   void planes(MixedCell c, std::vector<CellPlane>& out) const;
   // min over the half-spaces of n.x + c: >= 0 inside the cell (infinity for no half-space).
-  double margin(MixedCell c, const Point3& x) const;
+  // With a floor, it may stop at the first half-space below it (and return that value).
+  double margin(MixedCell c, const Point3& x,
+                double floor = -std::numeric_limits<double>::infinity()) const;
   // The cells adjacent to c (faces and cofaces of its simplex).
   std::vector<MixedCell> neighbours(MixedCell c) const;
   // The vertex cell of an input sphere, invalid for a redundant sphere.
@@ -198,6 +201,8 @@ class Skin {
   struct LineWalk;
   friend struct LineWalk;
   Frame impl_frame(MixedCell c) const;
+  template <class F>
+  void for_each_plane(MixedCell c, F&& fn) const;
   void build_complex();
   void build_grid();
   void build_components();
