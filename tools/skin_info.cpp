@@ -170,6 +170,10 @@ int main(int argc, char** argv) {
         .number("bytes", sk.bytes())
         .number("locate_brute_force", st.brute_force)
         .number("seconds_build", secs(t0, t1))
+        .number("seconds_triangulation", sk.build_times().triangulation)
+        .number("seconds_dual_complex", sk.build_times().dual_complex)
+        .number("seconds_mixed_complex", sk.build_times().mixed_complex)
+        .number("seconds_components", sk.build_times().components)
         .number("seconds_critical", secs(t1, t2))
         .number("seconds", secs(t0, t2));
     std::cout << o.text() << "\n";

@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "skin_impl.hpp"
+#include "skinmesh/kernel/predicates.hpp"
 
 namespace skinmesh::skin {
 
@@ -30,9 +32,15 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
         !std::isfinite(b.w))
       throw std::invalid_argument("skin: a sphere with a non-finite centre or weight");
   }
+  using clock = std::chrono::steady_clock;
+  auto secs = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const auto t0 = clock::now();
   rt_ = std::make_unique<delaunay::RegularTriangulation>();
   rt_->insert_all(spheres_);
   redundant_ = rt_->redundant_count();
+  const auto t1 = clock::now();
   alpha_ = std::make_unique<delaunay::AlphaComplex>(*rt_);
   dual_ = alpha_->dual_complex();
   topology_ = alpha_->topology(dual_, /*list_voids=*/true);
@@ -50,20 +58,33 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
 
   impl_ = std::make_unique<Impl>();
   impl_->tol = 1e-12 * scale_;
+  const auto t2 = clock::now();
   build_complex();
   build_grid();
+  const auto t3 = clock::now();
   build_components();
   find_singular_points();
+  const auto t4 = clock::now();
+  times_ = {secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4)};
 }
 
+// Exactly w_X = 0 (exact sign of the orthosphere weight; a double pre-filter first), with
+// z_X in its cell up to the location tolerance.
 void Skin::find_singular_points() {
   const auto counts = alpha_->counts();
-  const double tiny = 1e-12 * scale_ * scale_;
+  const double tiny = 1e-9 * scale_ * scale_;
   for (std::uint8_t d = 0; d < 4; ++d) {
     for (std::uint32_t i = 0; i < counts[d]; ++i) {
       const MixedCell c{d, i};
-      if (std::abs(weight(c)) <= tiny && margin(c, centre(c)) >= -impl_->tol)
-        singular_.push_back(c);
+      if (!(std::abs(weight(c)) <= tiny)) continue;
+      const auto x = cell_spheres(c);
+      const auto& b = spheres_;
+      const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
+                        : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
+                        : d == 2
+                            ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
+                            : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
+      if (sign == Sign::kZero && margin(c, centre(c)) >= -impl_->tol) singular_.push_back(c);
     }
   }
 }

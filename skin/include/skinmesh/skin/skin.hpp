@@ -99,6 +99,11 @@ struct SkinOptions {
   double shrink = 0.5;
 };
 
+// Wall-clock seconds of the construction's phases.
+struct SkinBuildTimes {
+  double triangulation = 0, dual_complex = 0, mixed_complex = 0, components = 0;
+};
+
 struct SkinStats {
   std::size_t locate_calls = 0;
   std::size_t locate_steps = 0;
@@ -194,6 +199,7 @@ class Skin {
 
   std::size_t bytes() const;
   SkinStats stats() const;
+  const SkinBuildTimes& build_times() const { return times_; }
 
   struct Impl;
 
@@ -221,6 +227,7 @@ class Skin {
   std::unique_ptr<Impl> impl_;
   std::vector<SkinComponent> components_;
   std::vector<MixedCell> singular_;
+  SkinBuildTimes times_;
 };
 
 }  // namespace skinmesh::skin
