@@ -68,23 +68,30 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
   times_ = {secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4)};
 }
 
-// Exactly w_X = 0 (exact sign of the orthosphere weight; a double pre-filter first), with
-// z_X in its cell up to the location tolerance.
+// w_X = 0 exactly (exact sign of the orthosphere weight), or within rounding of it: |w_X| at
+// most 1e-13 of the terms it is the difference of (|z_X - z_i|^2 and w_i), where doubles
+// cannot tell a thin neck from a pinch (the cube corners at r = sqrt(1/2) in double); with z_X
+// in its cell up to the location tolerance.
 void Skin::find_singular_points() {
   const auto counts = alpha_->counts();
-  const double tiny = 1e-9 * scale_ * scale_;
   for (std::uint8_t d = 0; d < 4; ++d) {
     for (std::uint32_t i = 0; i < counts[d]; ++i) {
       const MixedCell c{d, i};
-      if (!(std::abs(weight(c)) <= tiny)) continue;
       const auto x = cell_spheres(c);
       const auto& b = spheres_;
-      const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
-                        : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
-                        : d == 2
-                            ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
-                            : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
-      if (sign == Sign::kZero && margin(c, centre(c)) >= -impl_->tol) singular_.push_back(c);
+      const double terms = std::max(squared_distance(centre(c), b[x[0]].p) + std::abs(b[x[0]].w),
+                                    1e-26 * scale_ * scale_);
+      if (!(std::abs(weight(c)) <= 1e-9 * terms)) continue;  // a cheap filter first
+      bool singular = std::abs(weight(c)) <= 1e-13 * terms;
+      if (!singular) {
+        const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
+                          : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
+                          : d == 2
+                              ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
+                              : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
+        singular = sign == Sign::kZero;
+      }
+      if (singular && margin(c, centre(c)) >= -impl_->tol) singular_.push_back(c);
     }
   }
 }

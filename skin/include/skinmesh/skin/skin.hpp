@@ -188,8 +188,8 @@ class Skin {
   // One per component and per bounded void of the dual complex (b0 + b2 of them), the outer
   // skins first in body order, then the cavities in void order.
   const std::vector<SkinComponent>& components() const { return components_; }
-  // Singular points of the skin: centres z_X of mixed cells with w_X = 0 (to 1e-12 of the
-  // squared size) that lie in their cell. There the patch degenerates to a double cone (two
+  // Singular points of the skin: centres z_X of mixed cells with w_X = 0 (exactly, or to
+  // within rounding: 1e-13 of the terms it is computed from) that lie in their cell. There the patch degenerates to a double cone (two
   // tangent balls) or a point (a zero-radius sphere), the skin is no smooth surface, and the
   // identities of Lemma 3.2.1 and of Morse theory need not hold.
   const std::vector<MixedCell>& singular_points() const { return singular_; }
