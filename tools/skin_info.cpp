@@ -111,8 +111,9 @@ int main(int argc, char** argv) {
   const skin::Skin sk(spheres, {shrink});
   const auto t1 = clock::now();
   if (progress) std::cerr << kTool << ": critical points and bounding box...\n";
-  const morse::CriticalCounts cc = morse::count_critical_points(sk, direction);
-  const morse::Box box = morse::skin_bounding_box(sk);
+  const morse::SkinSummary summary = morse::summarize(sk, direction);
+  const morse::CriticalCounts& cc = summary.counts;
+  const morse::Box& box = summary.box;
   const auto t2 = clock::now();
 
   const auto cells = sk.mixed_cells();

@@ -13,14 +13,13 @@ namespace {
 enum class Hessian { kPositive, kNegative, kIndefinite, kSingular };
 
 // Signs of -A/t on the plane orthogonal to d (unit).
-Hessian classify(const skin::Skin& skin, skin::MixedCell c, Vec3 d, double t) {
-  const double s = skin.shrink();
+Hessian classify(const skin::PatchQuadric& q, double s, Vec3 d, double t) {
   const Vec3 helper = std::abs(d.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   Vec3 e1 = cross(d, helper);
   e1 = e1 / norm(e1);
   const Vec3 e2 = cross(d, e1);
   auto form = [&](Vec3 u, Vec3 v) {
-    const Vec3 ud = skin.delta_part(c, u);
+    const Vec3 ud = q.delta_part(u);
     return -(dot(ud, v) / (1 - s) - dot(u - ud, v) / s) / t;
   };
   const double m11 = form(e1, e1), m12 = form(e1, e2), m22 = form(e2, e2);
@@ -34,25 +33,24 @@ Hessian classify(const skin::Skin& skin, skin::MixedCell c, Vec3 d, double t) {
   return Hessian::kIndefinite;
 }
 
-void scan_cell(const skin::Skin& skin, skin::MixedCell c, Vec3 d, double tol,
-               std::vector<CriticalPoint>& out) {
+void scan_cell(const skin::Skin& skin, skin::MixedCell c, const skin::PatchQuadric& q, Vec3 d,
+               double tol, std::vector<CriticalPoint>& out) {
   const double s = skin.shrink();
-  const Vec3 dd = skin.delta_part(c, d), dn = d - dd;
+  const Vec3 dd = q.delta_part(d), dn = d - dd;
   const double D = (1 - s) * squared_norm(dd) - s * squared_norm(dn);
-  const double w = skin.weight(c);
+  const double w = q.weight;
   if (D == 0 || !(w / D > 0)) return;
   const double t0 = std::sqrt(w / D);
   const Vec3 g = (1 - s) * dd - s * dn;  // A^{-1} d
-  const Point3 z = skin.centre(c);
   for (const double t : {t0, -t0}) {
-    const Point3 x = z + t * g;
+    const Point3 x = q.centre + t * g;
     const double margin = skin.margin(c, x, -tol);
     if (margin < -tol) continue;
     CriticalPoint cp;
     cp.point = x;
     cp.cell = c;
     cp.margin = margin;
-    const Hessian h = classify(skin, c, d, t);
+    const Hessian h = classify(q, s, d, t);
     cp.degenerate = margin <= tol || h == Hessian::kSingular;
     cp.kind = h == Hessian::kPositive   ? CriticalKind::kMin
               : h == Hessian::kNegative ? CriticalKind::kMax
@@ -61,36 +59,45 @@ void scan_cell(const skin::Skin& skin, skin::MixedCell c, Vec3 d, double tol,
   }
 }
 
-}  // namespace
-
-const char* to_string(CriticalKind k) {
-  switch (k) {
-    case CriticalKind::kMin:
-      return "min";
-    case CriticalKind::kSaddle:
-      return "saddle";
-    default:
-      return "max";
-  }
-}
-
-std::vector<CriticalPoint> critical_points(const skin::Skin& skin, Vec3 direction) {
-  std::vector<CriticalPoint> out;
-  const double len = norm(direction);
-  if (!(len > 0)) return out;
-  const Vec3 d = direction / len;
+// One pass over the cells for several directions (the quadric of a cell is formed once).
+std::vector<std::vector<CriticalPoint>> scan(const skin::Skin& skin, std::span<const Vec3> dirs) {
+  std::vector<std::vector<CriticalPoint>> out(dirs.size());
+  std::vector<Vec3> unit;
+  for (const Vec3 d : dirs) unit.push_back(norm(d) > 0 ? d / norm(d) : Vec3{});
   const double tol = 1e-10 * skin.scale();
   const auto counts = skin.mixed_cells();
   for (std::uint8_t dim = 0; dim < 4; ++dim) {
-    for (std::uint32_t i = 0; i < counts[dim]; ++i) scan_cell(skin, {dim, i}, d, tol, out);
+    for (std::uint32_t i = 0; i < counts[dim]; ++i) {
+      const skin::MixedCell c{dim, i};
+      const skin::PatchQuadric q = skin.quadric(c);
+      for (std::size_t k = 0; k < unit.size(); ++k) {
+        if (norm(unit[k]) > 0) scan_cell(skin, c, q, unit[k], tol, out[k]);
+      }
+    }
   }
   return out;
 }
 
-CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction) {
+Box box_of(std::span<const std::vector<CriticalPoint>> axes) {
+  Box box;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (int a = 0; a < 3; ++a) {
+    for (const CriticalPoint& p : axes[static_cast<std::size_t>(a)]) {
+      lo[a] = std::min(lo[a], p.point[a]);
+      hi[a] = std::max(hi[a], p.point[a]);
+      box.empty = false;
+    }
+  }
+  box.lo = {lo[0], lo[1], lo[2]};
+  box.hi = {hi[0], hi[1], hi[2]};
+  return box;
+}
+
+// Counts for `requested` from its points; re-counted for tilted directions while degenerate.
+CriticalCounts counts_of(const skin::Skin& skin, Vec3 requested, std::vector<CriticalPoint> pts) {
   CriticalCounts counts;
-  counts.direction = direction / norm(direction);
-  std::vector<CriticalPoint> pts = critical_points(skin, direction);
+  counts.direction = requested / norm(requested);
   for (const CriticalPoint& p : pts) counts.degenerate += p.degenerate ? 1 : 0;
   // Tilts that are unlikely to be special for any input: irrational-looking components.
   const Vec3 tilts[] = {{0.5257311121, 0.1176470588, 0.8506508084},
@@ -124,23 +131,41 @@ CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction) {
   return counts;
 }
 
-Box skin_bounding_box(const skin::Skin& skin) {
-  Box box;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  box.lo = {kInf, kInf, kInf};
-  box.hi = {-kInf, -kInf, -kInf};
-  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
-  for (int a = 0; a < 3; ++a) {
-    for (const CriticalPoint& p : critical_points(skin, axes[a])) {
-      lo[a] = std::min(lo[a], p.point[a]);
-      hi[a] = std::max(hi[a], p.point[a]);
-      box.empty = false;
-    }
+}  // namespace
+
+const char* to_string(CriticalKind k) {
+  switch (k) {
+    case CriticalKind::kMin:
+      return "min";
+    case CriticalKind::kSaddle:
+      return "saddle";
+    default:
+      return "max";
   }
-  box.lo = {lo[0], lo[1], lo[2]};
-  box.hi = {hi[0], hi[1], hi[2]};
-  return box;
+}
+
+std::vector<CriticalPoint> critical_points(const skin::Skin& skin, Vec3 direction) {
+  if (!(norm(direction) > 0)) return {};
+  const Vec3 dirs[1] = {direction};
+  return std::move(scan(skin, dirs)[0]);
+}
+
+CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction) {
+  return counts_of(skin, direction, critical_points(skin, direction));
+}
+
+Box skin_bounding_box(const skin::Skin& skin) {
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  return box_of(scan(skin, axes));
+}
+
+SkinSummary summarize(const skin::Skin& skin, Vec3 direction) {
+  const Vec3 dirs[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, direction};
+  auto pts = scan(skin, dirs);
+  SkinSummary out;
+  out.box = box_of(std::span(pts).first(3));
+  out.counts = counts_of(skin, direction, std::move(pts[3]));
+  return out;
 }
 
 }  // namespace skinmesh::morse

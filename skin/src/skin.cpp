@@ -180,6 +180,7 @@ void Skin::build_complex() {
     Impl::Cofaces& cf = m.cofaces[2];
     const auto tc = ac.triangle_cofaces();
     cf.offset.assign(tris.size() + 1, 0);
+    cf.entry.reserve(4 * tets.size());
     m.faces[3].assign(4 * tets.size(), kNone);
     for (std::uint32_t i = 0; i < tris.size(); ++i) {
       cf.offset[i + 1] = cf.offset[i];
@@ -315,6 +316,21 @@ Vec3 Frame::delta_part(Vec3 v) const {
   return r;
 }
 
+PatchQuadric Skin::quadric(MixedCell c) const {
+  const Frame f = impl_->frame(*this, c);
+  PatchQuadric q;
+  q.centre = f.z;
+  q.weight = f.w;
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int j = 0; j < 3; ++j) {
+    const Vec3 col = f.delta_part(axes[j]);
+    q.p[0][j] = col.x;
+    q.p[1][j] = col.y;
+    q.p[2][j] = col.z;
+  }
+  return q;
+}
+
 Vec3 Skin::delta_part(MixedCell c, Vec3 v) const { return impl_->frame(*this, c).delta_part(v); }
 
 // Calls f(plane) for each half-space of mu_X, facets first, until f returns false.
@@ -405,7 +421,8 @@ MixedCell Skin::locate(const Point3& x) const { return locate(x, MixedCell{}); }
 
 MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
   const Impl& m = *impl_;
-  if (m.grid.empty()) return {};
+  if (m.grid.empty() || !std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+    return {};
   m.n_locate.fetch_add(1, std::memory_order_relaxed);
   MixedCell cur = hint.valid() ? hint : MixedCell{0, m.grid[m.bucket(x)]};
   std::uint64_t rng = 0x9e3779b97f4a7c15ull;
@@ -480,7 +497,8 @@ Vec3 Skin::gradient_in(MixedCell c, const Point3& x) const {
 
 double Skin::value(const Point3& x) const {
   const MixedCell c = locate(x);
-  return c.valid() ? value_in(c, x) : kInf;
+  if (c.valid()) return value_in(c, x);
+  return impl_->grid.empty() ? kInf : std::numeric_limits<double>::quiet_NaN();
 }
 
 Vec3 Skin::gradient(const Point3& x) const {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "skinmesh/delaunay/large_array.hpp"
 #include "skinmesh/skin/skin.hpp"
 
 namespace skinmesh::skin {
@@ -28,15 +29,19 @@ struct Skin::Impl {
     std::uint32_t cell;  // coface index (dimension + 1)
     std::uint32_t link;  // the sphere it adds
   };
+  // Arrays with an entry per simplex are in huge pages (large_array.hpp: first touch of fresh
+  // 4 kB pages was a third of the alpha complex's time).
+  template <class T>
+  using Array = delaunay::LargeVector<T>;
   struct Cofaces {
-    std::vector<std::uint32_t> offset;
-    std::vector<Link> entry;
+    Array<std::uint32_t> offset;
+    Array<Link> entry;
   };
 
-  std::array<std::vector<Point3>, 4> centre;  // z_X
-  std::array<std::vector<double>, 4> weight;  // w_X
+  std::array<Array<Point3>, 4> centre;  // z_X
+  std::array<Array<double>, 4> weight;  // w_X
   // faces[d][(d+1) i + k]: the facet of simplex i opposite its k-th vertex (d >= 1).
-  std::array<std::vector<std::uint32_t>, 4> faces;
+  std::array<Array<std::uint32_t>, 4> faces;
   std::array<Cofaces, 3> cofaces;  // by dimension 0..2
   std::vector<std::uint32_t> vertex_of_sphere;
   double tol = 0;

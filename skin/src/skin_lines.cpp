@@ -54,6 +54,28 @@ struct Skin::LineWalk {
 
   Point3 at(double t) const { return a + t * u; }
 
+  // A root of the piece's quadratic, polished on the cell's quadric re-expanded at the
+  // current estimate: the coefficients expanded at the piece's start lose accuracy when it
+  // lies far from the cell centre (|r0|^2 / rho^2 times the rounding); re-expanded at the
+  // estimate (value and slope evaluated afresh, the leading coefficient A is exact) the root
+  // nearest to it is accurate. The polished root stays within the piece [lo, hi].
+  void add(double t, MixedCell c, bool entering, double lo, double hi, double A) {
+    for (int it = 0; it < 4; ++it) {
+      const Point3 p = at(t);
+      const double f = skin.value_in(c, p);
+      const double g = dot(skin.gradient_in(c, p), u);
+      if (!std::isfinite(f) || f == 0) break;
+      double r[2];
+      const int n = solve_quadratic(A, g, f, r);
+      if (n == 0) break;
+      double step = r[0];
+      if (n == 2 && std::abs(r[1]) < std::abs(r[0])) step = r[1];
+      const double next = std::clamp(t + step, lo, hi);
+      if (next == t) break;
+      t = next;
+    }
+    out.push_back({t, at(t), c, entering});
+  }
   void add(double t, MixedCell c, bool entering) { out.push_back({t, at(t), c, entering}); }
 
   // Crossings of P(t) = A s^2 + B s + C, s = t - t0, on [t0, t1], starting outside or not.
@@ -79,7 +101,7 @@ struct Skin::LineWalk {
       }
       if (dist == kInf) best = std::isfinite(len) ? 0.5 * len : 0.0;
       best = std::clamp(best, 0.0, std::isfinite(len) ? len : kInf);
-      add(t0 + best, c, out0);
+      add(t0 + best, c, out0, t0, t1, A);
     } else if (n == 2 && r[0] < r[1]) {
       // Two roots, or none: both must lie in the piece, up to rounding at its ends (a start
       // point on the skin, a root on a cell face), and one strictly inside.
@@ -88,8 +110,10 @@ struct Skin::LineWalk {
       const bool in0 = r[0] >= -eps && r[0] <= hi + eps, in1 = r[1] >= -eps && r[1] <= hi + eps;
       const bool strict = (r[0] > eps && r[0] < hi - eps) || (r[1] > eps && r[1] < hi - eps);
       if (in0 && in1 && strict) {
-        add(t0 + std::clamp(r[0], 0.0, hi), c, out0);
-        add(t0 + std::clamp(r[1], 0.0, hi), c, !out0);
+        // polished within their halves of the piece, so that they stay apart and in order
+        const double mid = t0 + 0.5 * (r[0] + r[1]);
+        add(t0 + std::clamp(r[0], 0.0, hi), c, out0, t0, mid, A);
+        add(t0 + std::clamp(r[1], 0.0, hi), c, !out0, mid, t1, A);
       }
     }
   }
@@ -164,7 +188,17 @@ struct Skin::LineWalk {
 
 Frame Skin::impl_frame(MixedCell c) const { return impl_->frame(*this, c); }
 
+namespace {
+bool finite(const Point3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+}  // namespace
+
 std::vector<Crossing> Skin::intersect_segment(const Point3& a, const Point3& b) const {
+  if (!finite(a) || !finite(b)) return {};
   LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, {}};
   w.run();
   return std::move(w.out);
@@ -172,7 +206,7 @@ std::vector<Crossing> Skin::intersect_segment(const Point3& a, const Point3& b) 
 
 std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& direction,
                                           std::size_t max_crossings) const {
-  if (!(norm(direction) > 0)) return {};
+  if (!finite(origin) || !finite(direction) || !(norm(direction) > 0)) return {};
   LineWalk w{*this, origin, direction, kInf, max_crossings, {}};
   w.run();
   return std::move(w.out);
@@ -183,7 +217,7 @@ std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& dire
 // beyond the box of the balls, the two rays.
 std::optional<Crossing> Skin::project(const Point3& x, const Vec3& direction) const {
   const double dl = norm(direction);
-  if (!(dl > 0)) return std::nullopt;
+  if (!finite(x) || !finite(direction) || !(dl > 0)) return std::nullopt;
   const Vec3 d = direction / dl;
   const MixedCell c0 = locate(x);
   if (!c0.valid()) return std::nullopt;

@@ -344,6 +344,34 @@ TEST(SkinSurface, SegmentCrossingsAreOnTheSkinInTheirCellAndComplete) {
   EXPECT_GT(odd, 100u);
 }
 
+TEST(SkinSurface, HostileQueriesReturnNothing) {
+  const std::vector<WeightedPoint> sp{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                      WeightedPoint::from_radius({1, 0, 0}, 1)};
+  const Skin sk(sp, {0.5});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(sk.locate({nan, 0, 0}).valid());
+  EXPECT_TRUE(std::isnan(sk.value({0, nan, 0})));
+  EXPECT_TRUE(sk.intersect_segment({0, 0, 0}, {inf, 0, 0}).empty());
+  EXPECT_TRUE(sk.intersect_ray({0, 0, 0}, {nan, 1, 0}).empty());
+  EXPECT_TRUE(sk.intersect_ray({0, 0, 0}, {0, 0, 0}).empty());
+  EXPECT_FALSE(sk.project({0, 0, nan}, {1, 0, 0}).has_value());
+  EXPECT_FALSE(sk.closest_point({inf, 0, 0}).has_value());
+  // far away points still locate and evaluate
+  EXPECT_GT(sk.value({1e12, -3e11, 5e10}), 0);
+  const auto far = sk.project({1e9, 0, 0}, {-1, 0, 0});
+  ASSERT_TRUE(far.has_value());
+  // the line's parameter spans 1e9: the point is exact to rounding of that (1e-16 relative)
+  EXPECT_NEAR(far->point.x, 1 + std::sqrt(0.5), 1e-6);
+  const std::vector<WeightedPoint> none;
+  const Skin empty(none, {0.5});
+  EXPECT_EQ(empty.value({0, 0, 0}), inf);
+  EXPECT_TRUE(empty.components().empty());
+  EXPECT_TRUE(empty.intersect_segment({0, 0, 0}, {1, 1, 1}).empty());
+  EXPECT_THROW(Skin(sp, {1.0}), std::invalid_argument);
+  EXPECT_THROW(Skin(sp, {0.0}), std::invalid_argument);
+}
+
 TEST(SkinSurface, RaysAndProjectionsLandOnTheSkin) {
   test::Rng rng;
   for (int config = 0; config < 20; ++config) {

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "skinmesh/skin/skin.hpp"
@@ -62,5 +63,12 @@ struct Box {
   bool empty = true;
 };
 Box skin_bounding_box(const skin::Skin& skin);
+
+// Both at once, in one pass over the cells.
+struct SkinSummary {
+  CriticalCounts counts;
+  Box box;
+};
+SkinSummary summarize(const skin::Skin& skin, Vec3 direction = {0, 1, 0});
 
 }  // namespace skinmesh::morse

@@ -95,6 +95,20 @@ struct SkinComponent {
   MixedCell cell;                // the patch holding the seed
 };
 
+// The quadric of a patch: Q_X(x) = y^T A y - w with y = x - centre and
+// A = P/(1-s) - (I - P)/s, P the orthogonal projector onto the directions of aff(delta_X)
+// (zero for a vertex, the identity for a tetrahedron).
+struct PatchQuadric {
+  Point3 centre;
+  double weight = 0;
+  double p[3][3] = {};
+  Vec3 delta_part(Vec3 v) const {
+    return {p[0][0] * v.x + p[0][1] * v.y + p[0][2] * v.z,
+            p[1][0] * v.x + p[1][1] * v.y + p[1][2] * v.z,
+            p[2][0] * v.x + p[2][1] * v.y + p[2][2] * v.z};
+  }
+};
+
 struct SkinOptions {
   double shrink = 0.5;
 };
@@ -139,6 +153,7 @@ class Skin {
   std::span<const std::uint32_t> cell_spheres(MixedCell c) const;  // input sphere indices
   Point3 centre(MixedCell c) const;                                // z_X
   double weight(MixedCell c) const;                                // w_X = pi_i(z_X)
+  PatchQuadric quadric(MixedCell c) const;
   // The part of v parallel to aff(delta_X) (y_d above); v minus it is the nu part.
   Vec3 delta_part(MixedCell c, Vec3 v) const;
   // The half-spaces bounding mu_X (unbounded cells have fewer).
@@ -153,6 +168,9 @@ class Skin {
   MixedCell vertex_cell(std::uint32_t sphere) const;
 
   // --- point queries ---------------------------------------------------------------------
+  // All queries are const and may run concurrently. A non-finite point locates nowhere
+  // (invalid cell), its value is NaN (+infinity without spheres); lines with non-finite data
+  // have no crossings.
   MixedCell locate(const Point3& x) const;
   MixedCell locate(const Point3& x, MixedCell hint) const;
   // F(x), continuous, negative inside the body (DESIGN.md §4 scale: equals the QP oracle).
@@ -189,9 +207,9 @@ class Skin {
   // skins first in body order, then the cavities in void order.
   const std::vector<SkinComponent>& components() const { return components_; }
   // Singular points of the skin: centres z_X of mixed cells with w_X = 0 (exactly, or to
-  // within rounding: 1e-13 of the terms it is computed from) that lie in their cell. There the patch degenerates to a double cone (two
-  // tangent balls) or a point (a zero-radius sphere), the skin is no smooth surface, and the
-  // identities of Lemma 3.2.1 and of Morse theory need not hold.
+  // within rounding: 1e-13 of the terms it is computed from) that lie in their cell. There the
+  // patch degenerates to a double cone (two tangent balls) or a point (a zero-radius sphere), the
+  // skin is no smooth surface, and the identities of Lemma 3.2.1 and of Morse theory need not hold.
   const std::vector<MixedCell>& singular_points() const { return singular_; }
   // The body component (Topology::component numbering) of a point with F(x) < 0, found as
   // the component of a ball containing x (kNone if x is in no ball).
