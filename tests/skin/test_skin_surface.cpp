@@ -157,6 +157,12 @@ TEST(SkinSurface, ValueEqualsTheQuadraticProgram) {
       const double f = sk.value(x);
       ASSERT_NEAR(f, o.value, 1e-9 * std::max(1.0, std::abs(o.value)))
           << "s=" << s << " x=(" << x.x << "," << x.y << "," << x.z << ")";
+      // The walk from any start cell ends in a cell where the value is the same.
+      const auto cells = sk.mixed_cells();
+      std::uint8_t hd = static_cast<std::uint8_t>(rng.index(4));
+      while (cells[hd] == 0) hd = static_cast<std::uint8_t>(hd - 1);
+      const MixedCell hinted = sk.locate(x, {hd, static_cast<std::uint32_t>(rng.index(cells[hd]))});
+      ASSERT_NEAR(sk.value_in(hinted, x), o.value, 1e-9 * std::max(1.0, std::abs(o.value)));
       ++points;
       // Away from cell faces, the minimiser's support names the located cell.
       const MixedCell c = sk.locate(x);
