@@ -13,6 +13,7 @@
 #include "skinmesh/morse/critical_points.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "skinmesh/skin/skin.hpp"
+#include "support/skin_inputs.hpp"
 #include "support/skin_oracle.hpp"
 #include "support/test_random.hpp"
 
@@ -21,23 +22,8 @@ namespace {
 
 using morse::CriticalKind;
 using skin::Skin;
-
-Vec3 random_unit(test::Rng& rng) {
-  for (;;) {
-    const Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-    const double l = norm(v);
-    if (l > 0.1 && l <= 1) return v / l;
-  }
-}
-
-std::vector<WeightedPoint> cube_corners(double r) {
-  std::vector<WeightedPoint> s;
-  for (int x = 0; x < 2; ++x)
-    for (int y = 0; y < 2; ++y)
-      for (int z = 0; z < 2; ++z)
-        s.push_back(WeightedPoint::from_radius({1.0 * x, 1.0 * y, 1.0 * z}, r));
-  return s;
-}
+using test::cube_corners;
+using test::random_unit;
 
 TEST(CriticalPoints, OneSphereHasItsPoles) {
   const std::vector<WeightedPoint> one{WeightedPoint::from_radius({1, 2, 3}, 2)};
@@ -202,19 +188,8 @@ TEST(CriticalPoints, BoundingBoxHoldsTheSkin) {
 }
 
 TEST(CriticalPoints, Molecules) {
-  std::vector<std::filesystem::path> files;
-  std::error_code ec;
-  for (const char* p : {"/usr/share/pymol/data/demo/pept.pdb", "/usr/share/pymol/data/tut/1hpv.pdb",
-                        "/usr/share/pymol/data/demo/il2.pdb"}) {
-    if (std::filesystem::exists(p, ec)) files.emplace_back(p);
-  }
-  const auto shared = std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
-  if (std::filesystem::is_directory(shared, ec)) {
-    for (const auto& e : std::filesystem::directory_iterator(shared, ec)) {
-      const auto ext = e.path().extension().string();
-      if (ext == ".pdb" || ext == ".pqr") files.push_back(e.path());
-    }
-  }
+  const auto files = test::molecule_files(std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." /
+                                          "shared" / "data" / "pdb");
   if (files.empty()) GTEST_SKIP() << "no molecule files (pymol-data, ../shared/data/pdb)";
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());

@@ -21,30 +21,13 @@
 #include "skinmesh/skin/molecule_io.hpp"
 #include "support/alpha_members.hpp"
 #include "support/gmp_oracle.hpp"
+#include "support/skin_inputs.hpp"
 #include "support/z2_homology.hpp"
 
 namespace skinmesh {
 namespace {
 
 namespace d = delaunay;
-
-std::vector<std::filesystem::path> molecule_files() {
-  std::vector<std::filesystem::path> files;
-  std::error_code ec;
-  for (const char* p :
-       {"/usr/share/pymol/data/demo/pept.pdb", "/usr/share/pymol/data/tut/1hpv.pdb",
-        "/usr/share/pymol/data/demo/il2.pdb", "/usr/share/pymol/data/demo/1tii.pdb"}) {
-    if (std::filesystem::exists(p, ec)) files.emplace_back(p);
-  }
-  const auto shared = std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
-  if (std::filesystem::is_directory(shared, ec)) {
-    for (const auto& e : std::filesystem::directory_iterator(shared, ec)) {
-      const auto ext = e.path().extension().string();
-      if (ext == ".pdb" || ext == ".pqr") files.push_back(e.path());
-    }
-  }
-  return files;
-}
 
 // Components of the union of closed balls, over a grid of cells twice the largest radius
 // (only balls in neighbouring cells can meet); each pair decided exactly.
@@ -79,7 +62,8 @@ long long overlap_components(const std::vector<WeightedPoint>& s) {
 
 TEST(MoleculeAlpha, DualComplexOfRealMolecules) {
   int done = 0;
-  for (const auto& f : molecule_files()) {
+  for (const auto& f : test::molecule_files(std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." /
+                                            "shared" / "data" / "pdb")) {
     std::vector<WeightedPoint> s;
     try {
       s = skin::read_spheres_file(f.string(), {});

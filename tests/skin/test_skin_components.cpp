@@ -12,6 +12,7 @@
 
 #include "skinmesh/skin/molecule_io.hpp"
 #include "skinmesh/skin/skin.hpp"
+#include "support/skin_inputs.hpp"
 #include "support/skin_oracle.hpp"
 #include "support/test_random.hpp"
 
@@ -20,17 +21,6 @@ namespace {
 
 using skin::Skin;
 using skin::SkinComponent;
-
-std::vector<WeightedPoint> shell(double radius, double ball, int n, Point3 c = {}) {
-  std::vector<WeightedPoint> s;
-  const double golden = M_PI * (3 - std::sqrt(5.0));
-  for (int k = 0; k < n; ++k) {
-    const double z = 1 - 2 * (k + 0.5) / n, r = std::sqrt(1 - z * z), a = k * golden;
-    s.push_back(WeightedPoint::from_radius(
-        {c.x + radius * r * std::cos(a), c.y + radius * r * std::sin(a), c.z + radius * z}, ball));
-  }
-  return s;
-}
 
 // Every component: the counts by kind, seed on the skin, F changes sign across it along the
 // normal (outside along +n), and the body side is the named body component.
@@ -78,7 +68,7 @@ TEST(SkinComponents, RandomInputsHaveOnePerComponentAndVoid) {
 }
 
 TEST(SkinComponents, HollowShellHasAnOuterSkinAndACavity) {
-  const Skin sk(shell(5, 1.2, 200), {0.5});
+  const Skin sk(test::ball_shell(5, 1.2, 200), {0.5});
   ASSERT_EQ(sk.dual_topology().betti[2], 1);
   check_components(sk, false);
   ASSERT_EQ(sk.components().size(), 2u);
@@ -96,7 +86,7 @@ TEST(SkinComponents, HollowShellHasAnOuterSkinAndACavity) {
 }
 
 TEST(SkinComponents, BallInsideAHollowShellIsItsOwnComponent) {
-  std::vector<WeightedPoint> sp = shell(5, 1.2, 200);
+  std::vector<WeightedPoint> sp = test::ball_shell(5, 1.2, 200);
   sp.push_back(WeightedPoint::from_radius({0.3, -0.2, 0.1}, 1.0));
   const Skin sk(sp, {0.5});
   ASSERT_EQ(sk.dual_topology().betti[0], 2);
@@ -117,8 +107,8 @@ TEST(SkinComponents, BallInsideAHollowShellIsItsOwnComponent) {
 }
 
 TEST(SkinComponents, NestedShellsHaveFourComponents) {
-  std::vector<WeightedPoint> sp = shell(10, 1.6, 500);
-  for (const WeightedPoint& b : shell(4, 1.1, 150)) sp.push_back(b);
+  std::vector<WeightedPoint> sp = test::ball_shell(10, 1.6, 500);
+  for (const WeightedPoint& b : test::ball_shell(4, 1.1, 150)) sp.push_back(b);
   const Skin sk(sp, {0.5});
   ASSERT_EQ(sk.dual_topology().betti[0], 2);
   ASSERT_EQ(sk.dual_topology().betti[2], 2);

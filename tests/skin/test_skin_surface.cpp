@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "skinmesh/skin/skin.hpp"
+#include "support/skin_inputs.hpp"
 #include "support/skin_oracle.hpp"
 #include "support/test_random.hpp"
 
@@ -20,6 +21,8 @@ namespace {
 using skin::Crossing;
 using skin::MixedCell;
 using skin::Skin;
+using test::cube_corners;
+using test::random_unit;
 
 std::vector<WeightedPoint> random_spheres(test::Rng& rng, int n, double box = 3.0) {
   std::vector<WeightedPoint> s;
@@ -27,15 +30,6 @@ std::vector<WeightedPoint> random_spheres(test::Rng& rng, int n, double box = 3.
     const double r = rng.uniform(0.3, 1.2);
     s.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, box), r));
   }
-  return s;
-}
-
-std::vector<WeightedPoint> cube_corners(double r) {
-  std::vector<WeightedPoint> s;
-  for (int x = 0; x < 2; ++x)
-    for (int y = 0; y < 2; ++y)
-      for (int z = 0; z < 2; ++z)
-        s.push_back(WeightedPoint::from_radius({1.0 * x, 1.0 * y, 1.0 * z}, r));
   return s;
 }
 
@@ -49,14 +43,6 @@ Point3 oracle_skin_point(std::span<const WeightedPoint> s, double shrink, const 
     (test::skin_oracle_value(s, shrink, m) <= 0 ? a : b) = m;
   }
   return a + 0.5 * (b - a);
-}
-
-Vec3 random_unit(test::Rng& rng) {
-  for (;;) {
-    const Vec3 v{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-    const double l = norm(v);
-    if (l > 0.1 && l <= 1) return v / l;
-  }
 }
 
 // Membership of x in mu_X from the definition, independently of the skin's half-spaces:
