@@ -571,8 +571,10 @@ std::uint32_t Skin::power_nearest(const Point3& x, std::uint32_t start) const {
   }
 }
 
-std::uint32_t Skin::body_component(const Point3& x) const {
-  const MixedCell c = locate(x);
+std::uint32_t Skin::body_component(const Point3& x) const { return body_component_near(x, {}); }
+
+std::uint32_t Skin::body_component_near(const Point3& x, MixedCell hint) const {
+  const MixedCell c = locate(x, hint);
   if (!c.valid()) return kNone;
   const std::uint32_t j = power_nearest(x, cell_spheres(c)[0]);
   if (power_distance(x, spheres_[j]) > 0) return kNone;

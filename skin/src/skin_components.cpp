@@ -148,15 +148,17 @@ void Skin::build_components() {
     const Point3 far = e.cand.has_target
                            ? e.cand.target
                            : Point3{a.x, box_max_.y + scale_, a.z};  // beyond every ball
-    if (!(value(a) < 0)) continue;  // a zero-radius sphere: no body around its centre
-    const std::vector<Crossing> xs = intersect_segment(a, far);
+    // F(z_i) <= -s w_i (the combination lambda = e_i), so z_i is in the body unless w_i <= 0.
+    if (!(b.w > 0)) continue;
+    const MixedCell from = vertex_cell(e.cand.sphere);
+    const std::vector<Crossing> xs = intersect_segment_from(a, far, from);
     // Stretches in the body: [0, xs[0]], [xs[1], xs[2]], ...; each ends at an exit crossing.
     std::optional<Crossing> seed;
     double start = 0;
     for (std::size_t k = 0; k < xs.size(); k += 2) {
       const double mid = 0.5 * (start + xs[k].t);
       const Point3 pm = a + mid * (far - a);
-      if (body_component(pm) == e.body) seed = xs[k];
+      if (body_component_near(pm, xs[k].cell) == e.body) seed = xs[k];
       if (k + 1 < xs.size()) start = xs[k + 1].t;
     }
     if (!seed) continue;

@@ -51,6 +51,7 @@ struct Skin::LineWalk {
   double t_max;
   std::size_t max_crossings;
   std::vector<Crossing> out;
+  MixedCell start;  // a start cell for locating a (any cell; invalid: the grid's)
 
   Point3 at(double t) const { return a + t * u; }
 
@@ -120,7 +121,7 @@ struct Skin::LineWalk {
 
   void run() {
     const double tol = 1e-12 * skin.scale();
-    MixedCell cell = skin.locate(a);
+    MixedCell cell = skin.locate(a, start);
     if (!cell.valid()) return;
     double t = 0;
     bool out_t = outside(skin.value_in(cell, a));
@@ -198,8 +199,13 @@ bool finite(const Vec3& v) {
 }  // namespace
 
 std::vector<Crossing> Skin::intersect_segment(const Point3& a, const Point3& b) const {
+  return intersect_segment_from(a, b, {});
+}
+
+std::vector<Crossing> Skin::intersect_segment_from(const Point3& a, const Point3& b,
+                                                   MixedCell hint) const {
   if (!finite(a) || !finite(b)) return {};
-  LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, {}};
+  LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, {}, hint};
   w.run();
   return std::move(w.out);
 }
@@ -207,7 +213,7 @@ std::vector<Crossing> Skin::intersect_segment(const Point3& a, const Point3& b) 
 std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& direction,
                                           std::size_t max_crossings) const {
   if (!finite(origin) || !finite(direction) || !(norm(direction) > 0)) return {};
-  LineWalk w{*this, origin, direction, kInf, max_crossings, {}};
+  LineWalk w{*this, origin, direction, kInf, max_crossings, {}, {}};
   w.run();
   return std::move(w.out);
 }

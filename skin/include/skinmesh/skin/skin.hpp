@@ -232,6 +232,9 @@ class Skin {
   void build_components();
   void find_singular_points();
   std::uint32_t power_nearest(const Point3& x, std::uint32_t start_sphere) const;
+  std::vector<Crossing> intersect_segment_from(const Point3& a, const Point3& b,
+                                               MixedCell hint) const;
+  std::uint32_t body_component_near(const Point3& x, MixedCell hint) const;
 
   double s_;
   std::vector<WeightedPoint> spheres_;
