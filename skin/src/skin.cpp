@@ -124,8 +124,8 @@ void Skin::build_complex() {
     }
   }
 
-  // Vertex -> edges (cofaces of the vertex cells), with the far end as link sphere.
-
+  // Vertex -> edges (cofaces of the vertex cells), with the far end as link sphere. Offsets
+  // into the per-simplex arrays are taken in size_t.
   {
     Impl::Cofaces& cf = m.cofaces[0];
     cf.offset.assign(verts.size() + 1, 0);
@@ -143,8 +143,8 @@ void Skin::build_complex() {
       cf.entry[pos[a]++] = {i, edges[i][1]};
       cf.entry[pos[b]++] = {i, edges[i][0]};
       // facet opposite vertex 0 is vertex 1 and vice versa
-      m.faces[1][2 * i] = b;
-      m.faces[1][2 * i + 1] = a;
+      m.faces[1][2 * std::size_t{i}] = b;
+      m.faces[1][2 * std::size_t{i} + 1] = a;
     }
   }
   auto edge_of = [&](std::uint32_t sa, std::uint32_t sb) -> std::uint32_t {
@@ -161,17 +161,18 @@ void Skin::build_complex() {
     m.faces[2].resize(3 * tris.size());
     for (std::uint32_t i = 0; i < tris.size(); ++i) {
       const auto& t = tris[i];
-      m.faces[2][3 * i + 0] = edge_of(t[1], t[2]);
-      m.faces[2][3 * i + 1] = edge_of(t[0], t[2]);
-      m.faces[2][3 * i + 2] = edge_of(t[0], t[1]);
-      for (int k = 0; k < 3; ++k) ++cf.offset[m.faces[2][3 * i + static_cast<std::size_t>(k)] + 1];
+      const std::size_t at = 3 * std::size_t{i};
+      m.faces[2][at + 0] = edge_of(t[1], t[2]);
+      m.faces[2][at + 1] = edge_of(t[0], t[2]);
+      m.faces[2][at + 2] = edge_of(t[0], t[1]);
+      for (std::size_t k = 0; k < 3; ++k) ++cf.offset[m.faces[2][at + k] + 1];
     }
     for (std::size_t r = 0; r < edges.size(); ++r) cf.offset[r + 1] += cf.offset[r];
     cf.entry.resize(cf.offset.back());
     std::vector<std::uint32_t> pos(cf.offset.begin(), cf.offset.end() - 1);
     for (std::uint32_t i = 0; i < tris.size(); ++i) {
       for (std::size_t k = 0; k < 3; ++k) {
-        const std::uint32_t e = m.faces[2][3 * i + k];
+        const std::uint32_t e = m.faces[2][3 * std::size_t{i} + k];
         cf.entry[pos[e]++] = {i, tris[i][k]};
       }
     }
@@ -192,7 +193,7 @@ void Skin::build_complex() {
         std::size_t k = 0;
         while (k < 4 && (tv[k] == t[0] || tv[k] == t[1] || tv[k] == t[2])) ++k;
         if (k == 4) throw std::logic_error("skin: a triangle coface without an apex");
-        m.faces[3][4 * T + k] = i;
+        m.faces[3][4 * std::size_t{T} + k] = i;
         cf.entry.push_back({T, tv[k]});
         ++cf.offset[i + 1];
       }
@@ -424,7 +425,8 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
   if (m.grid.empty() || !std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
     return {};
   m.n_locate.fetch_add(1, std::memory_order_relaxed);
-  MixedCell cur = hint.valid() ? hint : MixedCell{0, m.grid[m.bucket(x)]};
+  const bool usable = hint.valid() && hint.dim < 4 && hint.index < alpha_->counts()[hint.dim];
+  MixedCell cur = usable ? hint : MixedCell{0, m.grid[m.bucket(x)]};
   std::uint64_t rng = 0x9e3779b97f4a7c15ull;
   constexpr int kGreedySteps = 256;
   constexpr int kMaxSteps = 20000;

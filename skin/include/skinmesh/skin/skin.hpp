@@ -149,7 +149,7 @@ class Skin {
   Point3 box_min() const { return box_min_; }
   Point3 box_max() const { return box_max_; }
 
-  // --- the cells -------------------------------------------------------------------------
+  // --- the cells (arguments must be valid cells of this skin) -----------------------------
   std::span<const std::uint32_t> cell_spheres(MixedCell c) const;  // input sphere indices
   Point3 centre(MixedCell c) const;                                // z_X
   double weight(MixedCell c) const;                                // w_X = pi_i(z_X)
