@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "skinmesh/skin/skin.hpp"
@@ -122,6 +124,7 @@ TEST(SkinSurface, OneSphereIsTheShrunkSphere) {
 TEST(SkinSurface, ValueEqualsTheQuadraticProgram) {
   test::Rng rng;
   std::size_t points = 0, support_checked = 0;
+  double worst = 0;
   // The support is unique for points in general position only: not for the co-spherical cube.
   auto check = [&](const std::vector<WeightedPoint>& sp, double s, int n_points,
                    bool unique_support) {
@@ -141,6 +144,7 @@ TEST(SkinSurface, ValueEqualsTheQuadraticProgram) {
       }
       const test::SkinOracle o = test::skin_oracle(sp, s, x);
       const double f = sk.value(x);
+      worst = std::max(worst, std::abs(f - o.value) / std::max(1.0, std::abs(o.value)));
       ASSERT_NEAR(f, o.value, 1e-9 * std::max(1.0, std::abs(o.value)))
           << "s=" << s << " x=(" << x.x << "," << x.y << "," << x.z << ")";
       // The walk from any start cell ends in a cell where the value is the same.
@@ -173,6 +177,10 @@ TEST(SkinSurface, ValueEqualsTheQuadraticProgram) {
   }
   EXPECT_GE(points, 30000u);
   EXPECT_GT(support_checked, points / 4);
+  std::cerr << "value vs QP oracle: " << points
+            << " points, largest |F - F_QP| / max(1, |F_QP|) = " << worst
+            << ", support compared at " << support_checked << "\n";
+  RecordProperty("largest_relative_difference", std::to_string(worst));
 }
 
 // Degenerate and hostile inputs against the oracle: a ball inside a ball, duplicate centres,
