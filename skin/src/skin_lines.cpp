@@ -75,9 +75,19 @@ struct Skin::LineWalk {
       if (next == t) break;
       t = next;
     }
+    push(t, c, entering);
+  }
+  void add(double t, MixedCell c, bool entering) { push(t, c, entering); }
+  // Two opposite crossings at one point (the sign of F ~ 0 flipping between the cells that
+  // meet at a corner the line passes, or a tangency) cancel: the parity is kept.
+  void push(double t, MixedCell c, bool entering) {
+    if (!out.empty() && out.back().entering != entering &&
+        std::abs(out.back().t - t) <= 1e-15 * std::max(1.0, std::abs(t))) {
+      out.pop_back();
+      return;
+    }
     out.push_back({t, at(t), c, entering});
   }
-  void add(double t, MixedCell c, bool entering) { out.push_back({t, at(t), c, entering}); }
 
   // Crossings of P(t) = A s^2 + B s + C, s = t - t0, on [t0, t1], starting outside or not.
   void piece(MixedCell c, double t0, double t1, double A, double B, double C, bool out0,
