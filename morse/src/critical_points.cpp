@@ -14,18 +14,8 @@ enum class Hessian { kPositive, kNegative, kIndefinite, kSingular };
 
 // Signs of -A/t on the plane orthogonal to d (unit).
 Hessian classify(const skin::PatchQuadric& q, double s, Vec3 d, double t) {
-  const Vec3 helper = std::abs(d.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  Vec3 e1 = cross(d, helper);
-  e1 = e1 / norm(e1);
-  const Vec3 e2 = cross(d, e1);
-  auto form = [&](Vec3 u, Vec3 v) {
-    const Vec3 ud = q.delta_part(u);
-    return -(dot(ud, v) / (1 - s) - dot(u - ud, v) / s) / t;
-  };
-  const double m11 = form(e1, e1), m12 = form(e1, e2), m22 = form(e2, e2);
-  const double mean = (m11 + m22) / 2;
-  const double disc = std::sqrt(std::max(0.0, (m11 - m22) * (m11 - m22) / 4 + m12 * m12));
-  const double l1 = mean + disc, l2 = mean - disc;
+  const auto e = skin::tangent_eigenvalues(q, s, d);
+  const double l1 = -e[0] / t, l2 = -e[1] / t;
   const double size = std::max(std::abs(l1), std::abs(l2));
   if (!(size > 0) || std::min(std::abs(l1), std::abs(l2)) <= 1e-9 * size) return Hessian::kSingular;
   if (l1 > 0 && l2 > 0) return Hessian::kPositive;

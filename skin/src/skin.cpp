@@ -518,30 +518,31 @@ double Skin::local_length_scale_in(MixedCell c, const Point3& x) const {
   const Frame f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   if (s_ == 0.5 || c.dim == 0 || c.dim == 3) return norm(r);
-  // The level set of q(y) = a|y_d|^2 + b|y_n|^2 through x, a = 1/(1-s), b = -1/s. Its shape
-  // operator is the Hessian 2A restricted to the tangent plane, over |grad q| = |2Ay|; the
-  // principal curvatures are the eigenvalues of that 2x2 form.
-  const double a = 1 / (1 - s_), b = -1 / s_;
-  const Vec3 rd = f.delta_part(r);
-  const Vec3 rn = r - rd;
-  const Vec3 grad = 2 * a * rd + 2 * b * rn;
+  // The level set of Q through x: its shape operator is the Hessian 2A restricted to the
+  // tangent plane, over |grad Q| = |2Ay|.
+  const PatchQuadric q = quadric(c);
+  const Vec3 rd = q.delta_part(r);
+  const Vec3 grad = (2 / (1 - s_)) * rd - (2 / s_) * (r - rd);
   const double gl = norm(grad);
   if (gl == 0) return 0;
-  const Vec3 n = grad / gl;
-  // Orthonormal tangent basis.
+  const auto e = tangent_eigenvalues(q, s_, grad / gl);
+  const double kmax = 2 * std::max(std::abs(e[0]), std::abs(e[1])) / gl;
+  return kmax > 0 ? 1 / kmax : kInf;
+}
+
+std::array<double, 2> tangent_eigenvalues(const PatchQuadric& q, double shrink, Vec3 n) {
   const Vec3 helper = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   Vec3 t1 = cross(n, helper);
   t1 = t1 / norm(t1);
   const Vec3 t2 = cross(n, t1);
   auto form = [&](Vec3 u, Vec3 v) {
-    const Vec3 ud = f.delta_part(u);
-    return 2 * (a * dot(ud, v) + b * dot(u - ud, v)) / gl;
+    const Vec3 ud = q.delta_part(u);
+    return dot(ud, v) / (1 - shrink) - dot(u - ud, v) / shrink;
   };
   const double m11 = form(t1, t1), m12 = form(t1, t2), m22 = form(t2, t2);
   const double mean = (m11 + m22) / 2;
   const double disc = std::sqrt(std::max(0.0, (m11 - m22) * (m11 - m22) / 4 + m12 * m12));
-  const double kmax = std::max(std::abs(mean + disc), std::abs(mean - disc));
-  return kmax > 0 ? 1 / kmax : kInf;
+  return {mean - disc, mean + disc};
 }
 
 double Skin::local_length_scale(const Point3& x) const {

@@ -109,6 +109,11 @@ struct PatchQuadric {
   }
 };
 
+// The eigenvalues (ascending) of the quadric's matrix A = P/(1-s) - (I - P)/s restricted to
+// the plane orthogonal to the unit vector n: the second fundamental form of the level set of
+// Q with normal n, up to the factor 2/|grad Q| (curvatures) or -1/t (height Hessians, morse).
+std::array<double, 2> tangent_eigenvalues(const PatchQuadric& q, double shrink, Vec3 n);
+
 struct SkinOptions {
   double shrink = 0.5;
 };
