@@ -221,9 +221,9 @@ std::vector<Crossing> Skin::intersect_segment_from(const Point3& a, const Point3
 }
 
 std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& direction,
-                                          std::size_t max_crossings) const {
+                                          std::size_t max_crossings, MixedCell hint) const {
   if (!finite(origin) || !finite(direction) || !(norm(direction) > 0)) return {};
-  LineWalk w{*this, origin, direction, kInf, max_crossings, {}, {}};
+  LineWalk w{*this, origin, direction, kInf, max_crossings, {}, hint};
   w.run();
   return std::move(w.out);
 }
@@ -231,16 +231,17 @@ std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& dire
 // The nearest crossing of the line: segments [x - L d, x + L d] of doubling length L (from a
 // tenth of the local length scale), so that the cost is that of the cells near the answer;
 // beyond the box of the balls, the two rays.
-std::optional<Crossing> Skin::project(const Point3& x, const Vec3& direction) const {
+std::optional<Crossing> Skin::project(const Point3& x, const Vec3& direction,
+                                      MixedCell hint) const {
   const double dl = norm(direction);
   if (!finite(x) || !finite(direction) || !(dl > 0)) return std::nullopt;
   const Vec3 d = direction / dl;
-  const MixedCell c0 = locate(x);
+  const MixedCell c0 = locate(x, hint);
   if (!c0.valid()) return std::nullopt;
   const double far = norm(x - box_min_) + norm(x - box_max_) + scale_;
   double len = std::max(0.1 * local_length_scale_in(c0, x), 1e-6 * scale_);
   for (; len < far; len *= 4) {
-    const std::vector<Crossing> xs = intersect_segment(x - len * d, x + len * d);
+    const std::vector<Crossing> xs = intersect_segment_from(x - len * d, x + len * d, c0);
     const Crossing* best = nullptr;
     double best_dist = kInf;
     for (const Crossing& c : xs) {

@@ -197,11 +197,18 @@ class Skin {
   // each traversed cell's quadric on the piece of the segment inside that cell. The number
   // of crossings has the parity of the sign change of F between a and b.
   std::vector<Crossing> intersect_segment(const Point3& a, const Point3& b) const;
+  // The same, the walk to a's cell starting at a hint (any cell, ideally near a).
+  std::vector<Crossing> intersect_segment(const Point3& a, const Point3& b, MixedCell hint) const {
+    return intersect_segment_from(a, b, hint);
+  }
   // Crossings of the ray origin + t direction, t >= 0 (at most max_crossings of them).
   std::vector<Crossing> intersect_ray(const Point3& origin, const Vec3& direction,
-                                      std::size_t max_crossings = ~std::size_t{0}) const;
+                                      std::size_t max_crossings = ~std::size_t{0},
+                                      MixedCell hint = {}) const;
   // The crossing of the line through x along direction that is nearest to x.
-  std::optional<Crossing> project(const Point3& x, const Vec3& direction) const;
+  // A hint (any cell near x, e.g. the patch of a nearby skin point) speeds up the walks.
+  std::optional<Crossing> project(const Point3& x, const Vec3& direction,
+                                  MixedCell hint = {}) const;
   // A closest point of the skin to x: iterated projection along the normal until x - p is
   // normal at p. Unique and exact (to rounding) for x within the local reach, rho of the
   // foot point; farther away it is a local minimum of the distance.
@@ -219,6 +226,9 @@ class Skin {
   // The body component (Topology::component numbering) of a point with F(x) < 0, found as
   // the component of a ball containing x (kNone if x is in no ball).
   std::uint32_t body_component(const Point3& x) const;
+  // The sphere nearest to x in power distance (for a point of the skin: the atom it belongs
+  // to), kNone without spheres or for a non-finite x.
+  std::uint32_t nearest_sphere(const Point3& x) const;
 
   std::size_t bytes() const;
   SkinStats stats() const;
