@@ -26,6 +26,7 @@ add_subdirectory(kernel)
 add_subdirectory(delaunay)
 add_subdirectory(skin)
 add_subdirectory(morse)
+add_subdirectory(mesh)
 add_subdirectory(tools)
 
 if(SKINMESH_BUILD_TESTS)

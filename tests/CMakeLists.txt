@@ -49,3 +49,8 @@ target_link_libraries(test_morse PRIVATE skinmesh::morse skinmesh::skin)
 target_compile_definitions(test_morse PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME tools.skin_info
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_info.sh $<TARGET_FILE:skin-info>)
+
+file(GLOB mesh_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp)
+skinmesh_add_test_suite(test_mesh ${mesh_tests})
+target_link_libraries(test_mesh PRIVATE skinmesh::mesh)
+target_compile_definitions(test_mesh PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
