@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+// The epsilon-sampling skin mesher with a restricted union of balls (thesis Chapter 4,
+// Algorithms 4.2 and 4.3).
+//
+// Samples P on the skin carry gamma-balls of radius gamma rho(p). Per skin component, from a
+// seed patch of two triangles, a front of candidate-triangle edges is advanced: for a front
+// edge ab the new point is placed on the tangent plane at a, across ab from its candidate
+// triangle, at (1+sqrt 3)/2 times the distance from ab's midpoint to the corner point m where
+// the gamma-circles of a and b meet (§4.4.2), and projected onto the skin along a's normal. A
+// point inside the restricted union of balls (within gamma rho(p) of a sample p) or whose own
+// ball is not empty is discarded. Accepted points are inserted into the Delaunay
+// triangulation of the samples with a hint cell at a (§4.4.3); the triangles of the new
+// point's star are candidates when their circumradius is below eps/(1-eps) rho_abc (Lemma
+// 4.2.1) and their Voronoi edge meets the skin at z with |o - z| < eps^2/2 rho_abc (Lemma
+// 4.2.2), rho_abc the least rho of the three vertices (Algorithm 4.3; the long-edge shortcut
+// rejects a triangle with an edge longer than 2 eps/(1-eps) rho_abc at once). When no front
+// edge remains the samples are an even eps-sampling (Theorem 4.2.2: gamma <= eps/(1+eps)), and
+// the output is their restricted Delaunay triangulation: the Delaunay triangles whose Voronoi
+// edge meets the skin (homeomorphic to the skin for eps < 0.279, Theorem 4.2.1), each
+// oriented by the skin's outward normal at that crossing. The minimum angle is at least
+// arcsin(gamma (1-eps) / (2 eps)) (19.98 degrees for the defaults gamma = 0.15, eps = 0.18).
+//
+// DESIGN.md §4's slips are followed: an eps-sampling has a sample within eps rho(x) of every
+// skin point x (at most, not at least), and empty gamma-balls give |a - b| >= gamma rho_ab.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "skinmesh/mesh/surface_mesh.hpp"
+#include "skinmesh/skin/skin.hpp"
+
+namespace skinmesh::mesh {
+
+enum class Cavities { kKeep, kRemove, kOnly };
+
+struct SampleOptions {
+  double gamma = 0.15;
+  double epsilon = 0.18;
+  Cavities cavities = Cavities::kKeep;
+  bool progress = false;  // a line on stderr every few seconds
+};
+
+// The angle bound the theory gives for gamma and epsilon, in degrees.
+double angle_bound_deg(double gamma, double epsilon);
+// Empty when (gamma, epsilon) satisfy the theory (0 < eps < 0.279, 0 < gamma <= eps/(1+eps)),
+// otherwise the reason.
+std::string check_parameters(double gamma, double epsilon);
+
+struct ComponentSummary {
+  std::uint32_t component = 0;  // index into Skin::components()
+  bool cavity = false;
+  std::size_t vertices = 0, triangles = 0;
+  long long euler = 0;
+};
+
+struct SampleStats {
+  std::size_t samples = 0;      // points inserted
+  std::size_t rejected = 0;     // placements discarded (inside the union or ball not empty)
+  std::size_t front_edges = 0;  // front edges processed
+  std::size_t candidates = 0;   // candidate triangles marked during the run
+  std::size_t stale = 0;        // candidates removed because they stopped being Delaunay
+  std::size_t restricted_tests = 0;
+  std::size_t gap_points = 0;  // points inserted at witnesses of too large triangles
+  std::size_t gap_rounds = 0;
+  double seconds_sampling = 0, seconds_gaps = 0, seconds_extraction = 0;
+};
+
+struct SampleResult {
+  SurfaceMesh mesh;
+  std::vector<ComponentSummary> components;
+  SampleStats stats;
+  double angle_bound_deg = 0;
+};
+
+// Throws std::invalid_argument when check_parameters() objects.
+SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options = {});
+
+}  // namespace skinmesh::mesh

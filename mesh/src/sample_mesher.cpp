@@ -1,0 +1,581 @@
+// SPDX-License-Identifier: MIT
+// The epsilon-sampling mesher (thesis Chapter 4); the algorithm and its bounds are described
+// in sample_mesher.hpp.
+#include "skinmesh/mesh/sample_mesher.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "skinmesh/delaunay/regular_triangulation.hpp"
+
+namespace skinmesh::mesh {
+
+namespace d = skinmesh::delaunay;
+using skin::Crossing;
+
+double angle_bound_deg(double gamma, double epsilon) {
+  const double x = gamma * (1 - epsilon) / (2 * epsilon);
+  return std::asin(std::clamp(x, -1.0, 1.0)) * 180 / M_PI;
+}
+
+std::string check_parameters(double gamma, double epsilon) {
+  if (!(epsilon > 0 && epsilon < 0.279)) {
+    return "epsilon must lie in (0, 0.279) (Theorem 4.2.1), got " + std::to_string(epsilon);
+  }
+  if (!(gamma > 0 && gamma <= epsilon / (1 + epsilon))) {
+    return "gamma must lie in (0, epsilon/(1+epsilon)] = (0, " +
+           std::to_string(epsilon / (1 + epsilon)) + "] (Theorem 4.2.2), got " +
+           std::to_string(gamma);
+  }
+  return {};
+}
+
+namespace {
+
+using Tri = std::array<std::uint32_t, 3>;  // sorted sample indices
+
+struct TriHash {
+  std::size_t operator()(const Tri& t) const {
+    std::uint64_t h = t[0];
+    h = h * 0x9e3779b97f4a7c15ull + t[1];
+    h = h * 0x9e3779b97f4a7c15ull + t[2];
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+Tri sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+  Tri t{a, b, c};
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+// A hash grid of the samples for the gamma-ball queries (the Delaunay graph's vertex stars
+// cost a cell walk per visit).
+class SampleGrid {
+ public:
+  void reset(double cell) {
+    inv_ = 1 / cell;
+    buckets_.clear();
+  }
+  void add(const Point3& p, std::uint32_t id) { buckets_[key(p)].push_back(id); }
+  // Calls f(id) for every sample in the buckets meeting the ball (x, r).
+  template <class F>
+  void visit(const Point3& x, double r, F&& f) const {
+    const auto lo = coords({x.x - r, x.y - r, x.z - r}), hi = coords({x.x + r, x.y + r, x.z + r});
+    for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
+          const auto it = buckets_.find(pack({i, j, k}));
+          if (it == buckets_.end()) continue;
+          for (const std::uint32_t id : it->second) {
+            if (!f(id)) return;
+          }
+        }
+  }
+
+ private:
+  std::array<std::int64_t, 3> coords(const Point3& p) const {
+    return {static_cast<std::int64_t>(std::floor(p.x * inv_)),
+            static_cast<std::int64_t>(std::floor(p.y * inv_)),
+            static_cast<std::int64_t>(std::floor(p.z * inv_))};
+  }
+  static std::uint64_t pack(const std::array<std::int64_t, 3>& c) {
+    auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
+    return u(c[0]) | u(c[1]) << 21 | u(c[2]) << 42;
+  }
+  std::uint64_t key(const Point3& p) const { return pack(coords(p)); }
+  double inv_ = 1;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets_;
+};
+
+struct Sample {
+  Point3 p;
+  Vec3 n;
+  double rho = 0;
+  std::uint32_t component = 0;
+  skin::MixedCell cell;  // its patch: a start for walks near it
+};
+
+// Circumcentre of a triangle in space.
+Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
+  const Vec3 ab = b - a, ac = c - a;
+  const Vec3 n = cross(ab, ac);
+  const double n2 = squared_norm(n);
+  const Vec3 off = (squared_norm(ab) * cross(ac, n) + squared_norm(ac) * cross(n, ab)) / (2 * n2);
+  return a + off;
+}
+
+class Mesher {
+ public:
+  Mesher(const skin::Skin& sk, const SampleOptions& o)
+      : sk_(sk), g_(o.gamma), e_(o.epsilon), opt_(o) {}
+
+  SampleResult run();
+
+ private:
+  bool is_sample_vertex(d::VertexId v) const {
+    return v.value >= d::RegularTriangulation::kFirstSphereVertex;
+  }
+  std::uint32_t nearest(const Point3& x, std::uint32_t start) const;
+  bool ball_free(const Point3& v, double rho_v, std::uint32_t start, double slack = 1) const;
+  bool insert(const Point3& p, std::uint32_t component, std::uint32_t near,
+              skin::MixedCell hint_cell = {});
+  bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
+                  Point3* z) const;
+  void mark_star(std::uint32_t v);
+  bool is_delaunay(const Tri& t) const;
+  void add_candidate(const Tri& t);
+  void remove_candidate(const Tri& t);
+  void push_edges(const Tri& t);
+  void process(std::uint32_t a, std::uint32_t b);
+  void seed(const skin::SkinComponent& c, std::uint32_t index);
+  Vec3 oriented_normal(const Tri& t) const;
+  template <class F>
+  void extract(F&& f) const;
+  void progress();
+
+  const skin::Skin& sk_;
+  double g_, e_;
+  SampleOptions opt_;
+  d::RegularTriangulation dt_;
+  std::vector<Sample> samples_;
+  SampleGrid grid_;
+  std::vector<std::vector<Tri>> incident_;  // candidate triangles at each sample
+  std::unordered_set<Tri, TriHash> candidates_;
+  std::deque<std::pair<std::uint32_t, std::uint32_t>> front_;
+  SampleStats stats_;
+  std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
+};
+
+// Greedy descent on the Delaunay graph of the samples: ends at the nearest sample.
+std::uint32_t Mesher::nearest(const Point3& x, std::uint32_t start) const {
+  std::uint32_t cur = start;
+  double best = squared_distance(x, samples_[cur].p);
+  for (;;) {
+    std::uint32_t next = cur;
+    for (const std::uint32_t u : dt_.adjacent_spheres(cur)) {
+      if (u >= samples_.size()) continue;  // virtual vertices of a lower-dimensional start
+      const double d2 = squared_distance(x, samples_[u].p);
+      if (d2 < best) {
+        best = d2;
+        next = u;
+      }
+    }
+    if (next == cur) return cur;
+    cur = next;
+  }
+}
+
+// The gamma-ball of a new point v is empty, and v lies outside every sample's gamma-ball.
+// A sample p with |p - v| < gamma rho(p) <= gamma (rho(v) + |p - v|) lies within
+// gamma rho(v) / (1 - gamma) of v (rho is 1-Lipschitz), so only samples that close are
+// examined (a hash grid).
+bool Mesher::ball_free(const Point3& v, double rho_v, std::uint32_t, double slack) const {
+  const double reach = g_ * rho_v / (1 - g_) * (1 + 1e-9);
+  bool free = true;
+  grid_.visit(v, reach, [&](std::uint32_t u) {
+    const double dist = norm(samples_[u].p - v);
+    if (dist < slack * g_ * rho_v || dist < slack * g_ * samples_[u].rho) free = false;
+    return free;
+  });
+  return free;
+}
+
+Vec3 Mesher::oriented_normal(const Tri& t) const {
+  const Point3& a = samples_[t[0]].p;
+  Vec3 n = cross(samples_[t[1]].p - a, samples_[t[2]].p - a);
+  const Vec3 avg = samples_[t[0]].n + samples_[t[1]].n + samples_[t[2]].n;
+  if (dot(n, avg) < 0) n = -n;
+  const double l = norm(n);
+  return l > 0 ? n / l : n;
+}
+
+bool Mesher::is_delaunay(const Tri& t) const {
+  const d::Tds3& tds = dt_.tds();
+  for (const d::CellId c : dt_.incident_cells(t[0])) {
+    if (tds.has_vertex(c, d::RegularTriangulation::vertex_of(t[1])) &&
+        tds.has_vertex(c, d::RegularTriangulation::vertex_of(t[2])))
+      return true;
+  }
+  return false;
+}
+
+void Mesher::add_candidate(const Tri& t) {
+  if (!candidates_.insert(t).second) return;
+  for (const std::uint32_t v : t) incident_[v].push_back(t);
+  ++stats_.candidates;
+  push_edges(t);
+}
+
+void Mesher::remove_candidate(const Tri& t) {
+  if (candidates_.erase(t) == 0) return;
+  for (const std::uint32_t v : t) {
+    auto& list = incident_[v];
+    list.erase(std::remove(list.begin(), list.end(), t), list.end());
+  }
+  ++stats_.stale;
+  push_edges(t);
+}
+
+void Mesher::push_edges(const Tri& t) {
+  front_.emplace_back(t[0], t[1]);
+  front_.emplace_back(t[1], t[2]);
+  front_.emplace_back(t[0], t[2]);
+}
+
+// Facet i of cell c is the triangle t: is it restricted (its Voronoi edge meets the skin at a
+// point z with |o - z| < eps^2/2 rho_t) with a circumradius below radius_factor rho_t?
+bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
+                        Point3* z) const {
+  const Point3 &a = samples_[t[0]].p, &b = samples_[t[1]].p, &cc = samples_[t[2]].p;
+  const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
+  const Point3 o = circumcentre(a, b, cc);
+  const double R = norm(o - a);
+  if (!(R < radius_factor * rho)) return false;
+  const d::RegularTriangulation::PowerEdge pe = dt_.power_edge(c, i);
+  const skin::MixedCell hint = samples_[t[0]].cell;
+  const std::vector<Crossing> xs =
+      pe.ray ? sk_.intersect_ray(pe.from, pe.direction, ~std::size_t{0}, hint)
+             : sk_.intersect_segment(pe.from, pe.to, hint);
+  const Crossing* best = nullptr;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const Crossing& x : xs) {
+    const double dist = norm(x.point - o);
+    if (dist < best_d) {
+      best_d = dist;
+      best = &x;
+    }
+  }
+  if (!best || (near_o && !(best_d < e_ * e_ / 2 * rho))) return false;
+  // A crossing of another part of the skin is no witness: the witness z of a restricted
+  // triangle of an eps-sampling is within eps/(1-eps) rho of its vertices (Lemma 4.2.1);
+  // twice that is allowed (components meshed alone, sparse spots).
+  if (!(norm(best->point - a) <= 2 * e_ / (1 - e_) * rho)) return false;
+  if (z) *z = best->point;
+  return true;
+}
+
+// Algorithm 4.3 on the triangles of the new vertex's star, after removing the candidates
+// that its cavity destroyed (all their vertices are in its link). One walk around the star.
+void Mesher::mark_star(std::uint32_t v) {
+  if (dt_.dimension() < 3) return;
+  const d::Tds3& tds = dt_.tds();
+  const d::VertexId vv = d::RegularTriangulation::vertex_of(v);
+  const std::vector<d::CellId> star = tds.incident_cells(vv);
+  std::vector<std::uint32_t> link;
+  for (const d::CellId c : star) {
+    for (int k = 0; k < 4; ++k) {
+      const d::VertexId u = tds.vertex(c, k);
+      if (u != vv && is_sample_vertex(u)) link.push_back(d::RegularTriangulation::index_of(u));
+    }
+  }
+  std::sort(link.begin(), link.end());
+  link.erase(std::unique(link.begin(), link.end()), link.end());
+  auto in_link = [&](std::uint32_t u) { return std::binary_search(link.begin(), link.end(), u); };
+  std::vector<Tri> dead;
+  for (const std::uint32_t u : link) {
+    for (const Tri& t : incident_[u]) {
+      if (t[0] != u) continue;  // each triangle once, from its smallest vertex
+      if (in_link(t[1]) && in_link(t[2]) && !is_delaunay(t)) dead.push_back(t);
+    }
+  }
+  for (const Tri& t : dead) remove_candidate(t);
+  // The facets containing v: in each star cell, the three facets other than the one opposite
+  // v; each is shared by two star cells, taken from the one with the smaller id.
+  for (const d::CellId c : star) {
+    const int iv = tds.index_of(c, vv);
+    for (int i = 0; i < 4; ++i) {
+      if (i == iv) continue;
+      const d::CellId nb = tds.neighbour(c, i);
+      if (nb.value < c.value) continue;
+      const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
+      const d::VertexId x = tds.vertex(c, fv[0]), y = tds.vertex(c, fv[1]),
+                        w = tds.vertex(c, fv[2]);
+      if (!is_sample_vertex(x) || !is_sample_vertex(y) || !is_sample_vertex(w)) continue;
+      const Tri t =
+          sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
+                 d::RegularTriangulation::index_of(w));
+      if (candidates_.count(t)) continue;
+      ++stats_.restricted_tests;
+      if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(t);
+    }
+  }
+}
+
+bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near,
+                    skin::MixedCell hint_cell) {
+  Sample s;
+  s.p = p;
+  const skin::MixedCell cell = sk_.locate(p, hint_cell);
+  if (!cell.valid()) return false;
+  s.cell = cell;
+  s.rho = sk_.local_length_scale_in(cell, p);
+  const Vec3 g = sk_.gradient_in(cell, p);
+  if (!(s.rho > 0) || !(norm(g) > 0)) return false;
+  s.n = g / norm(g);
+  s.component = component;
+  if (!ball_free(p, s.rho, near)) {
+    ++stats_.rejected;
+    return false;
+  }
+  std::optional<d::CellId> hint;
+  if (!samples_.empty() && dt_.dimension() == 3) {
+    hint = dt_.tds().incident_cell(d::RegularTriangulation::vertex_of(near));
+  }
+  const std::uint32_t index = dt_.insert(WeightedPoint{p, 0}, hint);
+  samples_.push_back(s);
+  grid_.add(p, index);
+  incident_.emplace_back();
+  if (index != samples_.size() - 1) throw std::logic_error("sample mesher: index mismatch");
+  ++stats_.samples;
+  if (dt_.state(index) != d::RegularTriangulation::State::kVertex) return true;
+  if (dt_.dimension() == 3) mark_star(index);
+  return true;
+}
+
+// A front edge: dangling in the candidates, or shared by candidates folded by more than 90
+// degrees. The new point goes across ab from the candidates (§4.4.2).
+void Mesher::process(std::uint32_t a, std::uint32_t b) {
+  ++stats_.front_edges;
+  std::vector<Tri> tris;
+  for (const Tri& t : incident_[a]) {
+    if (t[0] == b || t[1] == b || t[2] == b) tris.push_back(t);
+  }
+  if (tris.empty()) return;
+  if (tris.size() == 2 && dot(oriented_normal(tris[0]), oriented_normal(tris[1])) >= 0) return;
+  const Sample& A = samples_[a];
+  const Sample& B = samples_[b];
+  Vec3 ab = B.p - A.p;
+  ab = ab - dot(ab, A.n) * A.n;  // in a's tangent plane
+  const double len = norm(ab);
+  if (!(len > 0)) return;
+  const Vec3 u = ab / len;
+  Vec3 w = cross(A.n, u);
+  const Point3 t = A.p + 0.5 * ab;
+  double side = 0;
+  for (const Tri& tr : tris) {
+    for (const std::uint32_t k : tr) {
+      if (k != a && k != b) side += dot(samples_[k].p - t, w);
+    }
+  }
+  if (side > 0) w = -w;
+  // The corner point m of the gamma-circles of a and b in the tangent plane.
+  const double ra = g_ * A.rho, rb = g_ * B.rho;
+  const double x = (len * len + ra * ra - rb * rb) / (2 * len);
+  const double y2 = ra * ra - x * x;
+  // The thesis's placement first; when it lands inside the restricted union of balls (or its
+  // own ball is not empty), a few nearby placements along the Voronoi direction before the
+  // edge is given up: the tangent-plane construction misjudges curved and graded regions.
+  const double y = y2 > 0 ? std::sqrt(y2) : std::sqrt(3.0) / 2 * len / ((1 + std::sqrt(3.0)) / 2);
+  static constexpr double kFactors[] = {1.3660254037844386, 1.15, 1.6, 1.02};
+  const std::size_t before = stats_.rejected;
+  for (const double f : kFactors) {
+    const Point3 vp = t + (f * y) * w;
+    // Cheap pre-check on the unprojected point (projection moves it by about y^2 / rho):
+    // clearly inside a gamma-ball means rejected after projection too.
+    if (!ball_free(vp, 0.9 * A.rho, a, 0.9)) continue;
+    const auto c = sk_.project(vp, A.n, A.cell);
+    if (!c || norm(c->point - vp) > 0.5 * A.rho) continue;
+    if (insert(c->point, A.component, a, c->cell)) {
+      stats_.rejected = before + (stats_.rejected > before ? stats_.rejected - before - 0 : 0);
+      return;
+    }
+  }
+}
+
+// Two seed triangles around the component's seed point (§4.4.1, Fig. 4.6): the seed and three
+// points at a quarter of rho around it, projected on the skin along the seed's normal. Their
+// triangles are small (circumradius 0.14 rho) and their gamma-balls empty.
+void Mesher::seed(const skin::SkinComponent& c, std::uint32_t index) {
+  const double rho = sk_.local_length_scale(c.seed);
+  const Vec3 n = c.normal;
+  const Vec3 helper = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  Vec3 t1 = cross(n, helper);
+  t1 = t1 / norm(t1);
+  const Vec3 t2 = cross(n, t1);
+  const double h = 0.25 * rho;
+  std::vector<Point3> pts{c.seed};
+  for (const double ang : {0.0, M_PI / 3, -M_PI / 3}) {
+    const Point3 q = c.seed + h * (std::cos(ang) * t1 + std::sin(ang) * t2);
+    const auto p = sk_.project(q, n);
+    if (p && norm(p->point - q) < 0.5 * rho) pts.push_back(p->point);
+  }
+  const std::uint32_t first = static_cast<std::uint32_t>(samples_.size());
+  for (const Point3& p : pts) {
+    insert(p, index, samples_.empty() ? 0 : (samples_.size() > first ? first : nearest(p, 0)));
+  }
+  // Until the triangulation is 3D no star was examined: do it once it is.
+  if (dt_.dimension() == 3) {
+    for (std::uint32_t v = first; v < samples_.size(); ++v) mark_star(v);
+  }
+}
+
+void Mesher::progress() {
+  if (!opt_.progress) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_progress_ < std::chrono::seconds(3)) return;
+  last_progress_ = now;
+  std::cerr << "skin-mesh: " << samples_.size() << " samples, " << candidates_.size()
+            << " candidate triangles, front " << front_.size() << "\n";
+}
+
+// Calls f(t, z, R, rho_t) for every restricted Delaunay triangle t of the samples: its Voronoi
+// edge meets the skin; z is the crossing nearest its circumcentre, R its circumradius.
+template <class F>
+void Mesher::extract(F&& f) const {
+  if (dt_.dimension() < 3) return;
+  const d::Tds3& tds = dt_.tds();
+  for (std::uint32_t k = 0; k < tds.cell_slots(); ++k) {
+    const d::CellId c{k};
+    if (!tds.is_live(c) || tds.is_infinite(c)) continue;
+    for (int i = 0; i < 4; ++i) {
+      const d::CellId nb = tds.neighbour(c, i);
+      if (!tds.is_infinite(nb) && nb.value < c.value) continue;  // each facet once
+      const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
+      const d::VertexId x = tds.vertex(c, fv[0]), y = tds.vertex(c, fv[1]),
+                        w = tds.vertex(c, fv[2]);
+      if (!is_sample_vertex(x) || !is_sample_vertex(y) || !is_sample_vertex(w)) continue;
+      const Tri t =
+          sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
+                 d::RegularTriangulation::index_of(w));
+      Point3 z;
+      if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z)) continue;
+      const Point3 o = circumcentre(samples_[t[0]].p, samples_[t[1]].p, samples_[t[2]].p);
+      const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
+      f(t, z, norm(o - samples_[t[0]].p), rho);
+    }
+  }
+}
+
+SampleResult Mesher::run() {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const auto& comps = sk_.components();
+  {
+    // Grid cells about a gamma-ball's reach on a typical patch: the skin's rho is at most
+    // the largest shrunk radius, and about it on most of a molecule.
+    double r = 0;
+    for (const WeightedPoint& b : sk_.spheres()) r = std::max(r, b.w);
+    r = std::sqrt(std::max(r, 1e-300) * sk_.shrink());
+    grid_.reset(std::max(0.5 * g_ * r, 1e-9 * sk_.scale()));
+  }
+  for (std::uint32_t k = 0; k < comps.size(); ++k) {
+    const bool cavity = comps[k].kind == skin::SkinComponent::Kind::kCavity;
+    if ((opt_.cavities == Cavities::kRemove && cavity) ||
+        (opt_.cavities == Cavities::kOnly && !cavity))
+      continue;
+    seed(comps[k], k);
+    while (!front_.empty()) {
+      const auto [a, b] = front_.front();
+      front_.pop_front();
+      process(a, b);
+      progress();
+    }
+  }
+  const auto t1 = clock::now();
+
+  // Gaps: the front can stop short (a placement discarded for a neighbouring ball on a curved
+  // or graded patch). A restricted triangle with circumradius at least eps/(1-eps) rho_abc
+  // (Lemma 4.2.1's bound) marks one; its witness z is a skin point with no sample nearer than
+  // |z - a| > gamma rho, so inserting it keeps every gamma-ball empty (checked) and the front
+  // then continues from it (Delaunay refinement on the restricted triangulation).
+  std::size_t rounds = 0;
+  for (; rounds < 32; ++rounds) {
+    std::vector<std::pair<Point3, std::uint32_t>> gaps;
+    extract([&](const Tri& t, const Point3& z, double R, double rho) {
+      if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
+    });
+    std::size_t inserted = 0;
+    for (const auto& [z, a] : gaps) {
+      if (insert(z, samples_[a].component, a, samples_[a].cell)) ++inserted;
+      while (!front_.empty()) {
+        const auto [x, y] = front_.front();
+        front_.pop_front();
+        process(x, y);
+        progress();
+      }
+    }
+    stats_.gap_points += inserted;
+    if (inserted == 0) break;
+  }
+  const auto t1b = clock::now();
+
+  // The restricted Delaunay triangulation of the samples, oriented by the skin's normal.
+  SampleResult out;
+  std::vector<Tri> faces;
+  extract([&](const Tri& t, const Point3& z, double, double) {
+    const Vec3 nz = sk_.gradient_in(sk_.locate(z, samples_[t[0]].cell), z);
+    Tri f{t[0], t[1], t[2]};
+    const Vec3 fn = cross(samples_[f[1]].p - samples_[f[0]].p, samples_[f[2]].p - samples_[f[0]].p);
+    if (dot(fn, nz) < 0) std::swap(f[1], f[2]);
+    faces.push_back(f);
+  });
+  // Compact the vertices used.
+  std::vector<std::uint32_t> remap(samples_.size(), ~std::uint32_t{0});
+  SurfaceMesh& m = out.mesh;
+  for (Tri& f : faces) {
+    for (std::uint32_t& v : f) {
+      if (remap[v] == ~std::uint32_t{0}) {
+        remap[v] = static_cast<std::uint32_t>(m.positions.size());
+        const Sample& s = samples_[v];
+        m.positions.push_back(s.p);
+        m.normals.push_back(s.n);
+        m.rho.push_back(s.rho);
+        m.component.push_back(s.component);
+        m.atom.push_back(sk_.nearest_sphere(s.p));
+      }
+      v = remap[v];
+    }
+    m.triangles.push_back(f);
+  }
+  // Per-component summaries.
+  for (std::uint32_t k = 0; k < comps.size(); ++k) {
+    ComponentSummary cs;
+    cs.component = k;
+    cs.cavity = comps[k].kind == skin::SkinComponent::Kind::kCavity;
+    std::unordered_set<std::uint64_t> edges;
+    for (const auto& f : m.triangles) {
+      if (m.component[f[0]] != k) continue;
+      ++cs.triangles;
+      for (int j = 0; j < 3; ++j) {
+        const std::uint64_t lo =
+            std::min(f[static_cast<std::size_t>(j)], f[static_cast<std::size_t>((j + 1) % 3)]);
+        const std::uint64_t hi =
+            std::max(f[static_cast<std::size_t>(j)], f[static_cast<std::size_t>((j + 1) % 3)]);
+        edges.insert(lo << 32 | hi);
+      }
+    }
+    for (const std::uint32_t c : m.component) cs.vertices += c == k ? 1 : 0;
+    if (cs.triangles == 0 && cs.vertices == 0) continue;
+    cs.euler = static_cast<long long>(cs.vertices) - static_cast<long long>(edges.size()) +
+               static_cast<long long>(cs.triangles);
+    out.components.push_back(cs);
+  }
+  const auto t2 = clock::now();
+  stats_.seconds_sampling = std::chrono::duration<double>(t1 - t0).count();
+  stats_.seconds_gaps = std::chrono::duration<double>(t1b - t1).count();
+  stats_.seconds_extraction = std::chrono::duration<double>(t2 - t1b).count();
+  stats_.gap_rounds = rounds;
+  out.stats = stats_;
+  out.angle_bound_deg = angle_bound_deg(g_, e_);
+  return out;
+}
+
+}  // namespace
+
+SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
+  const std::string why = check_parameters(options.gamma, options.epsilon);
+  if (!why.empty()) throw std::invalid_argument(why);
+  Mesher m(skin, options);
+  return m.run();
+}
+
+}  // namespace skinmesh::mesh
