@@ -54,3 +54,5 @@ file(GLOB mesh_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp)
 skinmesh_add_test_suite(test_mesh ${mesh_tests})
 target_link_libraries(test_mesh PRIVATE skinmesh::mesh)
 target_compile_definitions(test_mesh PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME tools.skin_mesh
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_mesh.sh $<TARGET_FILE:skin-mesh>)

@@ -7,3 +7,6 @@ target_link_libraries(skin-alpha PRIVATE skinmesh::skin skinmesh::delaunay skinm
 add_executable(skin-info skin_info.cpp)
 target_link_libraries(skin-info PRIVATE skinmesh::morse skinmesh::skin skinmesh::delaunay
                                         skinmesh::options)
+add_executable(skin-mesh skin_mesh.cpp)
+target_link_libraries(skin-mesh PRIVATE skinmesh::mesh skinmesh::skin skinmesh::delaunay
+                                        skinmesh::options)

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# skin-mesh as a user runs it: the JSON keys of DESIGN.md §5, every output format written
+# whole (and only whole), the topology a sphere's and a cavity's mesh must have, the angle
+# bound, parameter checks against the theory, and exit codes with messages.
+# Usage: test_skin_mesh.sh PATH/TO/skin-mesh
+set -u
+tool=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { echo "FAIL $*"; fail=$((fail + 1)); }
+check() {  # check NAME EXPECTED_STATUS EXPECTED_STDERR_SUBSTRING -- ARGS...
+  local name=$1 want=$2 msg=$3; shift 4
+  "$tool" "$@" >"$dir/out" 2>"$dir/err"; local got=$?
+  if [ "$got" -ne "$want" ] || ! grep -qF -- "$msg" "$dir/err"; then
+    bad "$name: status $got (want $want), stderr should contain '$msg':"; cat "$dir/out" "$dir/err"
+  else
+    ok
+  fi
+}
+# json NAME EXPR... -- ARGS: runs the tool with --json and evaluates Python expressions over j.
+json() {
+  local name=$1; shift
+  local exprs=()
+  while [ "$1" != "--" ]; do exprs+=("$1"); shift; done; shift
+  if ! "$tool" "$@" --json >"$dir/j.json" 2>"$dir/err"; then
+    bad "$name: exit status $?"; cat "$dir/err"; return
+  fi
+  python3 - "$dir/j.json" "$name" "${exprs[@]}" <<'PY' || fail=$((fail + 1))
+import json, sys
+j = json.load(open(sys.argv[1]))
+name = sys.argv[2]
+bad = 0
+for key in ("vertices", "triangles", "components", "euler", "min_angle_deg", "angle_histogram", "seconds"):
+    if key not in j:
+        print("FAIL %s: missing key %s" % (name, key)); bad += 1
+if not bad:
+    if sum(j["angle_histogram"]) != j["triangles"] or len(j["angle_histogram"]) != 4:
+        print("FAIL %s: histogram does not count the triangles" % name); bad += 1
+    if j["vertices"] - j["triangles"] * 3 // 2 + j["triangles"] != j["euler"]:
+        print("FAIL %s: V - E + F with E = 3F/2 (closed) differs from euler" % name); bad += 1
+for e in sys.argv[3:]:
+    if not eval(e):
+        print("FAIL %s: %s" % (name, e)); bad += 1
+sys.exit(1 if bad else 0)
+PY
+  [ $? -eq 0 ] && ok
+}
+
+printf '1 2 3 1.5\n' >"$dir/one.xyzr"
+printf '0 0 0 1\n1.5 0 0 1\n' >"$dir/two.xyzr"
+python3 - "$dir/cube.xyzr" <<'PY'
+import sys
+with open(sys.argv[1], "w") as f:
+    for x in (0, 1):
+        for y in (0, 1):
+            for z in (0, 1):
+                f.write("%d %d %d 0.75\n" % (x, y, z))
+PY
+
+json one 'j["components"] == 1' 'j["euler"] == 2' 'j["min_angle_deg"] >= j["angle_bound_deg"]' \
+  'abs(j["angle_bound_deg"] - 19.978) < 0.01' 'j["closed"] and j["manifold"] and j["oriented"]' -- "$dir/one.xyzr"
+json two 'j["components"] == 1' 'j["euler"] == 2' -- "$dir/two.xyzr"
+json cube 'j["components"] == 2' 'j["euler"] == 4' \
+  'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr"
+json cube-remove 'j["components"] == 1' 'j["component_list"][0]["kind"] == "outer"' -- "$dir/cube.xyzr" --cavities remove
+json cube-only 'j["components"] == 1' 'j["component_list"][0]["kind"] == "cavity"' -- "$dir/cube.xyzr" --cavities only
+json coarser 'abs(j["angle_bound_deg"] - 13.004) < 0.01' 'j["min_angle_deg"] >= j["angle_bound_deg"]' -- "$dir/one.xyzr" --gamma 0.15 --epsilon 0.25
+
+# Every format: written whole, nothing else left in the directory.
+for ext in off ply obj stl vtk; do
+  if "$tool" "$dir/two.xyzr" -o "$dir/m.$ext" >/dev/null 2>"$dir/err" && [ -s "$dir/m.$ext" ]; then ok; else bad "write .$ext"; cat "$dir/err"; fi
+done
+head -c 3 "$dir/m.off" | grep -q OFF && ok || bad "OFF header"
+head -c 3 "$dir/m.ply" | grep -q ply && ok || bad "PLY header"
+grep -q 'binary_little_endian' "$dir/m.ply" && ok || bad "PLY is binary"
+grep -q 'property float nx' "$dir/m.ply" && ok || bad "PLY has normals"
+tri=$("$tool" "$dir/two.xyzr" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["triangles"])')
+stl=$(python3 -c 'import struct,sys; d=open(sys.argv[1],"rb").read(); print(struct.unpack("<I", d[80:84])[0], len(d) == 84 + 50 * struct.unpack("<I", d[80:84])[0])' "$dir/m.stl")
+[ "$stl" = "$tri True" ] && ok || bad "STL triangle count '$stl' vs $tri"
+"$tool" "$dir/two.xyzr" -o "$dir/msms.vert" >/dev/null 2>&1 && [ -s "$dir/msms.vert" ] && [ -s "$dir/msms.face" ] && ok || bad "MSMS writes .vert and .face"
+ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
+
+check sweep 2 "not built yet" -- "$dir/one.xyzr" --algorithm sweep
+check algorithm 2 "--algorithm" -- "$dir/one.xyzr" --algorithm fast
+check epsilon 2 "epsilon" -- "$dir/one.xyzr" --epsilon 0.3
+check gamma 2 "gamma" -- "$dir/one.xyzr" --gamma 0.2
+check gamma-text 2 "--gamma" -- "$dir/one.xyzr" --gamma abc
+check cavities 2 "--cavities" -- "$dir/one.xyzr" --cavities some
+check extension 2 "" -- "$dir/one.xyzr" -o "$dir/m.xyz"
+check missing 2 "nope.xyzr" -- "$dir/nope.xyzr"
+check unknown 2 "unknown option" -- "$dir/one.xyzr" --fast
+"$tool" "$dir/one.xyzr" -o "$dir/no/such/dir/m.off" >/dev/null 2>&1; [ $? -ne 0 ] && [ ! -e "$dir/no" ] && ok || bad "writing into a missing directory fails and creates nothing"
+"$tool" --help | grep -q -- '--epsilon' && ok || bad "--help mentions --epsilon"
+
+echo "skin-mesh: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
