@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "flat_hash.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 
 namespace skinmesh::mesh {
@@ -43,12 +44,12 @@ namespace {
 using Tri = std::array<std::uint32_t, 3>;  // sorted sample indices
 
 struct TriHash {
-  std::size_t operator()(const Tri& t) const {
-    std::uint64_t h = t[0];
-    h = h * 0x9e3779b97f4a7c15ull + t[1];
-    h = h * 0x9e3779b97f4a7c15ull + t[2];
-    return static_cast<std::size_t>(h ^ (h >> 29));
+  std::uint64_t operator()(const Tri& t) const {
+    return detail::mix64((std::uint64_t{t[0]} << 32 | t[1]) ^ detail::mix64(t[2]));
   }
+};
+struct U64Hash {
+  std::uint64_t operator()(std::uint64_t k) const { return detail::mix64(k); }
 };
 
 Tri sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -63,9 +64,9 @@ class SampleGrid {
  public:
   void reset(double cell) {
     inv_ = 1 / cell;
-    buckets_.clear();
+    buckets_ = {};
   }
-  void add(const Point3& p, std::uint32_t id) { buckets_[key(p)].push_back(id); }
+  void add(const Point3& p, std::uint32_t id) { buckets_.emplace(key(p)).first->push_back(id); }
   // Calls f(id) for every sample in the buckets meeting the ball (x, r).
   template <class F>
   void visit(const Point3& x, double r, F&& f) const {
@@ -73,9 +74,9 @@ class SampleGrid {
     for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
-          const auto it = buckets_.find(pack({i, j, k}));
-          if (it == buckets_.end()) continue;
-          for (const std::uint32_t id : it->second) {
+          const std::vector<std::uint32_t>* ids = buckets_.find(pack({i, j, k}));
+          if (!ids) continue;
+          for (const std::uint32_t id : *ids) {
             if (!f(id)) return;
           }
         }
@@ -93,7 +94,7 @@ class SampleGrid {
   }
   std::uint64_t key(const Point3& p) const { return pack(coords(p)); }
   double inv_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets_;
+  detail::FlatMap<std::uint64_t, std::vector<std::uint32_t>, U64Hash> buckets_;
 };
 
 struct Sample {
@@ -149,7 +150,7 @@ class Mesher {
   std::vector<Sample> samples_;
   SampleGrid grid_;
   std::vector<std::vector<Tri>> incident_;  // candidate triangles at each sample
-  std::unordered_set<Tri, TriHash> candidates_;
+  detail::FlatMap<Tri, char, TriHash> candidates_;
   std::deque<std::pair<std::uint32_t, std::uint32_t>> front_;
   SampleStats stats_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
@@ -209,14 +210,14 @@ bool Mesher::is_delaunay(const Tri& t) const {
 }
 
 void Mesher::add_candidate(const Tri& t) {
-  if (!candidates_.insert(t).second) return;
+  if (!candidates_.emplace(t).second) return;
   for (const std::uint32_t v : t) incident_[v].push_back(t);
   ++stats_.candidates;
   push_edges(t);
 }
 
 void Mesher::remove_candidate(const Tri& t) {
-  if (candidates_.erase(t) == 0) return;
+  if (!candidates_.erase(t)) return;
   for (const std::uint32_t v : t) {
     auto& list = incident_[v];
     list.erase(std::remove(list.begin(), list.end(), t), list.end());
@@ -240,11 +241,33 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   const Point3 o = circumcentre(a, b, cc);
   const double R = norm(o - a);
   if (!(R < radius_factor * rho)) return false;
+  // Only the part of the Voronoi edge near o can hold the witness: within eps^2/2 rho of o for
+  // a candidate (Lemma 4.2.2), within 2 eps/(1-eps) rho of the vertices for the output
+  // (Lemma 4.2.1, with a factor 2 of slack: sparse spots, components meshed alone). The edge
+  // lies on the line through o along the triangle's normal; it is clipped to that stretch
+  // first, so that the walk is short and starts next to the samples.
+  const double reach = 2 * e_ / (1 - e_) * rho;
+  const double half = near_o ? e_ * e_ / 2 * rho : std::sqrt(std::max(0.0, reach * reach - R * R));
+  Vec3 nt = cross(b - a, cc - a);
+  nt = nt / norm(nt);
   const d::RegularTriangulation::PowerEdge pe = dt_.power_edge(c, i);
+  double lo = -half, hi = half;
+  const double s0 = dot(pe.from - o, nt);
+  if (pe.ray) {
+    const double dir = dot(pe.direction, nt);
+    if (dir > 0) {
+      lo = std::max(lo, s0);
+    } else {
+      hi = std::min(hi, s0);
+    }
+  } else {
+    const double s1 = dot(pe.to - o, nt);
+    lo = std::max(lo, std::min(s0, s1));
+    hi = std::min(hi, std::max(s0, s1));
+  }
+  if (!(lo <= hi)) return false;
   const skin::MixedCell hint = samples_[t[0]].cell;
-  const std::vector<Crossing> xs =
-      pe.ray ? sk_.intersect_ray(pe.from, pe.direction, ~std::size_t{0}, hint)
-             : sk_.intersect_segment(pe.from, pe.to, hint);
+  const std::vector<Crossing> xs = sk_.intersect_segment(o + lo * nt, o + hi * nt, hint);
   const Crossing* best = nullptr;
   double best_d = std::numeric_limits<double>::infinity();
   for (const Crossing& x : xs) {
@@ -255,10 +278,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
     }
   }
   if (!best || (near_o && !(best_d < e_ * e_ / 2 * rho))) return false;
-  // A crossing of another part of the skin is no witness: the witness z of a restricted
-  // triangle of an eps-sampling is within eps/(1-eps) rho of its vertices (Lemma 4.2.1);
-  // twice that is allowed (components meshed alone, sparse spots).
-  if (!(norm(best->point - a) <= 2 * e_ / (1 - e_) * rho)) return false;
+  if (!(norm(best->point - a) <= reach)) return false;
   if (z) *z = best->point;
   return true;
 }
@@ -303,7 +323,7 @@ void Mesher::mark_star(std::uint32_t v) {
       const Tri t =
           sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
                  d::RegularTriangulation::index_of(w));
-      if (candidates_.count(t)) continue;
+      if (candidates_.contains(t)) continue;
       ++stats_.restricted_tests;
       if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(t);
     }
