@@ -38,6 +38,17 @@ inline unsigned long long parse_count(const std::string& tool, const std::string
   return v;
 }
 
+// Parses a finite floating-point option value, or exits 2.
+inline double parse_finite(const std::string& tool, const std::string& option,
+                           const std::string& text) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(x)) {
+    usage_error(tool, option + " needs a finite number, got '" + text + "'");
+  }
+  return x;
+}
+
 // A JSON number: integers as they are, doubles in the shortest form that reads back to the
 // same value; a non-finite double (no JSON form) as null.
 template <class T>

@@ -74,13 +74,7 @@ int main(int argc, char** argv) {
     } else if (a == "--betti-curve") {
       curve = true;
     } else if (a == "--alpha") {
-      const std::string v = value();
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(x)) {
-        cli::usage_error(kTool, "--alpha needs a finite number, got '" + v + "'");
-      }
-      alpha = x;
+      alpha = cli::parse_finite(kTool, "--alpha", value());
     } else if (!in.parse(kTool, a, value)) {
       cli::usage_error(kTool, "unknown option " + a);
     }

@@ -44,12 +44,7 @@ Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad inpu
 )";
 
 double parse_double(const std::string& option, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x)) {
-    skinmesh::cli::usage_error(kTool, option + " needs a finite number, got '" + v + "'");
-  }
-  return x;
+  return skinmesh::cli::parse_finite(kTool, option, v);
 }
 
 }  // namespace

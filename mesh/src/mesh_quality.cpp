@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "skinmesh/delaunay/union_find.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 
 namespace skinmesh::mesh {
@@ -19,23 +20,8 @@ using kernel::Axis;
 
 // ---- preconditions ---------------------------------------------------------------------------
 
-void check_triangles(const SurfaceMesh& mesh) {
-  const std::size_t n = mesh.vertex_count();
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    for (const std::uint32_t v : tri) {
-      if (v >= n) {
-        throw std::invalid_argument("surface mesh: triangle " + std::to_string(t) +
-                                    " has vertex id " + std::to_string(v) + ", but the mesh has " +
-                                    std::to_string(n) + " vertices");
-      }
-    }
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
-      throw std::invalid_argument("surface mesh: triangle " + std::to_string(t) +
-                                  " repeats a vertex");
-    }
-  }
-}
+// The analyses need valid triangles; SurfaceMesh::validate() says what is wrong otherwise.
+void check_triangles(const SurfaceMesh& mesh) { mesh.validate(); }
 
 void check_geometry(const SurfaceMesh& mesh) {
   check_triangles(mesh);
@@ -49,36 +35,8 @@ void check_geometry(const SurfaceMesh& mesh) {
 }
 
 // Union-find with path halving and union by size.
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n), size_(n, 1) {
-    for (std::size_t i = 0; i < n; ++i) parent_[i] = i;
-  }
-  void reset(std::size_t n) {
-    parent_.resize(n);
-    size_.assign(n, 1);
-    for (std::size_t i = 0; i < n; ++i) parent_[i] = i;
-  }
-  std::size_t find(std::size_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void unite(std::size_t a, std::size_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-  }
-
- private:
-  std::vector<std::size_t> parent_;
-  std::vector<std::size_t> size_;
-};
+// Components of triangles across shared edges: the union-find of delaunay/ (32-bit ids).
+using delaunay::UnionFind;
 
 std::string edge_name(std::uint32_t a, std::uint32_t b) {
   // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::to_string(a).
@@ -252,7 +210,7 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
   std::vector<std::uint32_t> label(nt, kUnset);
   out.triangle_component.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) {
-    const std::size_t r = uf.find(t);
+    const std::size_t r = uf.find(static_cast<std::uint32_t>(t));  // validate(): < 2^32
     if (label[r] == kUnset) label[r] = static_cast<std::uint32_t>(out.components++);
     out.triangle_component[t] = label[r];
   }
@@ -304,11 +262,11 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
       const std::size_t x = local_id(ab[0]), y = local_id(ab[1]);
       ++degree[x];
       ++degree[y];
-      local.unite(x, y);
+      local.unite(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y));
     }
     std::size_t fans = 0;
     for (std::size_t i = 0; i < link_vertices.size(); ++i)
-      fans += local.find(i) == i ? std::size_t{1} : 0;
+      fans += local.find(static_cast<std::uint32_t>(i)) == i ? std::size_t{1} : 0;
     const bool branching = std::any_of(degree.begin(), degree.end(), [](int d) { return d > 2; });
     if (fans > 1 || branching) {
       out.vertex_manifold = false;

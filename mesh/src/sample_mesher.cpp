@@ -139,6 +139,7 @@ class Mesher {
   void process(std::uint32_t a, std::uint32_t b);
   void seed(const skin::SkinComponent& c, std::uint32_t index);
   Vec3 oriented_normal(const Tri& t) const;
+  bool facet_triangle(d::CellId c, int i, Tri* t) const;
   template <class F>
   void extract(F&& f) const;
   void progress();
@@ -316,13 +317,8 @@ void Mesher::mark_star(std::uint32_t v) {
       if (i == iv) continue;
       const d::CellId nb = tds.neighbour(c, i);
       if (nb.value < c.value) continue;
-      const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
-      const d::VertexId x = tds.vertex(c, fv[0]), y = tds.vertex(c, fv[1]),
-                        w = tds.vertex(c, fv[2]);
-      if (!is_sample_vertex(x) || !is_sample_vertex(y) || !is_sample_vertex(w)) continue;
-      const Tri t =
-          sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
-                 d::RegularTriangulation::index_of(w));
+      Tri t;
+      if (!facet_triangle(c, i, &t)) continue;
       if (candidates_.contains(t)) continue;
       ++stats_.restricted_tests;
       if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(t);
@@ -447,6 +443,17 @@ void Mesher::progress() {
             << " candidate triangles, front " << front_.size() << "\n";
 }
 
+// Facet i of cell c as sorted sample indices; false when it has the infinite vertex.
+bool Mesher::facet_triangle(d::CellId c, int i, Tri* t) const {
+  const d::Tds3& tds = dt_.tds();
+  const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
+  const d::VertexId x = tds.vertex(c, fv[0]), y = tds.vertex(c, fv[1]), w = tds.vertex(c, fv[2]);
+  if (!is_sample_vertex(x) || !is_sample_vertex(y) || !is_sample_vertex(w)) return false;
+  *t = sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
+              d::RegularTriangulation::index_of(w));
+  return true;
+}
+
 // Calls f(t, z, R, rho_t) for every restricted Delaunay triangle t of the samples: its Voronoi
 // edge meets the skin; z is the crossing nearest its circumcentre, R its circumradius.
 template <class F>
@@ -459,13 +466,8 @@ void Mesher::extract(F&& f) const {
     for (int i = 0; i < 4; ++i) {
       const d::CellId nb = tds.neighbour(c, i);
       if (!tds.is_infinite(nb) && nb.value < c.value) continue;  // each facet once
-      const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
-      const d::VertexId x = tds.vertex(c, fv[0]), y = tds.vertex(c, fv[1]),
-                        w = tds.vertex(c, fv[2]);
-      if (!is_sample_vertex(x) || !is_sample_vertex(y) || !is_sample_vertex(w)) continue;
-      const Tri t =
-          sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
-                 d::RegularTriangulation::index_of(w));
+      Tri t;
+      if (!facet_triangle(c, i, &t)) continue;
       Point3 z;
       if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z)) continue;
       const Point3 o = circumcentre(samples_[t[0]].p, samples_[t[1]].p, samples_[t[2]].p);
