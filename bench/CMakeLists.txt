@@ -4,7 +4,8 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cp
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE skinmesh::skin skinmesh::delaunay skinmesh::kernel
+  target_link_libraries(${name} PRIVATE skinmesh::mesh skinmesh::morse skinmesh::skin
+                                        skinmesh::delaunay skinmesh::kernel
                                         benchmark::benchmark skinmesh::options)
   # Where to look for ../shared/data beside the checkout (molecule benchmarks, when present).
   target_compile_definitions(${name} PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// The epsilon-sampling mesher (Chapter 4) on molecules: triangles per second (the mesher alone,
+// the skin built outside the timed loop), the minimum angle, and peak memory (the process's
+// maximum resident set, so the first benchmark to mesh a large molecule sets it).
+//   build/release/bench/bench_mesh
+//   build/release/bench/bench_mesh --benchmark_filter=1hpv
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "skinmesh/mesh/mesh_quality.hpp"
+#include "skinmesh/mesh/sample_mesher.hpp"
+#include "skinmesh/skin/molecule_io.hpp"
+#include "skinmesh/skin/skin.hpp"
+
+namespace {
+
+using namespace skinmesh;
+
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) * 1024.0;
+}
+
+void mesh_molecule(benchmark::State& state, const std::string& path) {
+  const std::vector<WeightedPoint> spheres = skin::read_spheres_file(path, {});
+  const skin::Skin sk(spheres, {0.5});
+  std::size_t triangles = 0, vertices = 0;
+  double min_angle = 0;
+  for (auto _ : state) {
+    const mesh::SampleResult r = mesh::sample_mesh(sk, {});
+    triangles = r.mesh.triangle_count();
+    vertices = r.mesh.vertex_count();
+    min_angle = mesh::min_angle_deg(r.mesh);
+    benchmark::DoNotOptimize(triangles);
+  }
+  state.counters["atoms"] = static_cast<double>(spheres.size());
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["triangles_per_second"] =
+      benchmark::Counter(static_cast<double>(triangles) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["min_angle_deg"] = min_angle;
+  state.counters["peak_rss_per_vertex"] = peak_rss_bytes() / static_cast<double>(vertices);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::filesystem::path shared =
+      std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
+  std::vector<std::filesystem::path> files = {"/usr/share/pymol/data/demo/pept.pdb",
+                                              "/usr/share/pymol/data/tut/1hpv.pdb"};
+  for (const char* name : {"1crn.pdb", "1t7i.pdb", "1hsi.pdb", "1iye.pdb"})
+    files.push_back(shared / name);
+  std::error_code ec;
+  for (const auto& f : files) {
+    if (!std::filesystem::exists(f, ec)) continue;
+    benchmark::RegisterBenchmark(("BM_SampleMesh/" + f.filename().string()).c_str(),
+                                 [p = f.string()](benchmark::State& s) { mesh_molecule(s, p); })
+        ->Unit(benchmark::kSecond)
+        ->Iterations(1)
+        ->UseRealTime();
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
