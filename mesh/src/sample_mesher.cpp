@@ -11,7 +11,6 @@
 #include <iostream>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "flat_hash.hpp"
@@ -126,7 +125,7 @@ class Mesher {
     return v.value >= d::RegularTriangulation::kFirstSphereVertex;
   }
   std::uint32_t nearest(const Point3& x, std::uint32_t start) const;
-  bool ball_free(const Point3& v, double rho_v, std::uint32_t start, double slack = 1) const;
+  bool ball_free(const Point3& v, double rho_v, double slack = 1) const;
   bool insert(const Point3& p, std::uint32_t component, std::uint32_t near,
               skin::MixedCell hint_cell = {});
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
@@ -180,7 +179,7 @@ std::uint32_t Mesher::nearest(const Point3& x, std::uint32_t start) const {
 // A sample p with |p - v| < gamma rho(p) <= gamma (rho(v) + |p - v|) lies within
 // gamma rho(v) / (1 - gamma) of v (rho is 1-Lipschitz), so only samples that close are
 // examined (a hash grid).
-bool Mesher::ball_free(const Point3& v, double rho_v, std::uint32_t, double slack) const {
+bool Mesher::ball_free(const Point3& v, double rho_v, double slack) const {
   const double reach = g_ * rho_v / (1 - g_) * (1 + 1e-9);
   bool free = true;
   grid_.visit(v, reach, [&](std::uint32_t u) {
@@ -338,7 +337,7 @@ bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near
   if (!(s.rho > 0) || !(norm(g) > 0)) return false;
   s.n = g / norm(g);
   s.component = component;
-  if (!ball_free(p, s.rho, near)) {
+  if (!ball_free(p, s.rho)) {
     ++stats_.rejected;
     return false;
   }
@@ -390,20 +389,20 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
   // The thesis's placement first; when it lands inside the restricted union of balls (or its
   // own ball is not empty), a few nearby placements along the Voronoi direction before the
   // edge is given up: the tangent-plane construction misjudges curved and graded regions.
-  const double y = y2 > 0 ? std::sqrt(y2) : std::sqrt(3.0) / 2 * len / ((1 + std::sqrt(3.0)) / 2);
-  static constexpr double kFactors[] = {1.3660254037844386, 1.15, 1.6, 1.02};
-  const std::size_t before = stats_.rejected;
+  static constexpr double kFactors[] = {1.3660254037844386, 1.15, 1.6, 1.02};  // (1+sqrt 3)/2 first
+  // When the balls do not meet, the first placement is the equilateral apex over ab.
+  const double y = y2 > 0 ? std::sqrt(y2) : std::sqrt(3.0) / 2 * len / kFactors[0];
   for (const double f : kFactors) {
     const Point3 vp = t + (f * y) * w;
     // Cheap pre-check on the unprojected point (projection moves it by about y^2 / rho):
     // clearly inside a gamma-ball means rejected after projection too.
-    if (!ball_free(vp, 0.9 * A.rho, a, 0.9)) continue;
+    if (!ball_free(vp, 0.9 * A.rho, 0.9)) {
+      ++stats_.rejected;
+      continue;
+    }
     const auto c = sk_.project(vp, A.n, A.cell);
     if (!c || norm(c->point - vp) > 0.5 * A.rho) continue;
-    if (insert(c->point, A.component, a, c->cell)) {
-      stats_.rejected = before + (stats_.rejected > before ? stats_.rejected - before - 0 : 0);
-      return;
-    }
+    if (insert(c->point, A.component, a, c->cell)) return;
   }
 }
 
