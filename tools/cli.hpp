@@ -38,6 +38,26 @@ inline unsigned long long parse_count(const std::string& tool, const std::string
   return v;
 }
 
+// The tools' argument loop: for each argument calls on_option(arg, value), where value()
+// takes the next argument as the option's value (exit 2 when there is none); on_option
+// returns false for an option it does not know (exit 2). --help and -h print `help` and exit 0.
+template <class F>
+void parse_options(int argc, char** argv, const std::string& tool, const std::string& help,
+                   F&& on_option) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(tool, a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << help;
+      std::exit(0);
+    }
+    if (!on_option(a, value)) usage_error(tool, "unknown option " + a);
+  }
+}
+
 // Parses a finite floating-point option value, or exits 2.
 inline double parse_finite(const std::string& tool, const std::string& option,
                            const std::string& text) {

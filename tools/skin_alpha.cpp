@@ -58,16 +58,11 @@ int main(int argc, char** argv) {
   cli::SphereInput in;
   bool json = false, list_voids = false, curve = false;
   std::optional<double> alpha;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) cli::usage_error(kTool, a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << cli::SphereInput::kHelp << kOptions;
-      return 0;
-    } else if (a == "--json") {
+  std::string help = kUsage;
+  help += cli::SphereInput::kHelp;
+  help += kOptions;
+  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
+    if (a == "--json") {
       json = true;
     } else if (a == "--voids") {
       list_voids = true;
@@ -75,10 +70,11 @@ int main(int argc, char** argv) {
       curve = true;
     } else if (a == "--alpha") {
       alpha = cli::parse_finite(kTool, "--alpha", value());
-    } else if (!in.parse(kTool, a, value)) {
-      cli::usage_error(kTool, "unknown option " + a);
+    } else {
+      return in.parse(kTool, a, value);
     }
-  }
+    return true;
+  });
   const std::vector<WeightedPoint> spheres = in.load(kTool);
   const bool progress = spheres.size() > 200000;
 

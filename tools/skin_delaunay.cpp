@@ -48,16 +48,11 @@ int main(int argc, char** argv) {
   bool unweighted = false, check = false, json = false;
   cli::SphereInput in;
   d::TriangulationOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) cli::usage_error(kTool, a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << cli::SphereInput::kHelp << kOptions;
-      return 0;
-    } else if (a == "--unweighted") {
+  std::string help = kUsage;
+  help += cli::SphereInput::kHelp;
+  help += kOptions;
+  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
+    if (a == "--unweighted") {
       unweighted = true;
     } else if (a == "--check") {
       check = true;
@@ -93,10 +88,11 @@ int main(int argc, char** argv) {
         cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
     } else if (a == "--write-cells") {
       cells_path = value();
-    } else if (!in.parse(kTool, a, value)) {
-      cli::usage_error(kTool, "unknown option " + a);
+    } else {
+      return in.parse(kTool, a, value);
     }
-  }
+    return true;
+  });
   options.seed = in.seed;
   std::vector<WeightedPoint> spheres = in.load(kTool);
   if (unweighted) {

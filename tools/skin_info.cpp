@@ -59,16 +59,11 @@ int main(int argc, char** argv) {
   bool json = false;
   double shrink = 0.5;
   Vec3 direction{0, 1, 0};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) cli::usage_error(kTool, a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << cli::SphereInput::kHelp << kOptions;
-      return 0;
-    } else if (a == "--json") {
+  std::string help = kUsage;
+  help += cli::SphereInput::kHelp;
+  help += kOptions;
+  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
+    if (a == "--json") {
       json = true;
     } else if (a == "--shrink") {
       shrink = parse_double(a, value());
@@ -90,10 +85,11 @@ int main(int argc, char** argv) {
       if (k != 3) cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
       direction = {c[0], c[1], c[2]};
       if (!(norm(direction) > 0)) cli::usage_error(kTool, "--direction must not be zero");
-    } else if (!in.parse(kTool, a, value)) {
-      cli::usage_error(kTool, "unknown option " + a);
+    } else {
+      return in.parse(kTool, a, value);
     }
-  }
+    return true;
+  });
   const std::vector<WeightedPoint> spheres = in.load(kTool);
   const bool progress = spheres.size() > 100000;
 

@@ -56,16 +56,11 @@ int main(int argc, char** argv) {
   double shrink = 0.5;
   std::string output;
   mesh::SampleOptions opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) cli::usage_error(kTool, a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << cli::SphereInput::kHelp << kOptions;
-      return 0;
-    } else if (a == "--json") {
+  std::string help = kUsage;
+  help += cli::SphereInput::kHelp;
+  help += kOptions;
+  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
+    if (a == "--json") {
       json = true;
     } else if (a == "--algorithm") {
       const std::string v = value();
@@ -101,10 +96,11 @@ int main(int argc, char** argv) {
       } else {
         cli::usage_error(kTool, "--cavities needs keep, remove or only, got '" + v + "'");
       }
-    } else if (!in.parse(kTool, a, value)) {
-      cli::usage_error(kTool, "unknown option " + a);
+    } else {
+      return in.parse(kTool, a, value);
     }
-  }
+    return true;
+  });
   if (const std::string why = mesh::check_parameters(opt.gamma, opt.epsilon); !why.empty()) {
     cli::usage_error(kTool, why);
   }
