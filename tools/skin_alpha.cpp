@@ -58,23 +58,21 @@ int main(int argc, char** argv) {
   cli::SphereInput in;
   bool json = false, list_voids = false, curve = false;
   std::optional<double> alpha;
-  std::string help = kUsage;
-  help += cli::SphereInput::kHelp;
-  help += kOptions;
-  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--voids") {
-      list_voids = true;
-    } else if (a == "--betti-curve") {
-      curve = true;
-    } else if (a == "--alpha") {
-      alpha = cli::parse_finite(kTool, "--alpha", value());
-    } else {
-      return in.parse(kTool, a, value);
-    }
-    return true;
-  });
+  cli::parse_options(argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
+                     [&](const std::string& a, auto&& value) {
+                       if (a == "--json") {
+                         json = true;
+                       } else if (a == "--voids") {
+                         list_voids = true;
+                       } else if (a == "--betti-curve") {
+                         curve = true;
+                       } else if (a == "--alpha") {
+                         alpha = cli::parse_finite(kTool, "--alpha", value());
+                       } else {
+                         return in.parse(kTool, a, value);
+                       }
+                       return true;
+                     });
   const std::vector<WeightedPoint> spheres = in.load(kTool);
   const bool progress = spheres.size() > 200000;
 

@@ -48,51 +48,51 @@ int main(int argc, char** argv) {
   bool unweighted = false, check = false, json = false;
   cli::SphereInput in;
   d::TriangulationOptions options;
-  std::string help = kUsage;
-  help += cli::SphereInput::kHelp;
-  help += kOptions;
-  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
-    if (a == "--unweighted") {
-      unweighted = true;
-    } else if (a == "--check") {
-      check = true;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--locate") {
-      const std::string v = value();
-      if (v == "walk")
-        options.locator = d::Locator::kWalk;
-      else if (v == "dag")
-        options.locator = d::Locator::kDag;
-      else
-        cli::usage_error(kTool, "--locate must be walk or dag, got '" + v + "'");
-    } else if (a == "--order") {
-      const std::string v = value();
-      if (v == "input")
-        options.order = d::InsertionOrder::kInput;
-      else if (v == "random")
-        options.order = d::InsertionOrder::kRandom;
-      else if (v == "hilbert")
-        options.order = d::InsertionOrder::kHilbert;
-      else if (v == "brio")
-        options.order = d::InsertionOrder::kBrioHilbert;
-      else
-        cli::usage_error(kTool, "--order must be input, random, hilbert or brio, got '" + v + "'");
-    } else if (a == "--insert") {
-      const std::string v = value();
-      if (v == "cavity")
-        options.insertion = d::Insertion::kCavity;
-      else if (v == "flips")
-        options.insertion = d::Insertion::kFlips;
-      else
-        cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
-    } else if (a == "--write-cells") {
-      cells_path = value();
-    } else {
-      return in.parse(kTool, a, value);
-    }
-    return true;
-  });
+  cli::parse_options(
+      argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
+      [&](const std::string& a, auto&& value) {
+        if (a == "--unweighted") {
+          unweighted = true;
+        } else if (a == "--check") {
+          check = true;
+        } else if (a == "--json") {
+          json = true;
+        } else if (a == "--locate") {
+          const std::string v = value();
+          if (v == "walk")
+            options.locator = d::Locator::kWalk;
+          else if (v == "dag")
+            options.locator = d::Locator::kDag;
+          else
+            cli::usage_error(kTool, "--locate must be walk or dag, got '" + v + "'");
+        } else if (a == "--order") {
+          const std::string v = value();
+          if (v == "input")
+            options.order = d::InsertionOrder::kInput;
+          else if (v == "random")
+            options.order = d::InsertionOrder::kRandom;
+          else if (v == "hilbert")
+            options.order = d::InsertionOrder::kHilbert;
+          else if (v == "brio")
+            options.order = d::InsertionOrder::kBrioHilbert;
+          else
+            cli::usage_error(kTool,
+                             "--order must be input, random, hilbert or brio, got '" + v + "'");
+        } else if (a == "--insert") {
+          const std::string v = value();
+          if (v == "cavity")
+            options.insertion = d::Insertion::kCavity;
+          else if (v == "flips")
+            options.insertion = d::Insertion::kFlips;
+          else
+            cli::usage_error(kTool, "--insert must be cavity or flips, got '" + v + "'");
+        } else if (a == "--write-cells") {
+          cells_path = value();
+        } else {
+          return in.parse(kTool, a, value);
+        }
+        return true;
+      });
   options.seed = in.seed;
   std::vector<WeightedPoint> spheres = in.load(kTool);
   if (unweighted) {

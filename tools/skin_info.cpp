@@ -47,10 +47,6 @@ std::string vec_json(double x, double y, double z) {
   return skinmesh::cli::json_array({json_number(x), json_number(y), json_number(z)});
 }
 
-double parse_double(const std::string& option, const std::string& v) {
-  return skinmesh::cli::parse_finite(kTool, option, v);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,37 +55,37 @@ int main(int argc, char** argv) {
   bool json = false;
   double shrink = 0.5;
   Vec3 direction{0, 1, 0};
-  std::string help = kUsage;
-  help += cli::SphereInput::kHelp;
-  help += kOptions;
-  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--shrink") {
-      shrink = parse_double(a, value());
-      if (!(shrink > 0 && shrink < 1)) {
-        cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1, got " +
-                                    std::to_string(shrink));
-      }
-    } else if (a == "--direction") {
-      const std::string v = value();
-      std::stringstream ss(v);
-      std::string part;
-      double c[3];
-      int k = 0;
-      while (std::getline(ss, part, ',')) {
-        if (k == 3)
-          cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
-        c[k++] = parse_double("--direction", part);
-      }
-      if (k != 3) cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
-      direction = {c[0], c[1], c[2]};
-      if (!(norm(direction) > 0)) cli::usage_error(kTool, "--direction must not be zero");
-    } else {
-      return in.parse(kTool, a, value);
-    }
-    return true;
-  });
+  cli::parse_options(
+      argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
+      [&](const std::string& a, auto&& value) {
+        if (a == "--json") {
+          json = true;
+        } else if (a == "--shrink") {
+          shrink = cli::parse_finite(kTool, a, value());
+          if (!(shrink > 0 && shrink < 1)) {
+            cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1, got " +
+                                        std::to_string(shrink));
+          }
+        } else if (a == "--direction") {
+          const std::string v = value();
+          std::stringstream ss(v);
+          std::string part;
+          double c[3];
+          int k = 0;
+          while (std::getline(ss, part, ',')) {
+            if (k == 3)
+              cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
+            c[k++] = cli::parse_finite(kTool, "--direction", part);
+          }
+          if (k != 3)
+            cli::usage_error(kTool, "--direction needs three numbers X,Y,Z, got '" + v + "'");
+          direction = {c[0], c[1], c[2]};
+          if (!(norm(direction) > 0)) cli::usage_error(kTool, "--direction must not be zero");
+        } else {
+          return in.parse(kTool, a, value);
+        }
+        return true;
+      });
   const std::vector<WeightedPoint> spheres = in.load(kTool);
   const bool progress = spheres.size() > 100000;
 

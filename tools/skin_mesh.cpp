@@ -43,10 +43,6 @@ constexpr const char* kOptions =
 Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad input or usage.
 )";
 
-double parse_double(const std::string& option, const std::string& v) {
-  return skinmesh::cli::parse_finite(kTool, option, v);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,51 +52,50 @@ int main(int argc, char** argv) {
   double shrink = 0.5;
   std::string output;
   mesh::SampleOptions opt;
-  std::string help = kUsage;
-  help += cli::SphereInput::kHelp;
-  help += kOptions;
-  cli::parse_options(argc, argv, kTool, help, [&](const std::string& a, auto&& value) {
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--algorithm") {
-      const std::string v = value();
-      if (v == "sweep") {
-        cli::usage_error(kTool, "--algorithm sweep (Chapter 3) is not built yet; use sample");
-      } else if (v != "sample") {
-        cli::usage_error(kTool, "--algorithm needs sample or sweep, got '" + v + "'");
-      }
-    } else if (a == "-o" || a == "--output") {
-      output = value();
-      try {
-        (void)mesh::format_from_path(output);
-      } catch (const std::exception& e) {
-        cli::usage_error(kTool, e.what());
-      }
-    } else if (a == "--gamma") {
-      opt.gamma = parse_double(a, value());
-    } else if (a == "--epsilon") {
-      opt.epsilon = parse_double(a, value());
-    } else if (a == "--shrink") {
-      shrink = parse_double(a, value());
-      if (!(shrink > 0 && shrink < 1)) {
-        cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1");
-      }
-    } else if (a == "--cavities") {
-      const std::string v = value();
-      if (v == "keep") {
-        opt.cavities = mesh::Cavities::kKeep;
-      } else if (v == "remove") {
-        opt.cavities = mesh::Cavities::kRemove;
-      } else if (v == "only") {
-        opt.cavities = mesh::Cavities::kOnly;
-      } else {
-        cli::usage_error(kTool, "--cavities needs keep, remove or only, got '" + v + "'");
-      }
-    } else {
-      return in.parse(kTool, a, value);
-    }
-    return true;
-  });
+  cli::parse_options(
+      argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
+      [&](const std::string& a, auto&& value) {
+        if (a == "--json") {
+          json = true;
+        } else if (a == "--algorithm") {
+          const std::string v = value();
+          if (v == "sweep") {
+            cli::usage_error(kTool, "--algorithm sweep (Chapter 3) is not built yet; use sample");
+          } else if (v != "sample") {
+            cli::usage_error(kTool, "--algorithm needs sample or sweep, got '" + v + "'");
+          }
+        } else if (a == "-o" || a == "--output") {
+          output = value();
+          try {
+            (void)mesh::format_from_path(output);
+          } catch (const std::exception& e) {
+            cli::usage_error(kTool, e.what());
+          }
+        } else if (a == "--gamma") {
+          opt.gamma = cli::parse_finite(kTool, a, value());
+        } else if (a == "--epsilon") {
+          opt.epsilon = cli::parse_finite(kTool, a, value());
+        } else if (a == "--shrink") {
+          shrink = cli::parse_finite(kTool, a, value());
+          if (!(shrink > 0 && shrink < 1)) {
+            cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1");
+          }
+        } else if (a == "--cavities") {
+          const std::string v = value();
+          if (v == "keep") {
+            opt.cavities = mesh::Cavities::kKeep;
+          } else if (v == "remove") {
+            opt.cavities = mesh::Cavities::kRemove;
+          } else if (v == "only") {
+            opt.cavities = mesh::Cavities::kOnly;
+          } else {
+            cli::usage_error(kTool, "--cavities needs keep, remove or only, got '" + v + "'");
+          }
+        } else {
+          return in.parse(kTool, a, value);
+        }
+        return true;
+      });
   if (const std::string why = mesh::check_parameters(opt.gamma, opt.epsilon); !why.empty()) {
     cli::usage_error(kTool, why);
   }

@@ -18,6 +18,13 @@
 namespace skinmesh::cli {
 
 struct SphereInput {
+  // A tool's --help: its usage, these input options, then its own options.
+  static std::string help_text(const char* usage, const char* options) {
+    std::string h = usage;
+    h += kHelp;
+    h += options;
+    return h;
+  }
   static constexpr const char* kHelp =
       R"(INPUT            .xyzr ("x y z r" per line, # comments; the weight is r*r), .pqr (radius from
                  the file) or .pdb/.ent (radius from a table); molecules get the thesis's
