@@ -29,6 +29,9 @@ std::uint64_t next_random(std::uint64_t& s) {
 RegularTriangulation::RegularTriangulation(TriangulationOptions options)
     : options_(options), rng_state_(options.seed ^ 0x5eed5eed5eed5eedULL) {
   if (options_.locator == Locator::kDag) tds_.keep_history(true);
+  if (options_.record_cavity && options_.insertion != Insertion::kCavity) {
+    throw std::invalid_argument("RegularTriangulation: record_cavity needs Insertion::kCavity");
+  }
   for (std::uint32_t v = 1; v < kFirstSphereVertex; ++v) tds_.add_vertex();
 }
 
@@ -58,6 +61,7 @@ void RegularTriangulation::release_scratch() {
   boundary_ = {};
   created_ = {};
   touched_ = {};
+  destroyed_ = {};
   tds_.shrink_to_fit();
 }
 
@@ -68,6 +72,7 @@ std::uint32_t RegularTriangulation::insert(const WeightedPoint& sphere,
   spheres_.push_back(sphere);
   state_.push_back(State::kPending);
   tds_.add_vertex();
+  destroyed_.clear();
   insert_index(index, hint);
   return index;
 }
@@ -437,6 +442,7 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
   }
   ++epoch_;
   const std::uint32_t in = 2 * epoch_, out = 2 * epoch_ + 1;
+  destroyed_.clear();
   region_ = seed;
   for (const CellId c : region_) visit_[c.value] = in;
   for (std::size_t k = 0; k < region_.size(); ++k) {
@@ -455,7 +461,13 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
     if (record) record->removed.push_back(tds_.cell(r).v);
     for (int i = 0; i < 4; ++i) {
       touched_.push_back(tds_.vertex(r, i));
-      if (visit_[tds_.neighbour(r, i).value] != in) boundary_.push_back({r, i});
+      const CellId n = tds_.neighbour(r, i);
+      if (visit_[n.value] != in) {
+        boundary_.push_back({r, i});
+      } else if (options_.record_cavity && r.value < n.value) {
+        const auto& f = kFacetVertex[at(i)];
+        destroyed_.push_back({tds_.vertex(r, f[0]), tds_.vertex(r, f[1]), tds_.vertex(r, f[2])});
+      }
     }
   }
   tds_.cone(region_, boundary_, vertex_of(q), created_);

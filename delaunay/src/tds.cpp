@@ -419,8 +419,47 @@ std::vector<CellId> Tds3::split_edge(CellId c, int i, int j, VertexId p) {
 
 std::vector<CellId> Tds3::incident_cells(VertexId v) const {
   std::vector<CellId> out;
+  incident_cells(v, out);
+  return out;
+}
+
+// A breadth-first walk over the facets that contain v. The cells seen are kept in a small
+// open-addressing set (on the stack up to 128 cells, then on the heap): a linear search of
+// `out` made this quadratic in the star size, and stars of surface samples have 20 to 60 cells.
+void Tds3::incident_cells(VertexId v, std::vector<CellId>& out) const {
+  out.clear();
   const CellId start = incident_cell(v);
-  if (start == kNoCell) return out;
+  if (start == kNoCell) return;
+  constexpr std::uint32_t kEmpty = ~std::uint32_t{0};
+  std::uint32_t local[256];
+  std::vector<std::uint32_t> heap;
+  std::uint32_t* table = local;
+  std::size_t mask = 255;
+  std::fill(local, local + 256, kEmpty);
+  auto slot = [&](std::uint32_t id) {
+    std::size_t h = (id * std::size_t{0x9E3779B1u}) & mask;
+    while (table[h] != kEmpty && table[h] != id) h = (h + 1) & mask;
+    return h;
+  };
+  // True when id was not in the set (and is now).
+  auto add = [&](std::uint32_t id) {
+    const std::size_t h = slot(id);
+    if (table[h] == id) return false;
+    table[h] = id;
+    if (2 * out.size() + 2 > mask) {  // keep the load under one half
+      std::vector<std::uint32_t> grown((mask + 1) * 2, kEmpty);
+      heap.swap(grown);
+      std::uint32_t* old = table;
+      const std::size_t old_size = mask + 1;
+      table = heap.data();
+      mask = heap.size() - 1;
+      for (std::size_t k = 0; k < old_size; ++k) {
+        if (old[k] != kEmpty) table[slot(old[k])] = old[k];
+      }
+    }
+    return true;
+  };
+  add(start.value);
   out.push_back(start);
   for (std::size_t n = 0; n < out.size(); ++n) {
     const CellId c = out[n];
@@ -428,10 +467,9 @@ std::vector<CellId> Tds3::incident_cells(VertexId v) const {
     for (int i = 0; i < 4; ++i) {
       if (i == iv) continue;  // the facet opposite v does not contain v
       const CellId d = neighbour(c, i);
-      if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
+      if (add(d.value)) out.push_back(d);
     }
   }
-  return out;
 }
 
 // The link of the edge s t is a cycle u_0, u_1, ...; the cells around it are (s, t, u_k, u_k+1).

@@ -11,7 +11,6 @@
 #include <iostream>
 #include <limits>
 #include <stdexcept>
-#include <unordered_set>
 
 #include "flat_hash.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
@@ -40,7 +39,13 @@ std::string check_parameters(double gamma, double epsilon) {
 
 namespace {
 
-using Tri = std::array<std::uint32_t, 3>;  // sorted sample indices
+// Sorted sample indices. Compared member by member: std::array's == and < go through
+// memcmp, which showed in the profile (hash probes and candidate lists compare many).
+struct Tri : std::array<std::uint32_t, 3> {
+  friend bool operator==(const Tri& x, const Tri& y) {
+    return x[0] == y[0] && x[1] == y[1] && x[2] == y[2];
+  }
+};
 
 struct TriHash {
   std::uint64_t operator()(const Tri& t) const {
@@ -58,30 +63,40 @@ Tri sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
 }
 
 // A hash grid of the samples for the gamma-ball queries (the Delaunay graph's vertex stars
-// cost a cell walk per visit).
+// cost a cell walk per visit). Each bucket holds the last sample added to it, and each sample
+// the one added before it in its bucket: 4 bytes per sample and 12 per bucket slot, where a
+// vector per bucket cost about 100 bytes per sample.
 class SampleGrid {
  public:
   void reset(double cell) {
     inv_ = 1 / cell;
-    buckets_ = {};
+    head_ = {};
+    next_.clear();
   }
-  void add(const Point3& p, std::uint32_t id) { buckets_.emplace(key(p)).first->push_back(id); }
-  // Calls f(id) for every sample in the buckets meeting the ball (x, r).
+  // Samples are added in index order 0, 1, 2, ...
+  void add(const Point3& p, std::uint32_t id) {
+    if (id != next_.size()) throw std::logic_error("SampleGrid: samples out of order");
+    auto [head, fresh] = head_.emplace(key(p));
+    next_.push_back(fresh ? kNone : *head);
+    *head = id;
+  }
+  // Calls f(id) for every sample in the buckets meeting the ball (x, r), until f is false.
   template <class F>
   void visit(const Point3& x, double r, F&& f) const {
     const auto lo = coords({x.x - r, x.y - r, x.z - r}), hi = coords({x.x + r, x.y + r, x.z + r});
     for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
-          const std::vector<std::uint32_t>* ids = buckets_.find(pack({i, j, k}));
-          if (!ids) continue;
-          for (const std::uint32_t id : *ids) {
+          const std::uint32_t* head = head_.find(pack({i, j, k}));
+          if (!head) continue;
+          for (std::uint32_t id = *head; id != kNone; id = next_[id]) {
             if (!f(id)) return;
           }
         }
   }
 
  private:
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
   std::array<std::int64_t, 3> coords(const Point3& p) const {
     return {static_cast<std::int64_t>(std::floor(p.x * inv_)),
             static_cast<std::int64_t>(std::floor(p.y * inv_)),
@@ -93,7 +108,8 @@ class SampleGrid {
   }
   std::uint64_t key(const Point3& p) const { return pack(coords(p)); }
   double inv_ = 1;
-  detail::FlatMap<std::uint64_t, std::vector<std::uint32_t>, U64Hash> buckets_;
+  detail::FlatMap<std::uint64_t, std::uint32_t, U64Hash> head_;
+  std::vector<std::uint32_t> next_;
 };
 
 struct Sample {
@@ -113,10 +129,19 @@ Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
   return a + off;
 }
 
+// The samples' Delaunay triangulation reports the triangles each insertion destroyed:
+// mark_star drops the candidates among them.
+d::TriangulationOptions triangulation_options() {
+  d::TriangulationOptions o;
+  o.insertion = d::Insertion::kCavity;
+  o.record_cavity = true;
+  return o;
+}
+
 class Mesher {
  public:
   Mesher(const skin::Skin& sk, const SampleOptions& o)
-      : sk_(sk), g_(o.gamma), e_(o.epsilon), opt_(o) {}
+      : sk_(sk), g_(o.gamma), e_(o.epsilon), opt_(o), dt_(triangulation_options()) {}
 
   SampleResult run();
 
@@ -130,8 +155,7 @@ class Mesher {
               skin::MixedCell hint_cell = {});
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
                   Point3* z) const;
-  void mark_star(std::uint32_t v);
-  bool is_delaunay(const Tri& t) const;
+  void mark_star(std::uint32_t v, bool after_insert);
   void add_candidate(const Tri& t);
   void remove_candidate(const Tri& t);
   void push_edges(const Tri& t);
@@ -142,6 +166,7 @@ class Mesher {
   template <class F>
   void extract(F&& f) const;
   void progress();
+  void release_front();
 
   const skin::Skin& sk_;
   double g_, e_;
@@ -152,6 +177,9 @@ class Mesher {
   std::vector<std::vector<Tri>> incident_;  // candidate triangles at each sample
   detail::FlatMap<Tri, char, TriHash> candidates_;
   std::deque<std::pair<std::uint32_t, std::uint32_t>> front_;
+  // Scratch of mark_star, kept to reuse its storage.
+  std::vector<d::CellId> star_;
+  std::vector<Tri> dead_;
   SampleStats stats_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
@@ -199,16 +227,6 @@ Vec3 Mesher::oriented_normal(const Tri& t) const {
   return l > 0 ? n / l : n;
 }
 
-bool Mesher::is_delaunay(const Tri& t) const {
-  const d::Tds3& tds = dt_.tds();
-  for (const d::CellId c : dt_.incident_cells(t[0])) {
-    if (tds.has_vertex(c, d::RegularTriangulation::vertex_of(t[1])) &&
-        tds.has_vertex(c, d::RegularTriangulation::vertex_of(t[2])))
-      return true;
-  }
-  return false;
-}
-
 void Mesher::add_candidate(const Tri& t) {
   if (!candidates_.emplace(t).second) return;
   for (const std::uint32_t v : t) incident_[v].push_back(t);
@@ -238,6 +256,16 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
                         Point3* z) const {
   const Point3 &a = samples_[t[0]].p, &b = samples_[t[1]].p, &cc = samples_[t[2]].p;
   const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
+  const double reach = 2 * e_ / (1 - e_) * rho;
+  // The long-edge shortcut (Algorithm 4.3): R is at least half the longest edge, so an edge
+  // longer than twice the admissible radius rejects the triangle before any construction.
+  // Most facets of a new vertex's star reach across the body and go here.
+  {
+    const double limit = 2 * std::min(radius_factor * rho, reach);
+    const double l2 = limit * limit * (1 + 1e-9);
+    if (squared_distance(a, b) > l2 || squared_distance(b, cc) > l2 || squared_distance(a, cc) > l2)
+      return false;
+  }
   const Point3 o = circumcentre(a, b, cc);
   const double R = norm(o - a);
   if (!(R < radius_factor * rho)) return false;
@@ -246,7 +274,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   // (Lemma 4.2.1, with a factor 2 of slack: sparse spots, components meshed alone). The edge
   // lies on the line through o along the triangle's normal; it is clipped to that stretch
   // first, so that the walk is short and starts next to the samples.
-  const double reach = 2 * e_ / (1 - e_) * rho;
+  if (!(R <= reach)) return false;  // every point z of the Voronoi edge has |z - a| >= R
   const double half = near_o ? e_ * e_ / 2 * rho : std::sqrt(std::max(0.0, reach * reach - R * R));
   Vec3 nt = cross(b - a, cc - a);
   nt = nt / norm(nt);
@@ -284,29 +312,24 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
 }
 
 // Algorithm 4.3 on the triangles of the new vertex's star, after removing the candidates
-// that its cavity destroyed (all their vertices are in its link). One walk around the star.
-void Mesher::mark_star(std::uint32_t v) {
+// that its insertion destroyed, when `after_insert` (the triangulation's last insertion is
+// v's). The star's triangles all contain v, so right after its insertion none is a candidate.
+void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
   const d::VertexId vv = d::RegularTriangulation::vertex_of(v);
-  const std::vector<d::CellId> star = tds.incident_cells(vv);
-  std::vector<std::uint32_t> link;
-  for (const d::CellId c : star) {
-    for (int k = 0; k < 4; ++k) {
-      const d::VertexId u = tds.vertex(c, k);
-      if (u != vv && is_sample_vertex(u)) link.push_back(d::RegularTriangulation::index_of(u));
+  std::vector<Tri>& dead = dead_;
+  dead.clear();
+  if (after_insert) {
+    for (const auto& f : dt_.destroyed_facets()) {
+      if (!is_sample_vertex(f[0]) || !is_sample_vertex(f[1]) || !is_sample_vertex(f[2])) continue;
+      dead.push_back(sorted(d::RegularTriangulation::index_of(f[0]),
+                            d::RegularTriangulation::index_of(f[1]),
+                            d::RegularTriangulation::index_of(f[2])));
     }
   }
-  std::sort(link.begin(), link.end());
-  link.erase(std::unique(link.begin(), link.end()), link.end());
-  auto in_link = [&](std::uint32_t u) { return std::binary_search(link.begin(), link.end(), u); };
-  std::vector<Tri> dead;
-  for (const std::uint32_t u : link) {
-    for (const Tri& t : incident_[u]) {
-      if (t[0] != u) continue;  // each triangle once, from its smallest vertex
-      if (in_link(t[1]) && in_link(t[2]) && !is_delaunay(t)) dead.push_back(t);
-    }
-  }
+  tds.incident_cells(vv, star_);
+  const std::vector<d::CellId>& star = star_;
   for (const Tri& t : dead) remove_candidate(t);
   // The facets containing v: in each star cell, the three facets other than the one opposite
   // v; each is shared by two star cells, taken from the one with the smaller id.
@@ -318,7 +341,7 @@ void Mesher::mark_star(std::uint32_t v) {
       if (nb.value < c.value) continue;
       Tri t;
       if (!facet_triangle(c, i, &t)) continue;
-      if (candidates_.contains(t)) continue;
+      if (!after_insert && candidates_.contains(t)) continue;
       ++stats_.restricted_tests;
       if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(t);
     }
@@ -352,7 +375,7 @@ bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near
   if (index != samples_.size() - 1) throw std::logic_error("sample mesher: index mismatch");
   ++stats_.samples;
   if (dt_.state(index) != d::RegularTriangulation::State::kVertex) return true;
-  if (dt_.dimension() == 3) mark_star(index);
+  if (dt_.dimension() == 3) mark_star(index, true);
   return true;
 }
 
@@ -429,8 +452,19 @@ void Mesher::seed(const skin::SkinComponent& c, std::uint32_t index) {
   }
   // Until the triangulation is 3D no star was examined: do it once it is.
   if (dt_.dimension() == 3) {
-    for (std::uint32_t v = first; v < samples_.size(); ++v) mark_star(v);
+    for (std::uint32_t v = first; v < samples_.size(); ++v) mark_star(v, false);
   }
+}
+
+// Frees the triangulation and the front's structures (for the output's memory).
+void Mesher::release_front() {
+  dt_ = d::RegularTriangulation(triangulation_options());
+  candidates_ = {};
+  incident_ = {};
+  grid_ = {};
+  front_ = {};
+  star_ = {};
+  dead_ = {};
 }
 
 void Mesher::progress() {
@@ -481,12 +515,14 @@ SampleResult Mesher::run() {
   const auto t0 = clock::now();
   const auto& comps = sk_.components();
   {
-    // Grid cells about a gamma-ball's reach on a typical patch: the skin's rho is at most
-    // the largest shrunk radius, and about it on most of a molecule.
+    // Grid cells of a gamma-ball's reach gamma rho / (1 - gamma) (ball_free) on a typical
+    // patch: the skin's rho is at most the largest shrunk radius, and about it on most of a
+    // molecule. A query then meets 2 to 3 cells per axis (with cells of half a ball, as
+    // before, 5 to 6: 150 hash probes per query were 5% of the run).
     double r = 0;
     for (const WeightedPoint& b : sk_.spheres()) r = std::max(r, b.w);
     r = std::sqrt(std::max(r, 1e-300) * sk_.shrink());
-    grid_.reset(std::max(0.5 * g_ * r, 1e-9 * sk_.scale()));
+    grid_.reset(std::max(g_ * r / (1 - g_), 1e-9 * sk_.scale()));
   }
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
     const bool cavity = comps[k].kind == skin::SkinComponent::Kind::kCavity;
@@ -508,12 +544,25 @@ SampleResult Mesher::run() {
   // (Lemma 4.2.1's bound) marks one; its witness z is a skin point with no sample nearer than
   // |z - a| > gamma rho, so inserting it keeps every gamma-ball empty (checked) and the front
   // then continues from it (Delaunay refinement on the restricted triangulation).
+  // The last round that inserts nothing has extracted the output: the restricted Delaunay
+  // triangulation of the samples.
+  struct Restricted {
+    Tri t;
+    Point3 z;
+  };
+  std::vector<Restricted> found;
   std::size_t rounds = 0;
-  for (; rounds < 32; ++rounds) {
+  auto t1b = clock::now();  // the start of the last extraction: the output's
+  for (;; ++rounds) {
+    t1b = clock::now();
+    found.clear();
+    found.reserve(candidates_.size() + candidates_.size() / 8);  // about the output's size
     std::vector<std::pair<Point3, std::uint32_t>> gaps;
     extract([&](const Tri& t, const Point3& z, double R, double rho) {
+      found.push_back({t, z});
       if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
     });
+    if (gaps.empty() || rounds == 32) break;
     std::size_t inserted = 0;
     for (const auto& [z, a] : gaps) {
       if (insert(z, samples_[a].component, a, samples_[a].cell)) ++inserted;
@@ -527,56 +576,75 @@ SampleResult Mesher::run() {
     stats_.gap_points += inserted;
     if (inserted == 0) break;
   }
-  const auto t1b = clock::now();
 
-  // The restricted Delaunay triangulation of the samples, oriented by the skin's normal.
-  SampleResult out;
+  // The output, oriented by the skin's normal at the witness. The triangulation and the
+  // front's structures go first: the mesh is built in their memory (peak memory per vertex).
   std::vector<Tri> faces;
-  extract([&](const Tri& t, const Point3& z, double, double) {
+  faces.reserve(found.size());
+  for (const auto& [t, z] : found) {
     const Vec3 nz = sk_.gradient_in(sk_.locate(z, samples_[t[0]].cell), z);
     Tri f{t[0], t[1], t[2]};
     const Vec3 fn = cross(samples_[f[1]].p - samples_[f[0]].p, samples_[f[2]].p - samples_[f[0]].p);
     if (dot(fn, nz) < 0) std::swap(f[1], f[2]);
     faces.push_back(f);
-  });
-  // Compact the vertices used.
-  std::vector<std::uint32_t> remap(samples_.size(), ~std::uint32_t{0});
-  SurfaceMesh& m = out.mesh;
-  for (Tri& f : faces) {
-    for (std::uint32_t& v : f) {
-      if (remap[v] == ~std::uint32_t{0}) {
-        remap[v] = static_cast<std::uint32_t>(m.positions.size());
-        const Sample& s = samples_[v];
-        m.positions.push_back(s.p);
-        m.normals.push_back(s.n);
-        m.rho.push_back(s.rho);
-        m.component.push_back(s.component);
-        m.atom.push_back(sk_.nearest_sphere(s.p));
-      }
-      v = remap[v];
-    }
-    m.triangles.push_back(f);
   }
-  // Per-component summaries.
+  found = {};
+  release_front();
+  // Compact the vertices used.
+  SampleResult out;
+  std::vector<std::uint32_t> remap(samples_.size(), ~std::uint32_t{0});
+  std::size_t used = 0;
+  for (const Tri& f : faces) {
+    for (const std::uint32_t v : f) {
+      if (remap[v] == ~std::uint32_t{0}) remap[v] = static_cast<std::uint32_t>(used++);
+    }
+  }
+  SurfaceMesh& m = out.mesh;
+  m.positions.resize(used);
+  m.normals.resize(used);
+  m.rho.resize(used);
+  m.component.resize(used);
+  m.atom.resize(used);
+  for (std::uint32_t v = 0; v < samples_.size(); ++v) {
+    const std::uint32_t k = remap[v];
+    if (k == ~std::uint32_t{0}) continue;
+    const Sample& s = samples_[v];
+    m.positions[k] = s.p;
+    m.normals[k] = s.n;
+    m.rho[k] = s.rho;
+    m.component[k] = s.component;
+    m.atom[k] = sk_.nearest_sphere(s.p);
+  }
+  samples_ = {};
+  m.triangles.reserve(faces.size());
+  for (const Tri& f : faces) m.triangles.push_back({remap[f[0]], remap[f[1]], remap[f[2]]});
+  faces = {};
+  remap = {};
+  // Per-component summaries: vertices, triangles, and edges as sorted (component, edge) keys.
+  std::vector<ComponentSummary> summary(comps.size());
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> edges;
+  edges.reserve(3 * m.triangles.size());
+  for (const auto& f : m.triangles) {
+    const std::uint32_t k = m.component[f[0]];
+    ++summary[k].triangles;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const std::uint64_t x = f[j], y = f[(j + 1) % 3];
+      edges.emplace_back(k, std::min(x, y) << 32 | std::max(x, y));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::size_t> edge_count(comps.size(), 0);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (i == 0 || edges[i] != edges[i - 1]) ++edge_count[edges[i].first];
+  }
+  edges = {};
+  for (const std::uint32_t c : m.component) ++summary[c].vertices;
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
-    ComponentSummary cs;
+    ComponentSummary& cs = summary[k];
+    if (cs.triangles == 0 && cs.vertices == 0) continue;
     cs.component = k;
     cs.cavity = comps[k].kind == skin::SkinComponent::Kind::kCavity;
-    std::unordered_set<std::uint64_t> edges;
-    for (const auto& f : m.triangles) {
-      if (m.component[f[0]] != k) continue;
-      ++cs.triangles;
-      for (int j = 0; j < 3; ++j) {
-        const std::uint64_t lo =
-            std::min(f[static_cast<std::size_t>(j)], f[static_cast<std::size_t>((j + 1) % 3)]);
-        const std::uint64_t hi =
-            std::max(f[static_cast<std::size_t>(j)], f[static_cast<std::size_t>((j + 1) % 3)]);
-        edges.insert(lo << 32 | hi);
-      }
-    }
-    for (const std::uint32_t c : m.component) cs.vertices += c == k ? 1 : 0;
-    if (cs.triangles == 0 && cs.vertices == 0) continue;
-    cs.euler = static_cast<long long>(cs.vertices) - static_cast<long long>(edges.size()) +
+    cs.euler = static_cast<long long>(cs.vertices) - static_cast<long long>(edge_count[k]) +
                static_cast<long long>(cs.triangles);
     out.components.push_back(cs);
   }

@@ -81,6 +81,10 @@ struct TriangulationOptions {
   InsertionOrder order = InsertionOrder::kBrioHilbert;
   std::uint64_t seed = 0;  // for the random orders and the stochastic walk
   Insertion insertion = Insertion::kCavity;
+  // Keep the triangles that each insert() destroyed (destroyed_facets()); only with
+  // Insertion::kCavity, where they are the inner facets of one conflict region (the
+  // constructor refuses kFlips).
+  bool record_cavity = false;
 };
 
 struct TriangulationStats {
@@ -114,6 +118,11 @@ class RegularTriangulation {
   void insert_all(std::span<const WeightedPoint> spheres);
   // Appends one sphere and inserts it; a hint cell (live) starts the walk there.
   std::uint32_t insert(const WeightedPoint& sphere, std::optional<CellId> hint = std::nullopt);
+  // With options.record_cavity: the triangles the last insert() (or raise_weight()) destroyed,
+  // the facets shared by two cells of its conflict region, each once with its vertices in
+  // kFacetVertex order (empty when it removed no cell: a redundant sphere, a dimension
+  // raise). Every other triangle of the triangulation before the insertion is still one.
+  const std::vector<std::array<VertexId, 3>>& destroyed_facets() const { return destroyed_; }
 
   // ---- access -------------------------------------------------------------------------------
   const Tds3& tds() const { return tds_; }
@@ -238,6 +247,7 @@ class RegularTriangulation {
   std::vector<CellId> region_, created_;
   std::vector<Tds3::Facet> boundary_;
   std::vector<VertexId> touched_;
+  std::vector<std::array<VertexId, 3>> destroyed_;  // options_.record_cavity
 };
 
 }  // namespace skinmesh::delaunay

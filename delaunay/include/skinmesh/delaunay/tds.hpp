@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "skinmesh/delaunay/pod_vector.hpp"
+
 namespace skinmesh::delaunay {
 
 // Distinct index types (style habit 4): a vertex id is not a cell id.
@@ -168,6 +170,9 @@ class Tds3 {
   // ---- queries ------------------------------------------------------------------------------
   // All live cells that have v as a vertex (empty if none).
   std::vector<CellId> incident_cells(VertexId v) const;
+  // The same into `out` (cleared first), reusing its storage: for callers that visit stars in
+  // a loop (the surface mesher walks one per inserted sample).
+  void incident_cells(VertexId v, std::vector<CellId>& out) const;
   // The cells around the edge (v_i, v_j) of c, in rotation order, starting with c.
   std::vector<CellId> edge_star(CellId c, int i, int j) const;
   // The vertices adjacent to v (the link's vertices), sorted.
@@ -215,8 +220,8 @@ class Tds3 {
   };
   std::vector<EdgeSlot> edge_table_;
 
-  std::vector<Cell> cells_;
-  std::vector<unsigned char> live_;
+  PodVector<Cell> cells_;  // grows by realloc: no copy peak (pod_vector.hpp)
+  PodVector<unsigned char> live_;
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
   std::size_t live_cells_ = 0;
