@@ -11,6 +11,7 @@
 #include <iostream>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "flat_hash.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
@@ -164,7 +165,11 @@ class Mesher {
   Vec3 oriented_normal(const Tri& t) const;
   bool facet_triangle(d::CellId c, int i, Tri* t) const;
   template <class F>
+  void output_test(d::CellId c, int i, const Tri& t, F&& f) const;
+  template <class F>
   void extract(F&& f) const;
+  template <class F>
+  void extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& seen, F&& f);
   void progress();
   void release_front();
 
@@ -180,6 +185,7 @@ class Mesher {
   // Scratch of mark_star, kept to reuse its storage.
   std::vector<d::CellId> star_;
   std::vector<Tri> dead_;
+  std::vector<Tri>* destroyed_log_ = nullptr;  // when set, every triangle insertions destroy
   SampleStats stats_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
@@ -330,6 +336,7 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   }
   tds.incident_cells(vv, star_);
   const std::vector<d::CellId>& star = star_;
+  if (destroyed_log_) destroyed_log_->insert(destroyed_log_->end(), dead.begin(), dead.end());
   for (const Tri& t : dead) remove_candidate(t);
   // The facets containing v: in each star cell, the three facets other than the one opposite
   // v; each is shared by two star cells, taken from the one with the smaller id.
@@ -487,8 +494,18 @@ bool Mesher::facet_triangle(d::CellId c, int i, Tri* t) const {
   return true;
 }
 
-// Calls f(t, z, R, rho_t) for every restricted Delaunay triangle t of the samples: its Voronoi
-// edge meets the skin; z is the crossing nearest its circumcentre, R its circumradius.
+// Calls f(t, z, R, rho_t) when facet i of cell c, the triangle t, is restricted Delaunay: its
+// Voronoi edge meets the skin; z is the crossing nearest its circumcentre, R its circumradius.
+template <class F>
+void Mesher::output_test(d::CellId c, int i, const Tri& t, F&& f) const {
+  Point3 z;
+  if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z)) return;
+  const Point3 o = circumcentre(samples_[t[0]].p, samples_[t[1]].p, samples_[t[2]].p);
+  const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
+  f(t, z, norm(o - samples_[t[0]].p), rho);
+}
+
+// output_test on every triangle of the samples' Delaunay triangulation.
 template <class F>
 void Mesher::extract(F&& f) const {
   if (dt_.dimension() < 3) return;
@@ -501,11 +518,30 @@ void Mesher::extract(F&& f) const {
       if (!tds.is_infinite(nb) && nb.value < c.value) continue;  // each facet once
       Tri t;
       if (!facet_triangle(c, i, &t)) continue;
-      Point3 z;
-      if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z)) continue;
-      const Point3 o = circumcentre(samples_[t[0]].p, samples_[t[1]].p, samples_[t[2]].p);
-      const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
-      f(t, z, norm(o - samples_[t[0]].p), rho);
+      output_test(c, i, t, f);
+    }
+  }
+}
+
+// output_test on every triangle of a cell incident to a sample numbered `first` or more, each
+// once; each is also added to `seen`. These are the facets of every cell made since sample
+// `first` was inserted (a cell is made in a new vertex's star), so every other triangle has
+// both its cells, hence its Voronoi edge, unchanged since then.
+template <class F>
+void Mesher::extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& seen,
+                            F&& f) {
+  if (dt_.dimension() < 3) return;
+  const d::Tds3& tds = dt_.tds();
+  for (std::uint32_t v = first; v < samples_.size(); ++v) {
+    if (dt_.state(v) != d::RegularTriangulation::State::kVertex) continue;
+    tds.incident_cells(d::RegularTriangulation::vertex_of(v), star_);
+    for (const d::CellId c : star_) {
+      if (tds.is_infinite(c)) continue;  // its finite facet is also one of a finite star cell
+      for (int i = 0; i < 4; ++i) {
+        Tri t;
+        if (!facet_triangle(c, i, &t) || !seen.emplace(t).second) continue;
+        output_test(c, i, t, f);
+      }
     }
   }
 }
@@ -551,20 +587,29 @@ SampleResult Mesher::run() {
     Point3 z;
   };
   std::vector<Restricted> found;
-  std::size_t rounds = 0;
-  auto t1b = clock::now();  // the start of the last extraction: the output's
-  for (;; ++rounds) {
-    t1b = clock::now();
-    found.clear();
-    found.reserve(candidates_.size() + candidates_.size() / 8);  // about the output's size
-    std::vector<std::pair<Point3, std::uint32_t>> gaps;
-    extract([&](const Tri& t, const Point3& z, double R, double rho) {
-      found.push_back({t, z});
+  std::vector<std::pair<Point3, std::uint32_t>> gaps;
+  auto visit = [&](std::vector<Restricted>& into) {
+    return [&](const Tri& t, const Point3& z, double R, double rho) {
+      into.push_back({t, z});
       if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
-    });
-    if (gaps.empty() || rounds == 32) break;
+    };
+  };
+  found.reserve(candidates_.size() + candidates_.size() / 8);  // about the output's size
+  extract(visit(found));
+  const auto t1x = clock::now();
+  // Later rounds re-test only the triangles of the cells the round made: a triangle that the
+  // round destroyed, or that is a facet of a new cell, is replaced by the re-test, and every
+  // other one has both cells, hence its Voronoi edge and its verdict, unchanged.
+  std::size_t rounds = 0;
+  std::vector<Tri> destroyed;
+  for (; !gaps.empty() && rounds < 32; ++rounds) {
+    const auto first = static_cast<std::uint32_t>(samples_.size());
+    destroyed.clear();
+    destroyed_log_ = &destroyed;
+    const std::vector<std::pair<Point3, std::uint32_t>> pending = std::move(gaps);
+    gaps.clear();
     std::size_t inserted = 0;
-    for (const auto& [z, a] : gaps) {
+    for (const auto& [z, a] : pending) {
       if (insert(z, samples_[a].component, a, samples_[a].cell)) ++inserted;
       while (!front_.empty()) {
         const auto [x, y] = front_.front();
@@ -573,9 +618,21 @@ SampleResult Mesher::run() {
         progress();
       }
     }
+    destroyed_log_ = nullptr;
     stats_.gap_points += inserted;
-    if (inserted == 0) break;
+    if (samples_.size() == first) break;  // nothing changed
+    detail::FlatMap<Tri, char, TriHash> stale;
+    for (const Tri& t : destroyed) stale.emplace(t);
+    std::vector<Restricted> fresh;
+    extract_around(first, stale, visit(fresh));
+    std::erase_if(found, [&](const Restricted& r) { return stale.contains(r.t); });
+    found.insert(found.end(), fresh.begin(), fresh.end());
   }
+  // A canonical order: the triangles by their sample indices, whatever the cell ids.
+  std::sort(found.begin(), found.end(), [](const Restricted& x, const Restricted& y) {
+    return std::tie(x.t[0], x.t[1], x.t[2]) < std::tie(y.t[0], y.t[1], y.t[2]);
+  });
+  const auto t1b = clock::now();
 
   // The output, oriented by the skin's normal at the witness. The triangulation and the
   // front's structures go first: the mesh is built in their memory (peak memory per vertex).
@@ -650,8 +707,8 @@ SampleResult Mesher::run() {
   }
   const auto t2 = clock::now();
   stats_.seconds_sampling = std::chrono::duration<double>(t1 - t0).count();
-  stats_.seconds_gaps = std::chrono::duration<double>(t1b - t1).count();
-  stats_.seconds_extraction = std::chrono::duration<double>(t2 - t1b).count();
+  stats_.seconds_gaps = std::chrono::duration<double>(t1b - t1x).count();
+  stats_.seconds_extraction = std::chrono::duration<double>((t1x - t1) + (t2 - t1b)).count();
   stats_.gap_rounds = rounds;
   out.stats = stats_;
   out.angle_bound_deg = angle_bound_deg(g_, e_);
