@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // skin-mesh: a surface mesh of the skin of a set of spheres. `--algorithm sample` is the
 // epsilon-sampling mesher with a restricted union of balls (thesis Chapter 4).
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -123,6 +125,12 @@ int main(int argc, char** argv) {
     }
   }
   const auto t3 = clock::now();
+  // The process's peak resident memory (Linux reports kilobytes), and per output vertex.
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  const double peak_bytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
+  const double per_vertex =
+      peak_bytes / static_cast<double>(std::max<std::size_t>(r.mesh.vertex_count(), 1));
 
   const bool cavities_only = opt.cavities == mesh::Cavities::kOnly;
   const bool cavities_removed = opt.cavities == mesh::Cavities::kRemove;
@@ -166,6 +174,12 @@ int main(int argc, char** argv) {
         .number("rejected", r.stats.rejected)
         .number("gap_points", r.stats.gap_points)
         .number("gap_rounds", r.stats.gap_rounds)
+        .number("front_edges", r.stats.front_edges)
+        .number("candidates", r.stats.candidates)
+        .number("stale_candidates", r.stats.stale)
+        .number("restricted_tests", r.stats.restricted_tests)
+        .number("peak_memory_bytes", peak_bytes)
+        .number("bytes_per_vertex", per_vertex)
         .add("output", output.empty() ? "null" : cli::JsonObject::str(output))
         .number("seconds_skin", secs(t0, t1))
         .number("seconds_sampling", r.stats.seconds_sampling)
@@ -193,7 +207,12 @@ int main(int argc, char** argv) {
     if (!output.empty()) std::cout << "written          " << output << "\n";
     std::cout << "seconds          " << secs(t0, t3) << " (skin " << secs(t0, t1) << ", sampling "
               << r.stats.seconds_sampling << ", gaps " << r.stats.seconds_gaps << ", extraction "
-              << r.stats.seconds_extraction << ", write " << secs(t2, t3) << ")\n";
+              << r.stats.seconds_extraction << ", write " << secs(t2, t3) << ")\n"
+              << "rate             "
+              << static_cast<double>(r.mesh.triangle_count()) / std::max(secs(t1, t2), 1e-9)
+              << " triangles per second (the mesher, skin built)\n"
+              << "peak memory      " << peak_bytes / 1048576.0 << " MiB, " << per_vertex
+              << " bytes per vertex\n";
   }
   if (!ok) {
     std::cerr << kTool << ": the mesh is not "

@@ -63,6 +63,8 @@ PY
 json one 'j["components"] == 1' 'j["euler"] == 2' 'j["min_angle_deg"] >= j["angle_bound_deg"]' \
   'abs(j["angle_bound_deg"] - 19.978) < 0.01' 'j["closed"] and j["manifold"] and j["oriented"]' -- "$dir/one.xyzr"
 json two 'j["components"] == 1' 'j["euler"] == 2' -- "$dir/two.xyzr"
+json memory 'j["peak_memory_bytes"] > 0' 'abs(j["bytes_per_vertex"] * j["vertices"] - j["peak_memory_bytes"]) < 1e-6 * j["peak_memory_bytes"]' \
+  'j["candidates"] >= j["triangles"] - j["gap_points"]' 'j["front_edges"] > 0' -- "$dir/two.xyzr"
 json cube 'j["components"] == 2' 'j["euler"] == 4' \
   'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr"
 json cube-remove 'j["components"] == 1' 'j["component_list"][0]["kind"] == "outer"' -- "$dir/cube.xyzr" --cavities remove
@@ -94,6 +96,19 @@ check missing 2 "nope.xyzr" -- "$dir/nope.xyzr"
 check unknown 2 "unknown option" -- "$dir/one.xyzr" --fast
 "$tool" "$dir/one.xyzr" -o "$dir/no/such/dir/m.off" >/dev/null 2>&1; [ $? -ne 0 ] && [ ! -e "$dir/no" ] && ok || bad "writing into a missing directory fails and creates nothing"
 "$tool" --help | grep -q -- '--epsilon' && ok || bad "--help mentions --epsilon"
+
+# tools/mesh-table: a header and one row per file, its figures those of skin-mesh --json.
+table="$(dirname "$0")/../../tools/mesh-table"
+if "$table" --skin-mesh "$tool" "$dir/one.xyzr" "$dir/cube.xyzr" >"$dir/table" 2>"$dir/err"; then
+  rows=$(grep -c '^| [a-z]*\.xyzr |' "$dir/table")
+  tri_table=$(grep '^| cube.xyzr |' "$dir/table" | cut -d'|' -f5 | tr -d ' ')
+  tri_json=$("$tool" "$dir/cube.xyzr" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["triangles"])')
+  [ "$rows" = 2 ] && [ "$tri_table" = "$tri_json" ] && ok || { bad "mesh-table rows $rows, triangles '$tri_table' vs $tri_json"; cat "$dir/table"; }
+else
+  bad "mesh-table exit status"; cat "$dir/err"
+fi
+"$table" --skin-mesh "$tool" "$dir/nope.xyzr" >/dev/null 2>"$dir/err"
+[ $? -eq 2 ] && grep -q 'nope.xyzr' "$dir/err" && ok || bad "mesh-table on a missing file: exit 2 naming it"
 
 echo "skin-mesh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
