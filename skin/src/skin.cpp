@@ -276,6 +276,21 @@ MixedCell Skin::vertex_cell(std::uint32_t sphere) const {
 }
 
 Frame Skin::Impl::frame(const Skin& skin, MixedCell c) const {
+  struct Cached {
+    std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
+    MixedCell cell;
+    Frame frame;
+  };
+  thread_local Cached last;
+  if (last.skin != id || !(last.cell == c)) {
+    last.frame = build_frame(skin, c);
+    last.cell = c;
+    last.skin = id;
+  }
+  return last.frame;
+}
+
+Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
   Frame f;
   f.dim = c.dim;
   const auto ids = skin.cell_spheres(c);

@@ -55,7 +55,18 @@ struct Skin::Impl {
 
   mutable std::atomic<std::size_t> n_locate{0}, n_steps{0}, n_stochastic{0}, n_brute{0};
 
+  // A number no other Skin of the process has: the key of the per-thread frame cache.
+  const std::uint64_t id = next_id();
+  static std::uint64_t next_id() {
+    static std::atomic<std::uint64_t> counter{0};
+    return ++counter;
+  }
+
+  // The frame of cell c. The last one built on this thread is kept: a line walk asks for the
+  // same cell's frame for its faces, its quadric and the polishing of each root (3 to 5
+  // times), and building one reads the simplex's spheres (cache misses: 7% of the mesher).
   Frame frame(const Skin& skin, MixedCell c) const;
+  Frame build_frame(const Skin& skin, MixedCell c) const;
 };
 
 }  // namespace skinmesh::skin
