@@ -12,6 +12,7 @@
 #include <iostream>
 #include <vector>
 
+#include "mesh/mesh_checks.hpp"
 #include "skinmesh/mesh/mesh_io.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
@@ -23,98 +24,10 @@
 namespace skinmesh {
 namespace {
 
-using mesh::SurfaceMesh;
 using skin::Skin;
 
-// Samples within the ball (x, r), brute force over a uniform grid of the mesh vertices.
-class VertexGrid {
- public:
-  VertexGrid(const SurfaceMesh& m, double cell) : m_(m), inv_(1 / cell) {
-    for (std::uint32_t i = 0; i < m.positions.size(); ++i) cells_[key(m.positions[i])].push_back(i);
-  }
-  double nearest_distance(const Point3& x, double r) const {
-    double best = std::numeric_limits<double>::infinity();
-    const auto c = coords(x);
-    const auto k = static_cast<long>(std::ceil(r * inv_));
-    for (long i = -k; i <= k; ++i)
-      for (long j = -k; j <= k; ++j)
-        for (long l = -k; l <= k; ++l) {
-          const auto it = cells_.find(pack({c[0] + i, c[1] + j, c[2] + l}));
-          if (it == cells_.end()) continue;
-          for (const std::uint32_t v : it->second) best = std::min(best, norm(m_.positions[v] - x));
-        }
-    return best;
-  }
-
- private:
-  std::array<long, 3> coords(const Point3& p) const {
-    return {std::lround(std::floor(p.x * inv_)), std::lround(std::floor(p.y * inv_)),
-            std::lround(std::floor(p.z * inv_))};
-  }
-  static long long pack(const std::array<long, 3>& c) {
-    return (c[0] + (1 << 20)) | (static_cast<long long>(c[1] + (1 << 20)) << 21) |
-           (static_cast<long long>(c[2] + (1 << 20)) << 42);
-  }
-  long long key(const Point3& p) const { return pack(coords(p)); }
-  const SurfaceMesh& m_;
-  double inv_;
-  std::unordered_map<long long, std::vector<std::uint32_t>> cells_;
-};
-
-void check_mesh(const Skin& sk, const mesh::SampleResult& r, bool exact_intersections) {
-  const SurfaceMesh& m = r.mesh;
-  ASSERT_GT(m.triangle_count(), 0u);
-  m.validate();
-  const mesh::MeshTopology topo = mesh::analyse_topology(m);
-  EXPECT_TRUE(topo.closed) << topo.problem;
-  EXPECT_TRUE(topo.edge_manifold) << topo.problem;
-  EXPECT_TRUE(topo.vertex_manifold) << topo.problem;
-  EXPECT_TRUE(topo.oriented) << topo.problem;
-  EXPECT_EQ(topo.isolated_vertices, 0u);
-  const auto& t = sk.dual_topology();
-  EXPECT_EQ(topo.components, static_cast<std::size_t>(t.betti[0] + t.betti[2]));
-  EXPECT_EQ(topo.euler, 2 * sk.dual_complex().euler());
-  EXPECT_GT(mesh::orientation_volume(m), 0);  // outward overall
-  // Vertices on the skin.
-  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
-    const double rho = m.rho[i];
-    EXPECT_LE(std::abs(sk.value(m.positions[i])), 1e-9 * rho * rho);
-  }
-  // The angle bound.
-  EXPECT_GE(mesh::min_angle_deg(m), r.angle_bound_deg);
-  // Restricted Delaunay: on the line through the circumcentre o along the triangle's normal
-  // there is a skin point z with |z - a| = |z - b| = |z - c| and no vertex nearer to z. (The
-  // whole Voronoi edge lies on that line; a crossing outside the edge would have a nearer
-  // sample, so finding one with none nearer certifies the triangle.)
-  double rho_max = 0;
-  for (const double rho : m.rho) rho_max = std::max(rho_max, rho);
-  const VertexGrid grid(m, 0.3 * rho_max);
-  std::size_t certified = 0;
-  for (const auto& f : m.triangles) {
-    const Point3 &a = m.positions[f[0]], &b = m.positions[f[1]], &c = m.positions[f[2]];
-    const Vec3 ab = b - a, ac = c - a, n = cross(ab, ac);
-    const Point3 o = a + (squared_norm(ab) * cross(ac, n) + squared_norm(ac) * cross(n, ab)) /
-                             (2 * squared_norm(n));
-    const double R = norm(o - a);
-    bool ok = false;
-    for (const Vec3 dir : {n, -1.0 * n}) {
-      for (const auto& x : sk.intersect_ray(o, dir, 2)) {
-        const double dz = norm(x.point - a);
-        if (grid.nearest_distance(x.point, dz) >= dz * (1 - 1e-9) - 1e-12) ok = true;
-      }
-    }
-    EXPECT_TRUE(ok) << "triangle " << f[0] << " " << f[1] << " " << f[2] << " R " << R;
-    certified += ok ? 1 : 0;
-  }
-  EXPECT_EQ(certified, m.triangle_count());
-  if (exact_intersections && m.triangle_count() <= 20000) {
-    EXPECT_TRUE(mesh::find_self_intersections(m).empty());
-  }
-}
-
-mesh::SampleResult mesh_of(const Skin& sk, mesh::SampleOptions o = {}) {
-  return mesh::sample_mesh(sk, o);
-}
+using test::check_mesh;
+using test::mesh_of;
 
 TEST(SampleMesher, OneSphereAndTwoOverlapping) {
   const std::vector<WeightedPoint> one{WeightedPoint::from_radius({1, 2, 3}, 1.5)};
