@@ -169,7 +169,7 @@ class Mesher {
   template <class F>
   void extract(F&& f) const;
   template <class F>
-  void extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& seen, F&& f);
+  void extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& old, F&& f);
   void progress();
   void release_front();
 
@@ -185,7 +185,10 @@ class Mesher {
   // Scratch of mark_star, kept to reuse its storage.
   std::vector<d::CellId> star_;
   std::vector<Tri> dead_;
-  std::vector<Tri>* destroyed_log_ = nullptr;  // when set, every triangle insertions destroy
+  // When set, the triangles insertions destroy whose vertices are all below destroyed_below_
+  // (the ones an extraction before them may have kept).
+  std::vector<Tri>* destroyed_log_ = nullptr;
+  std::uint32_t destroyed_below_ = 0;
   SampleStats stats_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
@@ -336,7 +339,11 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   }
   tds.incident_cells(vv, star_);
   const std::vector<d::CellId>& star = star_;
-  if (destroyed_log_) destroyed_log_->insert(destroyed_log_->end(), dead.begin(), dead.end());
+  if (destroyed_log_) {
+    for (const Tri& t : dead) {
+      if (t[2] < destroyed_below_) destroyed_log_->push_back(t);
+    }
+  }
   for (const Tri& t : dead) remove_candidate(t);
   // The facets containing v: in each star cell, the three facets other than the one opposite
   // v; each is shared by two star cells, taken from the one with the smaller id.
@@ -523,23 +530,40 @@ void Mesher::extract(F&& f) const {
   }
 }
 
-// output_test on every triangle of a cell incident to a sample numbered `first` or more, each
-// once; each is also added to `seen`. These are the facets of every cell made since sample
-// `first` was inserted (a cell is made in a new vertex's star), so every other triangle has
-// both its cells, hence its Voronoi edge, unchanged since then.
+// output_test on every triangle of a cell incident to a sample numbered `first` or more (a
+// new sample), each once. These are the facets of every cell made since sample `first` was
+// inserted (a cell is made in a new vertex's star), so every other triangle has both its
+// cells, hence its Voronoi edge, unchanged since then. A triangle with a new vertex is taken
+// in the star of its least new vertex u, from the smaller of its two cells (both contain u);
+// one with none (the facet opposite v of a cell whose only new vertex is v) is taken once
+// through a set, and added to `old`: the older triangles whose verdict may have changed.
 template <class F>
-void Mesher::extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& seen,
+void Mesher::extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& old,
                             F&& f) {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
+  detail::FlatMap<Tri, char, TriHash> seen;  // `old` may also hold destroyed ones, re-made
   for (std::uint32_t v = first; v < samples_.size(); ++v) {
     if (dt_.state(v) != d::RegularTriangulation::State::kVertex) continue;
-    tds.incident_cells(d::RegularTriangulation::vertex_of(v), star_);
+    const d::VertexId vv = d::RegularTriangulation::vertex_of(v);
+    tds.incident_cells(vv, star_);
     for (const d::CellId c : star_) {
       if (tds.is_infinite(c)) continue;  // its finite facet is also one of a finite star cell
+      const int iv = tds.index_of(c, vv);
       for (int i = 0; i < 4; ++i) {
         Tri t;
-        if (!facet_triangle(c, i, &t) || !seen.emplace(t).second) continue;
+        if (!facet_triangle(c, i, &t)) continue;
+        if (i == iv) {
+          if (t[2] >= first || !seen.emplace(t).second) continue;  // sorted: t[2] is the largest
+          old.emplace(t);
+        } else {
+          std::uint32_t least_new = v;
+          for (const std::uint32_t u : t) {
+            if (u >= first) least_new = std::min(least_new, u);
+          }
+          const d::CellId nb = tds.neighbour(c, i);
+          if (least_new != v || (!tds.is_infinite(nb) && nb.value < c.value)) continue;
+        }
         output_test(c, i, t, f);
       }
     }
@@ -582,15 +606,21 @@ SampleResult Mesher::run() {
   // then continues from it (Delaunay refinement on the restricted triangulation).
   // The last round that inserts nothing has extracted the output: the restricted Delaunay
   // triangulation of the samples.
+  // A restricted triangle (sorted indices), and whether the skin's outward normal at its
+  // witness asks for the order t0 t2 t1 (decided at once: the witness is not kept, 24 bytes
+  // a triangle at the peak of memory).
   struct Restricted {
     Tri t;
-    Point3 z;
+    bool flip;
   };
   std::vector<Restricted> found;
   std::vector<std::pair<Point3, std::uint32_t>> gaps;
   auto visit = [&](std::vector<Restricted>& into) {
     return [&](const Tri& t, const Point3& z, double R, double rho) {
-      into.push_back({t, z});
+      const Vec3 nz = sk_.gradient_in(sk_.locate(z, samples_[t[0]].cell), z);
+      const Point3& a = samples_[t[0]].p;
+      const Vec3 fn = cross(samples_[t[1]].p - a, samples_[t[2]].p - a);
+      into.push_back({t, dot(fn, nz) < 0});
       if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
     };
   };
@@ -606,6 +636,7 @@ SampleResult Mesher::run() {
     const auto first = static_cast<std::uint32_t>(samples_.size());
     destroyed.clear();
     destroyed_log_ = &destroyed;
+    destroyed_below_ = first;
     const std::vector<std::pair<Point3, std::uint32_t>> pending = std::move(gaps);
     gaps.clear();
     std::size_t inserted = 0;
@@ -638,13 +669,7 @@ SampleResult Mesher::run() {
   // front's structures go first: the mesh is built in their memory (peak memory per vertex).
   std::vector<Tri> faces;
   faces.reserve(found.size());
-  for (const auto& [t, z] : found) {
-    const Vec3 nz = sk_.gradient_in(sk_.locate(z, samples_[t[0]].cell), z);
-    Tri f{t[0], t[1], t[2]};
-    const Vec3 fn = cross(samples_[f[1]].p - samples_[f[0]].p, samples_[f[2]].p - samples_[f[0]].p);
-    if (dot(fn, nz) < 0) std::swap(f[1], f[2]);
-    faces.push_back(f);
-  }
+  for (const auto& [t, flip] : found) faces.push_back(flip ? Tri{t[0], t[2], t[1]} : t);
   found = {};
   release_front();
   // Compact the vertices used.
