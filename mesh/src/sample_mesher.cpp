@@ -512,20 +512,46 @@ void Mesher::output_test(d::CellId c, int i, const Tri& t, F&& f) const {
   f(t, z, norm(o - samples_[t[0]].p), rho);
 }
 
-// output_test on every triangle of the samples' Delaunay triangulation.
+// output_test on every triangle of the samples' Delaunay triangulation. Each cell's vertices
+// are read once and its six edges measured: a facet with an edge longer than twice the reach
+// 2 eps/(1-eps) rho_t has no witness near enough (restricted()'s long-edge shortcut), and
+// most facets of the triangulation, which spans the body, go here before anything else.
 template <class F>
 void Mesher::extract(F&& f) const {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
+  const double reach_factor = 2 * e_ / (1 - e_);
   for (std::uint32_t k = 0; k < tds.cell_slots(); ++k) {
     const d::CellId c{k};
     if (!tds.is_live(c) || tds.is_infinite(c)) continue;
+    std::array<std::uint32_t, 4> id{};
+    std::array<const Sample*, 4> s{};
+    bool any_virtual = false;
+    for (std::size_t j = 0; j < 4; ++j) {
+      const d::VertexId v = tds.vertex(c, static_cast<int>(j));
+      if (!is_sample_vertex(v)) {
+        any_virtual = true;
+        continue;
+      }
+      id[j] = d::RegularTriangulation::index_of(v);
+      s[j] = &samples_[id[j]];
+    }
+    double d2[4][4] = {};
+    for (std::size_t j = 0; j < 4; ++j)
+      for (std::size_t l = j + 1; l < 4; ++l) {
+        if (s[j] && s[l]) d2[j][l] = d2[l][j] = squared_distance(s[j]->p, s[l]->p);
+      }
     for (int i = 0; i < 4; ++i) {
       const d::CellId nb = tds.neighbour(c, i);
       if (!tds.is_infinite(nb) && nb.value < c.value) continue;  // each facet once
-      Tri t;
-      if (!facet_triangle(c, i, &t)) continue;
-      output_test(c, i, t, f);
+      const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
+      const auto x = static_cast<std::size_t>(fv[0]), y = static_cast<std::size_t>(fv[1]),
+                 w = static_cast<std::size_t>(fv[2]);
+      if (any_virtual && (!s[x] || !s[y] || !s[w])) continue;
+      const double limit = 2 * reach_factor * std::min({s[x]->rho, s[y]->rho, s[w]->rho});
+      const double l2 = limit * limit * (1 + 1e-9);
+      if (d2[x][y] > l2 || d2[y][w] > l2 || d2[x][w] > l2) continue;
+      output_test(c, i, sorted(id[x], id[y], id[w]), f);
     }
   }
 }
