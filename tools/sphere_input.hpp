@@ -27,8 +27,8 @@ struct SphereInput {
   }
   static constexpr const char* kHelp =
       R"(INPUT            .xyzr ("x y z r" per line, # comments; the weight is r*r), .pqr (radius from
-                 the file) or .pdb/.ent (radius from a table); molecules get the thesis's
-                 molecular skin radius sqrt(2) * (r_vdw + probe)
+                 the file), .pdb/.ent or mmCIF .cif/.mmcif (radius from a table); molecules
+                 get the thesis's molecular skin radius sqrt(2) * (r_vdw + probe)
 --probe P        probe radius for molecules, default 1.4 (A); 0 for van der Waals balls
 --radius-scale F default sqrt(2); 1 for van der Waals balls
 --radii T        bondi (default) or rowland-taylor

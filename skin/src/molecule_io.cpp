@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// PDB and PQR readers; conventions in molecule_io.hpp.
+// PDB, mmCIF and PQR readers; conventions in molecule_io.hpp.
 #include "skinmesh/skin/molecule_io.hpp"
 
 #include <algorithm>
@@ -57,6 +57,10 @@ double parse_coordinate(std::string_view field, const std::string& file, std::si
   const std::string_view t = field.substr(b, e - b + 1);
   double v = 0;
   const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec == std::errc::result_out_of_range) {
+    throw InputError(file, line,
+                     std::string("field ") + what + " is out of range: '" + shown(t) + "'");
+  }
   if (ec != std::errc() || ptr != t.data() + t.size()) {
     throw InputError(file, line,
                      std::string("field ") + what + " is not a number: '" + shown(t) + "'");
@@ -98,10 +102,10 @@ std::string element_from_name(std::string_view name4) {
   return is_letter(name4[1]) ? upper(name4.substr(1, 1)) : upper(name4.substr(0, 1));
 }
 
-// The element of a PQR atom: names are not column-aligned, so a leading digit is skipped and
-// the first letter taken, except for ions whose residue is their name (ZN, CL, CA, ...), where
-// a known two-letter element is meant.
-std::string pqr_element(const std::string& name, const std::string& residue) {
+// The element of an atom whose name is not column-aligned (PQR, mmCIF without type_symbol): a
+// leading digit is skipped and the first letter taken, except for ions whose residue is their
+// name (ZN, CL, CA, ...), where a known two-letter element is meant.
+std::string element_from_bare_name(const std::string& name, const std::string& residue) {
   std::size_t i = 0;
   while (i < name.size() && !is_letter(name[i])) ++i;
   if (i >= name.size()) return name;
@@ -122,7 +126,7 @@ void drop_duplicates(std::vector<Atom>& atoms, MoleculeReport* report) {
   atoms.resize(kept);
 }
 
-void finish(std::vector<Atom>& atoms, const std::string& name, MoleculeReport* report) {
+void finish_atoms(std::vector<Atom>& atoms, const std::string& name, MoleculeReport* report) {
   drop_duplicates(atoms, report);
   if (atoms.empty()) throw InputError(name, 0, "no atoms");
   if (report) report->atoms = atoms.size();
@@ -131,6 +135,409 @@ void finish(std::vector<Atom>& atoms, const std::string& name, MoleculeReport* r
 void check_radius(double r, const std::string& name, std::size_t line) {
   if (r < 0) throw InputError(name, line, "negative radius " + std::to_string(r));
   if (r == 0) throw InputError(name, line, "zero radius");
+}
+
+// The model choice shared by the PDB and mmCIF readers: the model asked for, or the first one
+// met in the file when none is.
+class ModelChoice {
+ public:
+  explicit ModelChoice(int asked) : asked_(asked), wanted_(asked), chosen_(asked != 0) {}
+
+  // Whether the atoms of `model` are read; the first call fixes the model when none was asked.
+  bool select(int model) {
+    if (!chosen_) {
+      wanted_ = model;
+      chosen_ = true;
+    }
+    any_ = true;
+    const bool in = model == wanted_;
+    found_ |= in;
+    return in;
+  }
+
+  // After the file: whether the model asked for was not met. A file without models holds
+  // model 1.
+  bool missing() const { return asked_ != 0 && (any_ ? !found_ : asked_ != 1); }
+
+ private:
+  int asked_, wanted_;
+  bool chosen_, any_ = false, found_ = false;
+};
+
+// What the PDB and mmCIF readers do with an atom record of the chosen model, in file order, so
+// that the two formats of one structure give the same atoms: the alternate location choice, the
+// hydrogen and water filters, the radius from the table (kDefaultRadius and one warning per
+// unknown element), and at the end the duplicate removal.
+class AtomPolicy {
+ public:
+  AtomPolicy(const std::string& name, const MoleculeOptions& options, MoleculeReport* report)
+      : name_(name), options_(options), report_(report) {}
+
+  // Alternate locations: blank (empty) or the first identifier met in the file.
+  bool keep_altloc(std::string_view loc) {
+    if (loc.empty()) return true;
+    if (altloc_.empty()) altloc_ = loc;
+    if (loc == altloc_) return true;
+    if (report_) ++report_->altloc_skipped;
+    return false;
+  }
+
+  // An atom with its centre, element, name, residue and line set: filtered, then given its
+  // radius.
+  void add(Atom a) {
+    if (!options_.hydrogens && (a.element == "H" || a.element == "D")) {
+      if (report_) ++report_->hydrogens_skipped;
+      return;
+    }
+    if (!options_.waters && is_water(a.residue)) {
+      if (report_) ++report_->waters_skipped;
+      return;
+    }
+    a.radius = vdw_radius(a.element, options_.table);
+    if (a.radius < 0) {
+      if (unknown_.insert(a.element).second && report_) {
+        report_->warnings.push_back(name_ + ":" + std::to_string(a.line) + ": unknown element '" +
+                                    shown(a.element) + "', radius " +
+                                    std::to_string(kDefaultRadius));
+      }
+      a.radius = kDefaultRadius;
+    }
+    atoms_.push_back(std::move(a));
+  }
+
+  std::vector<Atom> finish() {
+    finish_atoms(atoms_, name_, report_);
+    return std::move(atoms_);
+  }
+
+ private:
+  const std::string& name_;
+  const MoleculeOptions& options_;
+  MoleculeReport* report_;
+  std::string altloc_;  // the first alternate location met
+  std::set<std::string> unknown_;
+  std::vector<Atom> atoms_;
+};
+
+// mmCIF (PDBx) ---------------------------------------------------------------------------------
+
+// A CIF token: a bare word, a quoted string or a text field, with the line it starts on.
+struct CifToken {
+  std::string text;
+  std::size_t line = 0;
+  bool quoted = false;  // a quoted string or a text field: never a tag, a keyword, '.' or '?'
+};
+
+char lower_char(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c + 32) : c; }
+
+// `s` starts with `prefix` (lower case), ignoring case.
+bool starts_with_ci(std::string_view s, std::string_view prefix) {
+  if (s.size() < prefix.size()) return false;
+  for (std::size_t i = 0; i < prefix.size(); ++i) {
+    if (lower_char(s[i]) != prefix[i]) return false;
+  }
+  return true;
+}
+
+bool equals_ci(std::string_view s, std::string_view t) {
+  return s.size() == t.size() && starts_with_ci(s, t);
+}
+
+bool is_tag(const CifToken& t) { return !t.quoted && !t.text.empty() && t.text[0] == '_'; }
+bool is_atom_site_tag(const CifToken& t) {
+  return is_tag(t) && starts_with_ci(t.text, "_atom_site.");
+}
+bool is_loop(const CifToken& t) { return !t.quoted && equals_ci(t.text, "loop_"); }
+// loop_, data_NAME, save_[NAME], global_, stop_: the reserved words, which end a loop.
+bool is_keyword(const CifToken& t) {
+  return !t.quoted &&
+         (is_loop(t) || starts_with_ci(t.text, "data_") || starts_with_ci(t.text, "save_") ||
+          equals_ci(t.text, "global_") || equals_ci(t.text, "stop_"));
+}
+bool is_value(const CifToken& t) { return !is_tag(t) && !is_keyword(t); }
+// '.' (inapplicable) and '?' (unknown), unquoted, are no value.
+bool is_absent(const CifToken& t) { return !t.quoted && (t.text == "." || t.text == "?"); }
+
+// The tokens of a CIF file, read a line at a time. Blanks (space, tab) separate tokens; '#' at
+// the start of a token comments out the rest of the line; a token starting with ' or " ends at
+// the same quote followed by a blank or the end of the line (so 'O5'' is O5'); a line starting
+// with ';' opens a text field, closed by the next line starting with ';', and the field is one
+// token.
+class CifLexer {
+ public:
+  CifLexer(std::istream& in, const std::string& name) : in_(in), name_(name) {}
+
+  // The next token, nullptr at the end of the file.
+  const CifToken* peek() {
+    while (pos_ == buf_.size()) {
+      if (!fill()) return nullptr;
+    }
+    return &buf_[pos_];
+  }
+  // The next token, consumed (peek() must have returned it).
+  CifToken take() { return std::move(buf_[pos_++]); }
+  void skip() { ++pos_; }
+
+  // How many tokens not yet consumed start on `line` (only the current line is buffered).
+  std::size_t left_on_line(std::size_t line) const {
+    std::size_t n = 0;
+    for (std::size_t i = pos_; i < buf_.size(); ++i) n += buf_[i].line == line ? 1u : 0u;
+    return n;
+  }
+
+ private:
+  bool next_line(std::string& text) {
+    if (!std::getline(in_, text)) {
+      if (in_.bad()) throw InputError(name_, line_, "read error");
+      return false;
+    }
+    ++line_;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    return true;
+  }
+
+  // Reads lines until one holds a token; false at the end of the file.
+  bool fill() {
+    buf_.clear();
+    pos_ = 0;
+    std::string text;
+    while (buf_.empty()) {
+      if (!next_line(text)) return false;
+      if (text.empty() || text[0] != ';') {
+        split(text, line_);
+        continue;
+      }
+      CifToken field{text.substr(1), line_, true};
+      while (true) {
+        if (!next_line(text)) {
+          throw InputError(name_, field.line,
+                           "text field opened here by ';' is not closed (a line starting with "
+                           "';' closes it)");
+        }
+        if (!text.empty() && text[0] == ';') break;
+        field.text += '\n';
+        field.text += text;
+      }
+      buf_.push_back(std::move(field));
+      split(std::string_view(text).substr(1), line_);
+    }
+    return true;
+  }
+
+  void split(std::string_view text, std::size_t line) {
+    const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+    std::size_t i = 0;
+    while (i < text.size()) {
+      const char c = text[i];
+      if (blank(c)) {
+        ++i;
+      } else if (c == '#') {
+        return;
+      } else if (c == '\'' || c == '"') {
+        std::size_t j = i + 1;
+        while (j < text.size() && !(text[j] == c && (j + 1 == text.size() || blank(text[j + 1]))))
+          ++j;
+        if (j == text.size()) {
+          throw InputError(name_, line,
+                           std::string("unterminated quote ") + c + " in '" +
+                               shown(text.substr(i)) +
+                               "' (a quote closes only before a blank or the end of the line)");
+        }
+        buf_.push_back({std::string(text.substr(i + 1, j - i - 1)), line, true});
+        i = j + 1;
+      } else {
+        std::size_t j = i;
+        while (j < text.size() && !blank(text[j])) ++j;
+        buf_.push_back({std::string(text.substr(i, j - i)), line, false});
+        i = j;
+      }
+    }
+  }
+
+  std::istream& in_;
+  const std::string& name_;
+  std::size_t line_ = 0;
+  std::vector<CifToken> buf_;
+  std::size_t pos_ = 0;
+};
+
+// A CIF number as from_chars reads it: without a sign '+' and, when `uncertainty`, without the
+// standard uncertainty in parentheses (12.345(6) is 12.345).
+std::string_view cif_number(std::string_view v, bool uncertainty) {
+  const auto open = v.find('(');
+  if (uncertainty && open != std::string_view::npos && open > 0 && v.size() > open + 2 &&
+      v.back() == ')' &&
+      v.substr(open + 1, v.size() - open - 2).find_first_not_of("0123456789") ==
+          std::string_view::npos) {
+    v = v.substr(0, open);
+  }
+  if (v.size() > 1 && v[0] == '+' && v[1] != '+' && v[1] != '-') v.remove_prefix(1);
+  return v;
+}
+
+// The _atom_site items the reader uses: lower case (CIF names ignore case), and as written in
+// messages.
+enum Column : std::size_t {
+  kGroup,
+  kType,
+  kLabelAtom,
+  kAuthAtom,
+  kLabelComp,
+  kAuthComp,
+  kX,
+  kY,
+  kZ,
+  kAlt,
+  kModel,
+  kColumns
+};
+constexpr const char* kColumnName[kColumns][2] = {
+    {"group_pdb", "group_PDB"},
+    {"type_symbol", "type_symbol"},
+    {"label_atom_id", "label_atom_id"},
+    {"auth_atom_id", "auth_atom_id"},
+    {"label_comp_id", "label_comp_id"},
+    {"auth_comp_id", "auth_comp_id"},
+    {"cartn_x", "Cartn_x"},
+    {"cartn_y", "Cartn_y"},
+    {"cartn_z", "Cartn_z"},
+    {"label_alt_id", "label_alt_id"},
+    {"pdbx_pdb_model_num", "pdbx_PDB_model_num"},
+};
+constexpr std::size_t kNoColumn = static_cast<std::size_t>(-1);
+
+// The rows of the _atom_site category turned into atoms through the shared policy.
+class AtomSiteRows {
+ public:
+  AtomSiteRows(const std::string& name, AtomPolicy& policy, ModelChoice& models,
+               MoleculeReport* report)
+      : name_(name), policy_(policy), models_(models), report_(report) {}
+
+  // The category's tags, in file order; `line` is where the category starts. Cartn_x, Cartn_y
+  // and Cartn_z are required, every other item is optional.
+  void set_columns(const std::vector<CifToken>& tags, std::size_t line) {
+    width_ = tags.size();
+    std::fill(std::begin(col_), std::end(col_), kNoColumn);
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < tags.size(); ++i) {
+      std::string item;
+      for (const char c : std::string_view(tags[i].text).substr(11)) item += lower_char(c);
+      if (!seen.insert(item).second) {
+        throw InputError(name_, tags[i].line, "duplicate item " + shown(tags[i].text));
+      }
+      for (std::size_t c = 0; c < kColumns; ++c) {
+        if (item == kColumnName[c][0]) col_[c] = i;
+      }
+    }
+    for (const Column c : {kX, kY, kZ}) {
+      if (col_[c] == kNoColumn) {
+        throw InputError(name_, line,
+                         std::string("_atom_site has no ") + kColumnName[c][1] + " item");
+      }
+    }
+  }
+
+  std::size_t width() const { return width_; }
+
+  // One row: width() tokens.
+  void add_row(const std::vector<CifToken>& row) {
+    if (const CifToken* g = value(row, kGroup)) {
+      const std::string group = upper(g->text);
+      if (group != "ATOM" && group != "HETATM") return;
+    }
+    const CifToken* m = value(row, kModel);
+    if (!models_.select(m ? model_number(*m) : 1)) {
+      if (report_) ++report_->other_models_skipped;
+      return;
+    }
+    const CifToken* alt = value(row, kAlt);
+    std::string_view loc = alt ? std::string_view(alt->text) : std::string_view();
+    while (!loc.empty() && loc.front() == ' ') loc.remove_prefix(1);
+    while (!loc.empty() && loc.back() == ' ') loc.remove_suffix(1);
+    if (!policy_.keep_altloc(loc)) return;
+    Atom a;
+    a.line = row.front().line;
+    const CifToken* atom = first_value(row, kLabelAtom, kAuthAtom);
+    const CifToken* comp = first_value(row, kLabelComp, kAuthComp);
+    a.name = atom ? upper(atom->text) : std::string();
+    a.residue = comp ? upper(comp->text) : std::string();
+    a.centre = {coordinate(row, kX), coordinate(row, kY), coordinate(row, kZ)};
+    if (const CifToken* type = value(row, kType)) {
+      // The element's letters; a charge written after them (O1-, FE2+) is not part of it.
+      for (const char c : type->text) {
+        if (!is_letter(c)) break;
+        a.element += static_cast<char>(c >= 'a' && c <= 'z' ? c - 32 : c);
+      }
+    }
+    if (a.element.empty()) a.element = element_from_bare_name(a.name, a.residue);
+    policy_.add(std::move(a));
+  }
+
+ private:
+  const CifToken* value(const std::vector<CifToken>& row, Column c) const {
+    if (col_[c] == kNoColumn) return nullptr;
+    const CifToken& t = row[col_[c]];
+    return is_absent(t) ? nullptr : &t;
+  }
+  const CifToken* first_value(const std::vector<CifToken>& row, Column a, Column b) const {
+    const CifToken* t = value(row, a);
+    return t ? t : value(row, b);
+  }
+
+  double coordinate(const std::vector<CifToken>& row, Column c) const {
+    const CifToken& t = row[col_[c]];
+    if (is_absent(t)) {
+      throw InputError(
+          name_, t.line,
+          std::string("field ") + kColumnName[c][1] + " has no value ('" + t.text + "')");
+    }
+    return parse_coordinate(cif_number(t.text, true), name_, t.line, kColumnName[c][1]);
+  }
+
+  int model_number(const CifToken& t) const {
+    const std::string_view v = cif_number(t.text, false);
+    int m = 0;
+    const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), m);
+    if (ec != std::errc() || ptr != v.data() + v.size()) {
+      throw InputError(name_, t.line,
+                       std::string("field ") + kColumnName[kModel][1] + " is not an integer: '" +
+                           shown(t.text) + "'");
+    }
+    return m;
+  }
+
+  const std::string& name_;
+  AtomPolicy& policy_;
+  ModelChoice& models_;
+  MoleculeReport* report_;
+  std::size_t width_ = 0;
+  std::size_t col_[kColumns] = {};
+};
+
+// The values of an _atom_site loop, row by row. Rows end at line ends (one row may span lines, as
+// CIF allows, but two rows never share one), so a row with a value too few or too many is
+// caught on its own line rather than shifting every row after it.
+void read_atom_site_rows(CifLexer& lex, AtomSiteRows& site, const std::string& name) {
+  const std::size_t width = site.width();
+  std::vector<CifToken> row;
+  row.reserve(width);
+  const auto bad_row = [&] {
+    const std::size_t line = row.front().line;
+    std::size_t n = lex.left_on_line(line);
+    for (const CifToken& t : row) n += t.line == line ? 1u : 0u;
+    throw InputError(name, line,
+                     "_atom_site row has " + std::to_string(n) + " value" + (n == 1 ? "" : "s") +
+                         " on this line, " + std::to_string(width) + " columns expected");
+  };
+  for (const CifToken* t = lex.peek(); t && is_value(*t); t = lex.peek()) {
+    row.push_back(lex.take());
+    if (row.size() < width) continue;
+    const CifToken* next = lex.peek();
+    if (next && is_value(*next) && next->line == row.back().line) bad_row();
+    site.add_row(row);
+    row.clear();
+  }
+  if (!row.empty()) bad_row();
 }
 
 }  // namespace
@@ -148,25 +555,17 @@ double vdw_radius(const std::string& element, RadiusTable table) {
 
 std::vector<Atom> read_pdb(std::istream& in, const std::string& name,
                            const MoleculeOptions& options, MoleculeReport* report) {
-  std::vector<Atom> atoms;
+  AtomPolicy policy(name, options, report);
+  ModelChoice models(options.model);
   std::string text;
   std::size_t line = 0;
-  int model = 0;  // serial of the current MODEL (0 outside any MODEL record)
-  int wanted = options.model;
   bool in_wanted = true;  // atoms outside MODEL records belong to the only model
-  bool any_model = false, found = false;
-  char altloc = 0;  // the first alternate location letter met
-  std::set<std::string> unknown;
   while (std::getline(in, text)) {
     ++line;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     const std::string_view rec = std::string_view(text).substr(0, 6);
     if (rec.substr(0, 5) == "MODEL") {
-      model = text.size() >= 11 ? std::atoi(text.c_str() + 10) : 0;
-      if (wanted == 0) wanted = model;  // the first model met
-      in_wanted = model == wanted;
-      any_model = true;
-      found |= in_wanted;
+      in_wanted = models.select(text.size() >= 11 ? std::atoi(text.c_str() + 10) : 0);
       continue;
     }
     if (rec.substr(0, 6) == "ENDMDL") {
@@ -184,50 +583,82 @@ std::vector<Atom> read_pdb(std::istream& in, const std::string& name,
                            " characters, 54 needed)");
     }
     const std::string_view t(text);
+    if (!policy.keep_altloc(text[16] == ' ' ? std::string_view() : t.substr(16, 1))) continue;
     Atom a;
     a.line = line;
     a.name = upper(t.substr(12, 4));
     a.residue = upper(t.substr(17, 3));
-    const char loc = text[16];
-    if (loc != ' ') {
-      if (altloc == 0) altloc = loc;
-      if (loc != altloc) {
-        if (report) ++report->altloc_skipped;
-        continue;
-      }
-    }
     a.centre = {parse_coordinate(t.substr(30, 8), name, line, "x"),
                 parse_coordinate(t.substr(38, 8), name, line, "y"),
                 parse_coordinate(t.substr(46, 8), name, line, "z")};
     a.element = text.size() >= 78 ? upper(t.substr(76, 2)) : std::string();
     if (a.element.empty() || !is_letter(a.element[0]))
       a.element = element_from_name(t.substr(12, 4));
-    if (!options.hydrogens && (a.element == "H" || a.element == "D")) {
-      if (report) ++report->hydrogens_skipped;
-      continue;
-    }
-    if (!options.waters && is_water(a.residue)) {
-      if (report) ++report->waters_skipped;
-      continue;
-    }
-    a.radius = vdw_radius(a.element, options.table);
-    if (a.radius < 0) {
-      if (unknown.insert(a.element).second && report) {
-        report->warnings.push_back(name + ":" + std::to_string(line) + ": unknown element '" +
-                                   shown(a.element) + "', radius " +
-                                   std::to_string(kDefaultRadius));
-      }
-      a.radius = kDefaultRadius;
-    }
-    atoms.push_back(std::move(a));
+    policy.add(std::move(a));
   }
   if (in.bad()) throw InputError(name, line, "read error");
-  // A file without MODEL records holds model 1.
-  if (options.model != 0 && (any_model ? !found : options.model != 1)) {
-    throw InputError(name, 0, "no MODEL " + std::to_string(options.model));
+  if (models.missing()) throw InputError(name, 0, "no MODEL " + std::to_string(options.model));
+  return policy.finish();
+}
+
+std::vector<Atom> read_cif(std::istream& in, const std::string& name,
+                           const MoleculeOptions& options, MoleculeReport* report) {
+  AtomPolicy policy(name, options, report);
+  ModelChoice models(options.model);
+  AtomSiteRows site(name, policy, models, report);
+  CifLexer lex(in, name);
+  bool found = false;
+  // _atom_site written as item-value pairs rather than a loop: a single atom.
+  std::vector<CifToken> pair_tags, pair_values;
+  while (!found) {
+    const CifToken* t = lex.peek();
+    if (!t) break;
+    if (is_atom_site_tag(*t)) {
+      pair_tags.push_back(lex.take());
+      const CifToken* v = lex.peek();
+      if (!v || !is_value(*v)) {
+        throw InputError(name, pair_tags.back().line,
+                         "item " + shown(pair_tags.back().text) + " has no value");
+      }
+      pair_values.push_back(lex.take());
+      continue;
+    }
+    if (!pair_tags.empty()) break;  // the end of the _atom_site items
+    if (!is_loop(*t)) {
+      lex.skip();  // other items and their values, data block headers
+      continue;
+    }
+    const std::size_t loop_line = t->line;
+    lex.skip();
+    std::vector<CifToken> tags;
+    for (t = lex.peek(); t && is_tag(*t); t = lex.peek()) tags.push_back(lex.take());
+    if (tags.empty()) throw InputError(name, loop_line, "loop_ without items");
+    if (std::none_of(tags.begin(), tags.end(), is_atom_site_tag)) {
+      for (t = lex.peek(); t && is_value(*t); t = lex.peek()) lex.skip();
+      continue;
+    }
+    for (const CifToken& tag : tags) {
+      if (!is_atom_site_tag(tag)) {
+        throw InputError(
+            name, tag.line,
+            "item " + shown(tag.text) + " in the _atom_site loop (a loop holds one category)");
+      }
+    }
+    site.set_columns(tags, loop_line);
+    read_atom_site_rows(lex, site, name);
+    found = true;
   }
-  finish(atoms, name, report);
-  return atoms;
+  if (!found && !pair_tags.empty()) {
+    site.set_columns(pair_tags, pair_tags.front().line);
+    site.add_row(pair_values);
+    found = true;
+  }
+  if (!found) throw InputError(name, 0, "no atoms (no _atom_site category)");
+  if (models.missing()) {
+    throw InputError(name, 0,
+                     "no model " + std::to_string(options.model) + " (pdbx_PDB_model_num)");
+  }
+  return policy.finish();
 }
 
 std::vector<Atom> read_pqr(std::istream& in, const std::string& name,
@@ -263,7 +694,7 @@ std::vector<Atom> read_pqr(std::istream& in, const std::string& name,
     a.line = line;
     a.name = upper(f[2]);
     a.residue = upper(f[3]);
-    a.element = pqr_element(a.name, a.residue);
+    a.element = element_from_bare_name(a.name, a.residue);
     if (!options.hydrogens && a.element == "H") {
       if (report) ++report->hydrogens_skipped;
       continue;
@@ -278,7 +709,7 @@ std::vector<Atom> read_pqr(std::istream& in, const std::string& name,
     atoms.push_back(std::move(a));
   }
   if (in.bad()) throw InputError(name, line, "read error");
-  finish(atoms, name, report);
+  finish_atoms(atoms, name, report);
   return atoms;
 }
 
@@ -300,14 +731,17 @@ std::vector<WeightedPoint> read_spheres_file(const std::string& path,
   const std::string ext =
       dot == std::string::npos ? "" : upper(std::string_view(path).substr(dot + 1));
   if (ext == "XYZR") return read_xyzr_file(path);
-  if (ext != "PDB" && ext != "ENT" && ext != "PQR") {
-    throw InputError(path, 0,
-                     "unknown format '." + shown(ext) + "' (use .xyzr, .pqr, .pdb or .ent)");
+  const bool cif = ext == "CIF" || ext == "MMCIF";
+  if (ext != "PDB" && ext != "ENT" && ext != "PQR" && !cif) {
+    throw InputError(
+        path, 0,
+        "unknown format '." + shown(ext) + "' (use .xyzr, .pqr, .pdb, .ent, .cif or .mmcif)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open file");
-  const auto atoms =
-      ext == "PQR" ? read_pqr(in, path, options, report) : read_pdb(in, path, options, report);
+  const auto atoms = ext == "PQR" ? read_pqr(in, path, options, report)
+                     : cif        ? read_cif(in, path, options, report)
+                                  : read_pdb(in, path, options, report);
   return molecular_spheres(atoms, options);
 }
 

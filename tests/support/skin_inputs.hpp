@@ -45,8 +45,8 @@ inline Vec3 random_unit(Rng& rng) {
   }
 }
 
-// The pymol-data structures that exist, then every .pdb / .pqr of `shared` (a directory that
-// may be absent).
+// The pymol-data structures that exist, then every .pdb / .pqr / .cif of `shared` (a directory
+// that may be absent).
 inline std::vector<std::filesystem::path> molecule_files(const std::filesystem::path& shared) {
   std::vector<std::filesystem::path> files;
   std::error_code ec;
@@ -58,7 +58,7 @@ inline std::vector<std::filesystem::path> molecule_files(const std::filesystem::
   if (std::filesystem::is_directory(shared, ec)) {
     for (const auto& e : std::filesystem::directory_iterator(shared, ec)) {
       const auto ext = e.path().extension().string();
-      if (ext == ".pdb" || ext == ".pqr") files.push_back(e.path());
+      if (ext == ".pdb" || ext == ".pqr" || ext == ".cif") files.push_back(e.path());
     }
   }
   return files;

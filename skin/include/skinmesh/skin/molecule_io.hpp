@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Molecules as spheres: PDB and PQR readers, van der Waals radii tables, and the molecular
+// Molecules as spheres: PDB, mmCIF and PQR readers, van der Waals radii tables, and the molecular
 // skin convention of the thesis (§6.1): an atom of van der Waals radius r_vdw becomes the
 // sphere of radius scale * (r_vdw + probe), scale = sqrt(2) and probe = 1.4 A by default, so that
 // the skin with shrink factor 1/2 approximates the molecular surface. `--probe 0
@@ -11,6 +11,23 @@
 // the element from columns 77-78, else from the atom name (columns 13-14: a name starting in
 // column 13 with two letters is a two-letter element, one starting in column 14 a one-letter
 // one). Radii from the chosen table; an element not in it gets kDefaultRadius and a warning.
+// mmCIF / PDBx (wwPDB's format; the only one for some entries): the first _atom_site category of
+// the file, as a loop (items in any order, any subset) or as item-value pairs (one atom), read
+// with the PDB rules above so that the .cif and the .pdb of a structure give the same atoms:
+// rows whose group_PDB is ATOM or HETATM (all rows without that item), the model from
+// pdbx_PDB_model_num (absent: model 1), the alternate location from label_alt_id, the element
+// from type_symbol (its letters) else from label_atom_id / auth_atom_id (a leading digit
+// skipped, the first letter, a two-letter element when the name is the residue's: ZN, CA), the
+// residue from label_comp_id / auth_comp_id; Cartn_x, Cartn_y, Cartn_z required (a number, with
+// an optional standard uncertainty "12.345(6)"). CIF syntax: blank-separated tokens; ' or "
+// quoting, a quote closing only before a blank or the line end; # comments; text fields between
+// lines starting with ';'; unquoted '.' and '?' are no value; loops end at the next item,
+// loop_, data_, save_, global_ or stop_. A row of the atom loop must end at a line end, so a row
+// with a value missing or extra is reported on its own line. Occupancies are not used (nor by the
+// PDB reader). Errors: an unterminated quote or text field, a loop_ without items, a loop mixing
+// _atom_site with another category, a duplicate item, an item without a value, no Cartn_x/y/z
+// item, a coordinate that is absent, not a number, out of range or not finite, a model number
+// that is not an integer, no _atom_site at all ("no atoms").
 // PQR (PDB2PQR output, whitespace-separated): the last five fields of an ATOM/HETATM line are
 // x y z charge radius, so coordinates of any width parse; the radius is the file's.
 //
@@ -41,6 +58,7 @@ inline constexpr double kDefaultRadius = 1.8;
 
 struct MoleculeOptions {
   int model = 0;  // 0: the first model in the file; otherwise the MODEL with that serial
+                  // (mmCIF: the pdbx_PDB_model_num)
   bool hydrogens = false;
   bool waters = false;
   RadiusTable table = RadiusTable::kBondi;
@@ -68,6 +86,8 @@ double vdw_radius(const std::string& element, RadiusTable table);
 
 std::vector<Atom> read_pdb(std::istream& in, const std::string& name,
                            const MoleculeOptions& options, MoleculeReport* report = nullptr);
+std::vector<Atom> read_cif(std::istream& in, const std::string& name,
+                           const MoleculeOptions& options, MoleculeReport* report = nullptr);
 std::vector<Atom> read_pqr(std::istream& in, const std::string& name,
                            const MoleculeOptions& options, MoleculeReport* report = nullptr);
 
@@ -76,7 +96,7 @@ std::vector<WeightedPoint> molecular_spheres(const std::vector<Atom>& atoms,
                                              const MoleculeOptions& options);
 
 // Any supported file by its extension: .xyzr (radii as they are: no probe, no scale), .pqr,
-// .pdb / .ent (molecular convention). An unknown extension is an InputError.
+// .pdb / .ent, .cif / .mmcif (molecular convention). An unknown extension is an InputError.
 std::vector<WeightedPoint> read_spheres_file(const std::string& path,
                                              const MoleculeOptions& options,
                                              MoleculeReport* report = nullptr);
