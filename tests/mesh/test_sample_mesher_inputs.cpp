@@ -312,8 +312,8 @@ TEST(SampleMesherInputs, RandomDenseSpheres) { EXPECT_EQ(check_random(100, 6.5, 
 
 // ---- the shared molecules ------------------------------------------------------------------
 
-// Every .pdb / .pqr of ../shared/data/pdb (in name order) read with the molecular convention
-// whose sphere count lies in [lo, hi]: meshed and checked, one line each on stderr.
+// Every .pdb / .pqr / .cif of ../shared/data/pdb (in name order) read with the molecular
+// convention whose sphere count lies in [lo, hi]: meshed and checked, one line each on stderr.
 void check_shared_molecules(std::size_t lo, std::size_t hi) {
   const std::filesystem::path dir =
       std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
