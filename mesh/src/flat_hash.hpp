@@ -20,7 +20,9 @@ inline std::uint64_t mix64(std::uint64_t x) {
   return x;
 }
 
-// Hash must give well-mixed 64-bit values (mix64 of the key's bits).
+// Hash must give well-mixed 64-bit values (mix64 of the key's bits). Each slot holds its key,
+// value and occupancy together, so that a probe touches one cache line (the mesher's tables
+// are megabytes, and separate arrays cost three misses a probe); the load stays under 0.7.
 template <class Key, class Value, class Hash>
 class FlatMap {
  public:
@@ -30,8 +32,8 @@ class FlatMap {
 
   Value* find(const Key& k) {
     std::size_t i = slot(k);
-    while (used_[i]) {
-      if (keys_[i] == k) return &values_[i];
+    while (slots_[i].used) {
+      if (slots_[i].key == k) return &slots_[i].value;
       i = (i + 1) & mask_;
     }
     return nullptr;
@@ -41,61 +43,55 @@ class FlatMap {
 
   // The value of k, default-constructed first if absent; second is true when inserted.
   std::pair<Value*, bool> emplace(const Key& k) {
-    if (2 * (size_ + 1) > keys_.size()) rehash(2 * keys_.size());
+    if (10 * (size_ + 1) > 7 * slots_.size()) rehash(2 * slots_.size());
     std::size_t i = slot(k);
-    while (used_[i]) {
-      if (keys_[i] == k) return {&values_[i], false};
+    while (slots_[i].used) {
+      if (slots_[i].key == k) return {&slots_[i].value, false};
       i = (i + 1) & mask_;
     }
-    used_[i] = 1;
-    keys_[i] = k;
-    values_[i] = Value{};
+    slots_[i] = Slot{k, Value{}, true};
     ++size_;
-    return {&values_[i], true};
+    return {&slots_[i].value, true};
   }
 
   bool erase(const Key& k) {
     std::size_t i = slot(k);
-    while (used_[i] && !(keys_[i] == k)) i = (i + 1) & mask_;
-    if (!used_[i]) return false;
+    while (slots_[i].used && !(slots_[i].key == k)) i = (i + 1) & mask_;
+    if (!slots_[i].used) return false;
     // Backward-shift: move later members of the probe run into the hole.
     std::size_t hole = i;
-    for (std::size_t j = (i + 1) & mask_; used_[j]; j = (j + 1) & mask_) {
-      const std::size_t home = slot(keys_[j]);
+    for (std::size_t j = (i + 1) & mask_; slots_[j].used; j = (j + 1) & mask_) {
+      const std::size_t home = slot(slots_[j].key);
       // j's key may fill the hole when its home is not cyclically in (hole, j].
       const bool in_between = hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
       if (!in_between) {
-        keys_[hole] = std::move(keys_[j]);
-        values_[hole] = std::move(values_[j]);
+        slots_[hole] = std::move(slots_[j]);
         hole = j;
       }
     }
-    used_[hole] = 0;
-    values_[hole] = Value{};
+    slots_[hole] = Slot{};
     --size_;
     return true;
   }
 
  private:
+  struct Slot {
+    Key key{};
+    Value value{};
+    bool used = false;
+  };
   std::size_t slot(const Key& k) const { return static_cast<std::size_t>(Hash{}(k)) & mask_; }
   void rehash(std::size_t capacity) {
-    std::vector<Key> keys(capacity);
-    std::vector<Value> values(capacity);
-    std::vector<unsigned char> used(capacity, 0);
-    std::swap(keys, keys_);
-    std::swap(values, values_);
-    std::swap(used, used_);
+    std::vector<Slot> old(capacity);
+    std::swap(old, slots_);
     mask_ = capacity - 1;
     size_ = 0;
-    for (std::size_t i = 0; i < used.size(); ++i) {
-      if (!used[i]) continue;
-      *emplace(keys[i]).first = std::move(values[i]);
+    for (Slot& s : old) {
+      if (s.used) *emplace(s.key).first = std::move(s.value);
     }
   }
 
-  std::vector<Key> keys_;
-  std::vector<Value> values_;
-  std::vector<unsigned char> used_;
+  std::vector<Slot> slots_;
   std::size_t size_ = 0, mask_ = 0;
 };
 
