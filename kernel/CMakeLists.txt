@@ -4,6 +4,7 @@ add_library(skinmesh_kernel STATIC
   src/constructions.cpp
   src/constructions_exact.cpp
   src/expansion.cpp
+  src/lifted_expansion.cpp
   src/predicate_stats.cpp
   src/predicates.cpp
   src/stage_access.cpp)

@@ -60,30 +60,18 @@ double Expansion::estimate() const {
   return s;
 }
 
-// Shewchuk's FAST-EXPANSION-SUM with zero elimination (Thm. 13): merge the components of a and
-// b by magnitude and run them through a chain of TwoSums; each rounding error that is not zero
-// is a component of the result, in increasing order. Both inputs are strongly nonoverlapping
-// (every expansion built here is, under round-to-even), and so is the output.
+// Shewchuk's FAST-EXPANSION-SUM with zero elimination (Thm. 13), see expansion_sum. The
+// theorem wants strongly nonoverlapping inputs; a sum itself is nonoverlapping but not always
+// strongly so (expansion.hpp), and the generic polynomial code sums sums again: so a sum of
+// more than one component is compressed (Thm. 23: nonadjacent, hence strongly
+// nonoverlapping) before anything uses it.
 Expansion operator+(const Expansion& a, const Expansion& b) {
   if (a.size_ == 0) return b;
   if (b.size_ == 0) return a;
   Expansion r;
   r.reserve(a.size_ + b.size_);
-  const double* e = a.data();
-  const double* f = b.data();
-  int i = 0, j = 0;
-  auto next = [&]() {
-    if (j >= b.size_ || (i < a.size_ && std::fabs(e[i]) < std::fabs(f[j]))) return e[i++];
-    return f[j++];
-  };
-  double q = next();
-  while (i < a.size_ || j < b.size_) {
-    double sum, err;
-    two_sum(q, next(), sum, err);
-    if (err != 0) r.push(err);
-    q = sum;
-  }
-  if (q != 0) r.push(q);
+  r.size_ = expansion_sum(a.data(), a.size_, b.data(), b.size_, r.data());
+  if (r.size_ > 1) r.size_ = expansion_compress(r.data(), r.size_);
   return r;
 }
 
@@ -96,58 +84,14 @@ Expansion operator-(const Expansion& a) {
 
 Expansion operator-(const Expansion& a, const Expansion& b) { return a + (-b); }
 
-// Shewchuk's SCALE-EXPANSION with zero elimination (Thm. 19): e * f for a double f.
+// Shewchuk's SCALE-EXPANSION with zero elimination (Thm. 19), see expansion_scale.
 Expansion Expansion::scale(const Expansion& e, double f) {
   Expansion r;
   if (e.size_ == 0 || f == 0) return r;
   r.reserve(2 * e.size_);
-  const double* c = e.data();
-  double q, err;
-  two_product(c[0], f, q, err);
-  if (err != 0) r.push(err);
-  for (int i = 1; i < e.size_; ++i) {
-    double hi, lo, sum;
-    two_product(c[i], f, hi, lo);
-    two_sum(q, lo, sum, err);
-    if (err != 0) r.push(err);
-    two_sum(hi, sum, q, err);
-    if (err != 0) r.push(err);
-  }
-  if (q != 0) r.push(q);
+  r.size_ = expansion_scale(e.data(), e.size_, f, r.data());
   return r;
 }
-
-namespace {
-
-// Shewchuk's COMPRESS (§2.8): the same value in fewer components, still nonoverlapping, with
-// the largest component a good approximation of the whole. Keeps long products short.
-void compress(double* e, int& n) {
-  if (n < 2) return;
-  int bottom = n - 1;
-  double q = e[bottom];
-  for (int i = n - 2; i >= 0; --i) {
-    double sum, err;
-    two_sum(q, e[i], sum, err);
-    if (err != 0) {
-      e[bottom--] = sum;
-      q = err;
-    } else {
-      q = sum;
-    }
-  }
-  e[bottom] = q;
-  int top = 0;
-  for (int i = bottom + 1; i < n; ++i) {
-    double sum, err;
-    two_sum(e[i], q, sum, err);
-    if (err != 0) e[top++] = err;
-    q = sum;
-  }
-  if (q != 0) e[top++] = q;
-  n = top;
-}
-
-}  // namespace
 
 // Product by distillation: the sum of the shorter factor's components times the longer factor.
 Expansion operator*(const Expansion& a, const Expansion& b) {
@@ -156,7 +100,8 @@ Expansion operator*(const Expansion& a, const Expansion& b) {
   if (shorter.size_ == 0) return Expansion();
   Expansion r = Expansion::scale(longer, shorter.data()[0]);
   for (int i = 1; i < shorter.size_; ++i) r = r + Expansion::scale(longer, shorter.data()[i]);
-  if (r.size_ > 4) compress(r.data(), r.size_);
+  // COMPRESS (expansion_compress) keeps long products short.
+  if (r.size_ > 4) r.size_ = expansion_compress(r.data(), r.size_);
   return r;
 }
 

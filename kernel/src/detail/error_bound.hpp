@@ -47,12 +47,54 @@ struct ErrorTrack {
   }
 };
 
+// The same analysis for double-double arithmetic (double_double.hpp) on exact inputs, with
+// the error of each operation bounded relative to the magnitudes of its operands (derivations
+// at the operators):
+//
+//   x + y:  mag' = (mag_x + mag_y)(1 + 4u^2)
+//           err' = err_x + err_y + 4u^2 (mag_x + mag_y)
+//   x * y:  mag' = mag_x mag_y (1 + 9u^2)
+//           err' = mag_x err_y + mag_y err_x + err_x err_y + 9u^2 mag_x mag_y
+//
+// (the factors 1 + c u^2 are below the resolution of the double arithmetic that evaluates these
+// rules; like the rounding of the rules themselves, they are absorbed by filter_constant's
+// margin). Homogeneous like ErrorTrack: a bound derived for unit scales holds for any scales.
+struct DoubleDoubleTrack {
+  double mag = 0;
+  double err = 0;
+
+  // An exact input (a TwoDiff pair) of magnitude at most its scale. The scales are computed in
+  // double from the pairs' heads, so an input can exceed its scale by a few roundings; the
+  // factor 1 + 2^-40 covers that for every input of the lifted determinants.
+  static constexpr DoubleDoubleTrack exact_input() { return {1.0 + 1.0 / 1099511627776.0, 0.0}; }
+
+  friend constexpr DoubleDoubleTrack operator+(DoubleDoubleTrack x, DoubleDoubleTrack y) {
+    constexpr double kC = 4 * kUnitRoundoff * kUnitRoundoff;
+    const double m = x.mag + y.mag;
+    return {m * (1 + kC), x.err + y.err + kC * m};
+  }
+  friend constexpr DoubleDoubleTrack operator-(DoubleDoubleTrack x, DoubleDoubleTrack y) {
+    return x + y;
+  }
+  friend constexpr DoubleDoubleTrack operator-(DoubleDoubleTrack x) { return x; }
+  friend constexpr DoubleDoubleTrack operator*(DoubleDoubleTrack x, DoubleDoubleTrack y) {
+    constexpr double kC = 9 * kUnitRoundoff * kUnitRoundoff;
+    const double m = x.mag * y.mag;
+    return {m * (1 + kC), x.mag * y.err + y.mag * x.err + x.err * y.err + kC * m};
+  }
+};
+
 // The constant C of a filter |P~ - P| <= C S^deg, from the tracked error of the polynomial.
 // The bound itself is evaluated in double at compile time and at run time (C times a product
 // of scales); the factor 1 + 2^-20 absorbs the rounding of those few operations, of the scale
 // (a square root for weights) and the absolute underflow errors (each below 2^-1074, while the
 // scale window of the filter keeps every term above 2^-953).
 constexpr double filter_constant(ErrorTrack tracked) {
+  return tracked.err * (1.0 + 1.0 / 1048576.0);
+}
+// The same for a double-double evaluation (its absolute underflow errors, each below 2^-1074,
+// are as negligible: the bound is about 2^-94 times a product of scales above 2^-900).
+constexpr double filter_constant(DoubleDoubleTrack tracked) {
   return tracked.err * (1.0 + 1.0 / 1048576.0);
 }
 

@@ -2,7 +2,8 @@
 // The polynomials of the predicates, each written once as a template over its number type and
 // instantiated four times: double (the filter and the plain baseline), ErrorTrack (the
 // filter's error constant, at compile time), Expansion (exact floating-point expansions) and
-// mpz_class (GMP). Only +, - and * are used, and every intermediate is declared with type T so
+// mpz_class (GMP); lifted_det4 also with DoubleDouble and DoubleDoubleTrack (the adaptive
+// first step of its expansion stage and that step's error constant, see staged.hpp). Only +, - and * are used, and every intermediate is declared with type T so
 // that GMP's expression templates are evaluated in the same order as the double code.
 //
 // Inputs are differences from a base point (argument 0 of the spec's point order):

@@ -13,8 +13,10 @@
 #include <cstdint>
 #include <optional>
 
+#include "detail/double_double.hpp"
 #include "detail/error_bound.hpp"
 #include "detail/expansion.hpp"
+#include "detail/lifted_expansion.hpp"
 #include "detail/polynomials.hpp"
 #include "skinmesh/kernel/predicate_stats.hpp"
 #include "skinmesh/kernel/types.hpp"
@@ -122,6 +124,23 @@ struct Staged {
     }
   }
   static constexpr double kFilterConstant = filter_constant(tracked_polynomial());
+  // The same bound for the double-double evaluation of a lifted determinant from exact
+  // differences (double_double below): C * mx * my * mz * L with a C of about 2^-94.
+  static constexpr double tracked_double_double() {
+    if constexpr (LiftedDeterminant<Spec>) {
+      Differences<DoubleDoubleTrack, K> unit{};
+      for (int i = 0; i < K; ++i) {
+        for (int k = 0; k < 3; ++k) unit.d[i][k] = DoubleDoubleTrack::exact_input();
+        unit.dw[i] = DoubleDoubleTrack::exact_input();
+      }
+      DoubleDoubleTrack l[4];
+      for (int i = 0; i < 4; ++i) l[i] = Spec::lift(unit.d[i], unit.dw[i]);
+      return filter_constant(lifted_det4(unit.d, l));
+    } else {
+      return 0;
+    }
+  }
+  static constexpr double kDoubleDoubleConstant = tracked_double_double();
   // Every scale must lie in [2^-k, 2^k] with k = 900 / D, so that each product of degree <= D
   // stays within [2^-900, 2^900]: no overflow, and underflow errors negligible against the
   // bound (error_bound.hpp).
@@ -239,9 +258,16 @@ struct Staged {
     return true;
   }
 
-  // Stage 2: exact expansions from exact differences.
+  // Stage 2: exact expansions from exact differences. A lifted determinant first tries the
+  // certified double-double evaluation (double_double), which decides input that is degenerate
+  // only up to rounding; then, when every coordinate difference is a double, the stack-array
+  // routine of lifted_expansion.hpp. Every other input takes the generic Expansion class.
   static std::optional<Sign> expansion(const RawInput<N>& in) {
     if (!expansion_is_exact(in)) return std::nullopt;
+    if constexpr (LiftedDeterminant<Spec>) {
+      if (const std::optional<Sign> s = double_double(in)) return s;
+      if (const std::optional<Sign> s = lifted_expansion(in)) return s;
+    }
     Differences<Expansion, K> d;
     for (int i = 0; i < K; ++i) {
       for (int k = 0; k < 3; ++k) {
@@ -251,6 +277,83 @@ struct Staged {
     }
     if constexpr (kBaseWeight) d.w0 = Expansion(in.w[0]);
     const int s = Spec::eval(d).sign();
+    return oriented(s > 0 ? Sign::kPositive : (s < 0 ? Sign::kNegative : Sign::kZero));
+  }
+
+  // lifted_det4_sign forms the lift |d|^2 - dw itself (dw = 0 for unweighted specs): the
+  // spec's own lift must be that polynomial.
+  static constexpr bool lift_is_norm_minus_weight() {
+    if constexpr (LiftedDeterminant<Spec>) {
+      const double d[3] = {1, 2, 3};
+      return Spec::lift(d, 5.0) == (kWeighted ? 9.0 : 14.0);
+    } else {
+      return true;
+    }
+  }
+  static_assert(lift_is_norm_minus_weight(), "lifted_det4_sign assumes the lift |d|^2 - dw");
+
+  // The adaptive first step of the expansion stage for a lifted determinant: lifted_det4 in
+  // double-double arithmetic from the exact differences (TwoDiff pairs), certified when its
+  // value exceeds kDoubleDoubleConstant * mx * my * mz * L (the filter's scales, from the pairs'
+  // heads; the same window keeps every term far from underflow and overflow). Input that is
+  // co-spherical (co-orthogonal) only up to the rounding of its coordinates has a determinant
+  // of about 2^-50 of that scale product against a bound of about 2^-94, so this decides it;
+  // exactly degenerate input (value zero) goes on to the exact expansions. nullopt when the
+  // bound does not separate the value from zero or the scales are outside the window.
+  static std::optional<Sign> double_double(const RawInput<N>& in) {
+    static_assert(LiftedDeterminant<Spec>);
+    Differences<DoubleDouble, K> d;
+    for (int i = 0; i < K; ++i) {
+      for (int k = 0; k < 3; ++k)
+        d.d[i][k] = DoubleDouble::difference((*in.p[i + 1])[k], (*in.p[0])[k]);
+      if constexpr (kWeighted) d.dw[i] = DoubleDouble::difference(in.w[i + 1], in.w[0]);
+    }
+    double scale_l = 0;
+    for (int i = 0; i < K; ++i) {
+      const double h[3] = {d.d[i][0].hi, d.d[i][1].hi, d.d[i][2].hi};
+      scale_l = std::max(scale_l, dot3(h, h) + std::fabs(d.dw[i].hi));
+    }
+    double bound = kDoubleDoubleConstant * scale_l;
+    double low = kScaleHigh, high = 0;
+    for (int k = 0; k < 3; ++k) {
+      double m = std::fabs(d.d[0][k].hi);
+      for (int i = 1; i < K; ++i) m = std::max(m, std::fabs(d.d[i][k].hi));
+      bound *= m;
+      low = std::min(low, m);
+      high = std::max(high, m);
+    }
+    const bool in_window = (low >= kScaleLow) & (high <= kScaleHigh) &
+                           (scale_l >= kScaleLow * kScaleLow) &
+                           (scale_l <= kScaleHigh * kScaleHigh);
+    if (!in_window) return std::nullopt;
+    DoubleDouble l[4];
+    for (int i = 0; i < 4; ++i) l[i] = Spec::lift(d.d[i], d.dw[i]);
+    // |lo| <= u |hi|: hi carries the sign, and the margin of kDoubleDoubleConstant covers lo.
+    const double value = lifted_det4(d.d, l).hi;
+    if (std::fabs(value) > bound) return oriented(value > 0 ? Sign::kPositive : Sign::kNegative);
+    return std::nullopt;
+  }
+
+  // The lifted determinant on stack arrays when every coordinate difference is exact in double
+  // (the TwoDiff tails are zero: Sterbenz's lemma for nearby points); nullopt otherwise. Weight
+  // differences may have two components. The caller has checked expansion_is_exact.
+  static std::optional<Sign> lifted_expansion(const RawInput<N>& in) {
+    static_assert(LiftedDeterminant<Spec> && K == 4, "a lifted 4x4 determinant");
+    double p[4][3];
+    double dw[4][2] = {};
+    bool inexact = false;
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        double tail;
+        two_diff((*in.p[i + 1])[k], (*in.p[0])[k], p[i][k], tail);
+        inexact |= tail != 0;
+      }
+    }
+    if (inexact) return std::nullopt;
+    if constexpr (kWeighted) {
+      for (int i = 0; i < 4; ++i) two_diff(in.w[i + 1], in.w[0], dw[i][1], dw[i][0]);
+    }
+    const int s = lifted_det4_sign(p, dw);
     return oriented(s > 0 ? Sign::kPositive : (s < 0 ? Sign::kNegative : Sign::kZero));
   }
 

@@ -13,7 +13,13 @@
 //                 (two_diff). Expansions grow only as far as the input needs: for differences
 //                 that happen to be exact they stay one component long. Exact whenever no
 //                 intermediate can underflow or overflow, which is checked on the input's
-//                 exponents before this stage is entered;
+//                 exponents before this stage is entered. For insphere and the 5-point power
+//                 test the stage is adaptive (Shewchuk's sense): the determinant in
+//                 double-double arithmetic from the exact differences, with a semi-static
+//                 error bound derived like the filter's, decides input that is co-spherical
+//                 (co-orthogonal) only up to rounding; exactly degenerate input goes on to
+//                 the exact expansions, on fixed-size stack arrays when every coordinate
+//                 difference is a double;
 //   3. exact      the same polynomial over GMP integers (inputs scaled by a common power of
 //                 two, so the conversion from double is exact). Reached only by inputs whose
 //                 magnitudes would underflow or overflow the expansions (e.g. 1e-200, 1e+200);
