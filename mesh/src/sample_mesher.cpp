@@ -121,6 +121,14 @@ struct Sample {
   skin::MixedCell cell;  // its patch: a start for walks near it
 };
 
+// The long-edge shortcut (Algorithm 4.3): a triangle's circumradius is at least half its
+// longest edge, so one with a squared edge length above (2 limit)^2 has no circumradius below
+// limit (with a relative margin of 1e-9 for the rounding of the lengths).
+bool has_long_edge(double ab2, double bc2, double ac2, double limit) {
+  const double l2 = 4 * limit * limit * (1 + 1e-9);
+  return ab2 > l2 || bc2 > l2 || ac2 > l2;
+}
+
 // Circumcentre of a triangle in space.
 Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
   const Vec3 ab = b - a, ac = c - a;
@@ -155,7 +163,7 @@ class Mesher {
   bool insert(const Point3& p, std::uint32_t component, std::uint32_t near,
               skin::MixedCell hint_cell = {});
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
-                  Point3* z) const;
+                  Point3* z, double* circumradius = nullptr) const;
   void mark_star(std::uint32_t v, bool after_insert);
   void add_candidate(const Tri& t);
   void remove_candidate(const Tri& t);
@@ -262,21 +270,17 @@ void Mesher::push_edges(const Tri& t) {
 // Facet i of cell c is the triangle t: is it restricted (its Voronoi edge meets the skin at a
 // point z with |o - z| < eps^2/2 rho_t) with a circumradius below radius_factor rho_t?
 bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
-                        Point3* z) const {
+                        Point3* z, double* circumradius) const {
   const Point3 &a = samples_[t[0]].p, &b = samples_[t[1]].p, &cc = samples_[t[2]].p;
   const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
   const double reach = 2 * e_ / (1 - e_) * rho;
-  // The long-edge shortcut (Algorithm 4.3): R is at least half the longest edge, so an edge
-  // longer than twice the admissible radius rejects the triangle before any construction.
-  // Most facets of a new vertex's star reach across the body and go here.
-  {
-    const double limit = 2 * std::min(radius_factor * rho, reach);
-    const double l2 = limit * limit * (1 + 1e-9);
-    if (squared_distance(a, b) > l2 || squared_distance(b, cc) > l2 || squared_distance(a, cc) > l2)
-      return false;
-  }
+  // Most facets of a new vertex's star reach across the body: rejected before any construction.
+  if (has_long_edge(squared_distance(a, b), squared_distance(b, cc), squared_distance(a, cc),
+                    std::min(radius_factor * rho, reach)))
+    return false;
   const Point3 o = circumcentre(a, b, cc);
   const double R = norm(o - a);
+  if (circumradius) *circumradius = R;
   if (!(R < radius_factor * rho)) return false;
   // Only the part of the Voronoi edge near o can hold the witness: within eps^2/2 rho of o for
   // a candidate (Lemma 4.2.2), within 2 eps/(1-eps) rho of the vertices for the output
@@ -506,10 +510,9 @@ bool Mesher::facet_triangle(d::CellId c, int i, Tri* t) const {
 template <class F>
 void Mesher::output_test(d::CellId c, int i, const Tri& t, F&& f) const {
   Point3 z;
-  if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z)) return;
-  const Point3 o = circumcentre(samples_[t[0]].p, samples_[t[1]].p, samples_[t[2]].p);
-  const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
-  f(t, z, norm(o - samples_[t[0]].p), rho);
+  double R = 0;
+  if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z, &R)) return;
+  f(t, z, R, std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho}));
 }
 
 // output_test on every triangle of the samples' Delaunay triangulation. Each cell's vertices
@@ -548,9 +551,9 @@ void Mesher::extract(F&& f) const {
       const auto x = static_cast<std::size_t>(fv[0]), y = static_cast<std::size_t>(fv[1]),
                  w = static_cast<std::size_t>(fv[2]);
       if (any_virtual && (!s[x] || !s[y] || !s[w])) continue;
-      const double limit = 2 * reach_factor * std::min({s[x]->rho, s[y]->rho, s[w]->rho});
-      const double l2 = limit * limit * (1 + 1e-9);
-      if (d2[x][y] > l2 || d2[y][w] > l2 || d2[x][w] > l2) continue;
+      if (has_long_edge(d2[x][y], d2[y][w], d2[x][w],
+                        reach_factor * std::min({s[x]->rho, s[y]->rho, s[w]->rho})))
+        continue;
       output_test(c, i, sorted(id[x], id[y], id[w]), f);
     }
   }
