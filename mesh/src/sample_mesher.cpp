@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "flat_hash.hpp"
+#include "incidence_lists.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 
 namespace skinmesh::mesh {
@@ -177,7 +178,7 @@ class Mesher {
   template <class F>
   void extract(F&& f) const;
   template <class F>
-  void extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& old, F&& f);
+  void extract_around(std::uint32_t first, std::vector<Tri>& old, F&& f);
   void progress();
   void release_front();
 
@@ -187,12 +188,13 @@ class Mesher {
   d::RegularTriangulation dt_;
   std::vector<Sample> samples_;
   SampleGrid grid_;
-  std::vector<std::vector<Tri>> incident_;  // candidate triangles at each sample
+  detail::IncidenceLists incident_;  // candidate triangles at each sample
   detail::FlatMap<Tri, char, TriHash> candidates_;
   std::deque<std::pair<std::uint32_t, std::uint32_t>> front_;
-  // Scratch of mark_star, kept to reuse its storage.
+  // Scratch of mark_star and process, kept to reuse its storage.
   std::vector<d::CellId> star_;
   std::vector<Tri> dead_;
+  std::vector<Tri> tris_;  // process()'s candidates at the edge
   // When set, the triangles insertions destroy whose vertices are all below destroyed_below_
   // (the ones an extraction before them may have kept).
   std::vector<Tri>* destroyed_log_ = nullptr;
@@ -246,17 +248,18 @@ Vec3 Mesher::oriented_normal(const Tri& t) const {
 
 void Mesher::add_candidate(const Tri& t) {
   if (!candidates_.emplace(t).second) return;
-  for (const std::uint32_t v : t) incident_[v].push_back(t);
+  incident_.push(t[0], {t[1], t[2]});
+  incident_.push(t[1], {t[0], t[2]});
+  incident_.push(t[2], {t[0], t[1]});
   ++stats_.candidates;
   push_edges(t);
 }
 
 void Mesher::remove_candidate(const Tri& t) {
   if (!candidates_.erase(t)) return;
-  for (const std::uint32_t v : t) {
-    auto& list = incident_[v];
-    list.erase(std::remove(list.begin(), list.end(), t), list.end());
-  }
+  incident_.erase(t[0], {t[1], t[2]});
+  incident_.erase(t[1], {t[0], t[2]});
+  incident_.erase(t[2], {t[0], t[1]});
   ++stats_.stale;
   push_edges(t);
 }
@@ -389,7 +392,7 @@ bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near
   const std::uint32_t index = dt_.insert(WeightedPoint{p, 0}, hint);
   samples_.push_back(s);
   grid_.add(p, index);
-  incident_.emplace_back();
+  incident_.add_list();
   if (index != samples_.size() - 1) throw std::logic_error("sample mesher: index mismatch");
   ++stats_.samples;
   if (dt_.state(index) != d::RegularTriangulation::State::kVertex) return true;
@@ -401,9 +404,10 @@ bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near
 // degrees. The new point goes across ab from the candidates (§4.4.2).
 void Mesher::process(std::uint32_t a, std::uint32_t b) {
   ++stats_.front_edges;
-  std::vector<Tri> tris;
-  for (const Tri& t : incident_[a]) {
-    if (t[0] == b || t[1] == b || t[2] == b) tris.push_back(t);
+  std::vector<Tri>& tris = tris_;
+  tris.clear();
+  for (const detail::IncidenceLists::Entry& e : incident_.at(a)) {
+    if (e.u == b || e.w == b) tris.push_back(sorted(a, e.u, e.w));
   }
   if (tris.empty()) return;
   if (tris.size() == 2 && dot(oriented_normal(tris[0]), oriented_normal(tris[1])) >= 0) return;
@@ -483,6 +487,7 @@ void Mesher::release_front() {
   front_ = {};
   star_ = {};
   dead_ = {};
+  tris_ = {};
 }
 
 void Mesher::progress() {
@@ -563,15 +568,15 @@ void Mesher::extract(F&& f) const {
 // new sample), each once. These are the facets of every cell made since sample `first` was
 // inserted (a cell is made in a new vertex's star), so every other triangle has both its
 // cells, hence its Voronoi edge, unchanged since then. A triangle with a new vertex is taken
-// in the star of its least new vertex u, from the smaller of its two cells (both contain u);
-// one with none (the facet opposite v of a cell whose only new vertex is v) is taken once
-// through a set, and added to `old`: the older triangles whose verdict may have changed.
+// in the star of its least new vertex u, from the smaller of its two cells (both contain u).
+// One with none is the facet opposite v of a cell whose only new vertex is v; its other cell
+// is in the star of its fourth vertex w too when w is new, and it is taken from the star of
+// the smaller of v and w. It is added to `old`: the older triangles whose verdict may have
+// changed (no set: each is appended once, in the order of the tests).
 template <class F>
-void Mesher::extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriHash>& old,
-                            F&& f) {
+void Mesher::extract_around(std::uint32_t first, std::vector<Tri>& old, F&& f) {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
-  detail::FlatMap<Tri, char, TriHash> seen;  // `old` may also hold destroyed ones, re-made
   for (std::uint32_t v = first; v < samples_.size(); ++v) {
     if (dt_.state(v) != d::RegularTriangulation::State::kVertex) continue;
     const d::VertexId vv = d::RegularTriangulation::vertex_of(v);
@@ -583,8 +588,13 @@ void Mesher::extract_around(std::uint32_t first, detail::FlatMap<Tri, char, TriH
         Tri t;
         if (!facet_triangle(c, i, &t)) continue;
         if (i == iv) {
-          if (t[2] >= first || !seen.emplace(t).second) continue;  // sorted: t[2] is the largest
-          old.emplace(t);
+          if (t[2] >= first) continue;  // sorted: t[2] is the largest; a new vertex takes it
+          const d::CellId nb = tds.neighbour(c, i);
+          const d::VertexId w = tds.vertex(nb, tds.mirror_index(c, i));
+          if (is_sample_vertex(w) && d::RegularTriangulation::index_of(w) >= first &&
+              d::RegularTriangulation::index_of(w) < v)
+            continue;  // taken in w's star
+          old.push_back(t);
         } else {
           std::uint32_t least_new = v;
           for (const std::uint32_t u : t) {
@@ -681,11 +691,16 @@ SampleResult Mesher::run() {
     destroyed_log_ = nullptr;
     stats_.gap_points += inserted;
     if (samples_.size() == first) break;  // nothing changed
-    detail::FlatMap<Tri, char, TriHash> stale;
-    for (const Tri& t : destroyed) stale.emplace(t);
+    // The triangles whose verdict may have changed, as a sorted list (a hash set of them was
+    // the peak of memory: 32 bytes a triangle against 12).
+    std::vector<Tri>& stale = destroyed;
     std::vector<Restricted> fresh;
     extract_around(first, stale, visit(fresh));
-    std::erase_if(found, [&](const Restricted& r) { return stale.contains(r.t); });
+    std::sort(stale.begin(), stale.end());
+    stale.erase(std::unique(stale.begin(), stale.end()), stale.end());
+    std::erase_if(found, [&](const Restricted& r) {
+      return std::binary_search(stale.begin(), stale.end(), r.t);
+    });
     found.insert(found.end(), fresh.begin(), fresh.end());
   }
   // A canonical order: the triangles by their sample indices, whatever the cell ids.
