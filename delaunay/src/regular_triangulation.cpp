@@ -29,10 +29,16 @@ std::uint64_t next_random(std::uint64_t& s) {
 RegularTriangulation::RegularTriangulation(TriangulationOptions options)
     : options_(options), rng_state_(options.seed ^ 0x5eed5eed5eed5eedULL) {
   if (options_.locator == Locator::kDag) tds_.keep_history(true);
-  if (options_.record_cavity && options_.insertion != Insertion::kCavity) {
+  set_cavity_record(options_.record_cavity);
+  for (std::uint32_t v = 1; v < kFirstSphereVertex; ++v) tds_.add_vertex();
+}
+
+void RegularTriangulation::set_cavity_record(CavityRecord r) {
+  if (r != CavityRecord::kNone && options_.insertion != Insertion::kCavity) {
     throw std::invalid_argument("RegularTriangulation: record_cavity needs Insertion::kCavity");
   }
-  for (std::uint32_t v = 1; v < kFirstSphereVertex; ++v) tds_.add_vertex();
+  options_.record_cavity = r;
+  destroyed_.clear();
 }
 
 void RegularTriangulation::insert_all(std::span<const WeightedPoint> spheres) {
@@ -464,9 +470,12 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
       const CellId n = tds_.neighbour(r, i);
       if (visit_[n.value] != in) {
         boundary_.push_back({r, i});
-      } else if (options_.record_cavity && r.value < n.value) {
+      } else if (options_.record_cavity != CavityRecord::kNone && r.value < n.value) {
+        const bool marked = tds_.facet_marked(r, i);
+        if (!marked && options_.record_cavity == CavityRecord::kMarked) continue;
         const auto& f = kFacetVertex[at(i)];
-        destroyed_.push_back({tds_.vertex(r, f[0]), tds_.vertex(r, f[1]), tds_.vertex(r, f[2])});
+        destroyed_.push_back(
+            {{tds_.vertex(r, f[0]), tds_.vertex(r, f[1]), tds_.vertex(r, f[2])}, marked});
       }
     }
   }

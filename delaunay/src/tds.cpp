@@ -201,6 +201,7 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
     } else {
       const auto [d, j] = outside[l.b];
       link(ids[l.a], l.i, d, j);
+      if (facet_marked(d, j)) set_mark(ids[l.a], l.i, true);
     }
   }
   for (const VertexId v : old_vertices) vertex_cell_[v.value] = kNoCell;
@@ -227,12 +228,13 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
     int facet;
     CellId outside;
     int mirror;
+    bool marked;
   };
   thread_local std::vector<Boundary> boundary;
   boundary.clear();
   for (const Facet& f : facets) {
     Boundary b{cells_[f.cell.value].v, f.index, neighbour(f.cell, f.index),
-               mirror_index(f.cell, f.index)};
+               mirror_index(f.cell, f.index), facet_marked(f.cell, f.index)};
     b.v[at(f.index)] = p;
     boundary.push_back(b);
   }
@@ -250,6 +252,7 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
     created.push_back(c);
     set_neighbour(c, b.facet, b.outside, b.mirror);
     set_neighbour(b.outside, b.mirror, c, b.facet);
+    if (b.marked) set_mark(c, b.facet, true);
     for (int j = 0; j < 4; ++j) {
       vertex_cell_[b.v[at(j)].value] = c;
       if (j == b.facet) continue;
@@ -310,6 +313,7 @@ void Tds3::raise_dimension(VertexId top, VertexId bottom, VertexId p) {
   vertex_cell_[bottom.value] = kNoCell;
   for (std::uint32_t k = 0; k < cells_.size(); ++k) {
     if (!live_[k]) continue;
+    live_[k] = 1;  // no marks survive the renaming
     const int ib = index_of(CellId{k}, bottom);
     if (ib >= 0) cells_[k].v[at(ib)] = kInfiniteVertex;
     for (const VertexId v : cells_[k].v) vertex_cell_[v.value] = CellId{k};
@@ -560,6 +564,8 @@ bool Tds3::is_valid(std::string* why) const {
       if (a.v != b.v) return bad(c, "facet " + std::to_string(i) + " differs from its mirror");
       if (a.odd == b.odd)
         return bad(c, "facet " + std::to_string(i) + " has the same orientation on both sides");
+      if (facet_marked(CellId{c}, i) != facet_marked(d, j))
+        return bad(c, "facet " + std::to_string(i) + " is marked on one side only");
     }
   }
   if (live != live_cells_) return bad(0, "live cell count is off");

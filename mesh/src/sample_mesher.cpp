@@ -49,11 +49,6 @@ struct Tri : std::array<std::uint32_t, 3> {
   }
 };
 
-struct TriHash {
-  std::uint64_t operator()(const Tri& t) const {
-    return detail::mix64((std::uint64_t{t[0]} << 32 | t[1]) ^ detail::mix64(t[2]));
-  }
-};
 struct U64Hash {
   std::uint64_t operator()(std::uint64_t k) const { return detail::mix64(k); }
 };
@@ -139,12 +134,13 @@ Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
   return a + off;
 }
 
-// The samples' Delaunay triangulation reports the triangles each insertion destroyed:
-// mark_star drops the candidates among them.
+// The candidates are the marked facets of the samples' Delaunay triangulation, which reports
+// the marked triangles each insertion destroyed: mark_star drops them (the gap rounds ask for
+// all destroyed triangles).
 d::TriangulationOptions triangulation_options() {
   d::TriangulationOptions o;
   o.insertion = d::Insertion::kCavity;
-  o.record_cavity = true;
+  o.record_cavity = d::CavityRecord::kMarked;
   return o;
 }
 
@@ -166,7 +162,7 @@ class Mesher {
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
                   Point3* z, double* circumradius = nullptr) const;
   void mark_star(std::uint32_t v, bool after_insert);
-  void add_candidate(const Tri& t);
+  void add_candidate(d::CellId c, int i, const Tri& t);
   void remove_candidate(const Tri& t);
   void push_edges(const Tri& t);
   void process(std::uint32_t a, std::uint32_t b);
@@ -189,7 +185,9 @@ class Mesher {
   std::vector<Sample> samples_;
   SampleGrid grid_;
   detail::IncidenceLists incident_;  // candidate triangles at each sample
-  detail::FlatMap<Tri, char, TriHash> candidates_;
+  // The candidate triangles are the marked facets of dt_ (a triangle destroyed is no longer
+  // one); their number:
+  std::size_t candidate_count_ = 0;
   std::deque<std::pair<std::uint32_t, std::uint32_t>> front_;
   // Scratch of mark_star and process, kept to reuse its storage.
   std::vector<d::CellId> star_;
@@ -246,8 +244,10 @@ Vec3 Mesher::oriented_normal(const Tri& t) const {
   return l > 0 ? n / l : n;
 }
 
-void Mesher::add_candidate(const Tri& t) {
-  if (!candidates_.emplace(t).second) return;
+// Facet i of cell c, the triangle t, is not a candidate yet.
+void Mesher::add_candidate(d::CellId c, int i, const Tri& t) {
+  dt_.mark_facet(c, i, true);
+  ++candidate_count_;
   incident_.push(t[0], {t[1], t[2]});
   incident_.push(t[1], {t[0], t[2]});
   incident_.push(t[2], {t[0], t[1]});
@@ -255,8 +255,9 @@ void Mesher::add_candidate(const Tri& t) {
   push_edges(t);
 }
 
+// t was a candidate, destroyed by the last insertion.
 void Mesher::remove_candidate(const Tri& t) {
-  if (!candidates_.erase(t)) return;
+  --candidate_count_;
   incident_.erase(t[0], {t[1], t[2]});
   incident_.erase(t[1], {t[0], t[2]});
   incident_.erase(t[2], {t[0], t[1]});
@@ -337,20 +338,20 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   std::vector<Tri>& dead = dead_;
   dead.clear();
   if (after_insert) {
+    // The marked ones were candidates (sample triangles); the others come only for the log.
     for (const auto& f : dt_.destroyed_facets()) {
-      if (!is_sample_vertex(f[0]) || !is_sample_vertex(f[1]) || !is_sample_vertex(f[2])) continue;
-      dead.push_back(sorted(d::RegularTriangulation::index_of(f[0]),
-                            d::RegularTriangulation::index_of(f[1]),
-                            d::RegularTriangulation::index_of(f[2])));
+      const auto& fv = f.v;
+      if (!is_sample_vertex(fv[0]) || !is_sample_vertex(fv[1]) || !is_sample_vertex(fv[2]))
+        continue;
+      const Tri t = sorted(d::RegularTriangulation::index_of(fv[0]),
+                           d::RegularTriangulation::index_of(fv[1]),
+                           d::RegularTriangulation::index_of(fv[2]));
+      if (destroyed_log_ && t[2] < destroyed_below_) destroyed_log_->push_back(t);
+      if (f.marked) dead.push_back(t);
     }
   }
   tds.incident_cells(vv, star_);
   const std::vector<d::CellId>& star = star_;
-  if (destroyed_log_) {
-    for (const Tri& t : dead) {
-      if (t[2] < destroyed_below_) destroyed_log_->push_back(t);
-    }
-  }
   for (const Tri& t : dead) remove_candidate(t);
   // The facets containing v: in each star cell, the three facets other than the one opposite
   // v; each is shared by two star cells, taken from the one with the smaller id.
@@ -362,9 +363,9 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       if (nb.value < c.value) continue;
       Tri t;
       if (!facet_triangle(c, i, &t)) continue;
-      if (!after_insert && candidates_.contains(t)) continue;
+      if (!after_insert && dt_.facet_marked(c, i)) continue;
       ++stats_.restricted_tests;
-      if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(t);
+      if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(c, i, t);
     }
   }
 }
@@ -481,7 +482,7 @@ void Mesher::seed(const skin::SkinComponent& c, std::uint32_t index) {
 // Frees the triangulation and the front's structures (for the output's memory).
 void Mesher::release_front() {
   dt_ = d::RegularTriangulation(triangulation_options());
-  candidates_ = {};
+  candidate_count_ = 0;
   incident_ = {};
   grid_ = {};
   front_ = {};
@@ -495,7 +496,7 @@ void Mesher::progress() {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_progress_ < std::chrono::seconds(3)) return;
   last_progress_ = now;
-  std::cerr << "skin-mesh: " << samples_.size() << " samples, " << candidates_.size()
+  std::cerr << "skin-mesh: " << samples_.size() << " samples, " << candidate_count_
             << " candidate triangles, front " << front_.size() << "\n";
 }
 
@@ -663,7 +664,7 @@ SampleResult Mesher::run() {
       if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
     };
   };
-  found.reserve(candidates_.size() + candidates_.size() / 8);  // about the output's size
+  found.reserve(candidate_count_ + candidate_count_ / 8);  // about the output's size
   extract(visit(found));
   const auto t1x = clock::now();
   // Later rounds re-test only the triangles of the cells the round made: a triangle that the
@@ -671,6 +672,7 @@ SampleResult Mesher::run() {
   // other one has both cells, hence its Voronoi edge and its verdict, unchanged.
   std::size_t rounds = 0;
   std::vector<Tri> destroyed;
+  if (!gaps.empty()) dt_.set_cavity_record(d::CavityRecord::kAll);
   for (; !gaps.empty() && rounds < 32; ++rounds) {
     const auto first = static_cast<std::uint32_t>(samples_.size());
     destroyed.clear();

@@ -76,6 +76,10 @@ enum class Locator { kWalk, kDag };
 //            conflict are re-coned exactly as in kCavity (counted as a fallback).
 enum class Insertion { kCavity, kFlips };
 
+// Which destroyed triangles insert() reports (destroyed_facets()): none, only those whose
+// facet was marked (Tds3 facet marks, mark_facet()), or all.
+enum class CavityRecord { kNone, kMarked, kAll };
+
 struct TriangulationOptions {
   Locator locator = Locator::kWalk;
   InsertionOrder order = InsertionOrder::kBrioHilbert;
@@ -83,8 +87,8 @@ struct TriangulationOptions {
   Insertion insertion = Insertion::kCavity;
   // Keep the triangles that each insert() destroyed (destroyed_facets()); only with
   // Insertion::kCavity, where they are the inner facets of one conflict region (the
-  // constructor refuses kFlips).
-  bool record_cavity = false;
+  // constructor refuses kFlips). set_cavity_record() changes it later.
+  CavityRecord record_cavity = CavityRecord::kNone;
 };
 
 struct TriangulationStats {
@@ -120,9 +124,21 @@ class RegularTriangulation {
   std::uint32_t insert(const WeightedPoint& sphere, std::optional<CellId> hint = std::nullopt);
   // With options.record_cavity: the triangles the last insert() (or raise_weight()) destroyed,
   // the facets shared by two cells of its conflict region, each once with its vertices in
-  // kFacetVertex order (empty when it removed no cell: a redundant sphere, a dimension
-  // raise). Every other triangle of the triangulation before the insertion is still one.
-  const std::vector<std::array<VertexId, 3>>& destroyed_facets() const { return destroyed_; }
+  // kFacetVertex order and whether it was marked (empty when it removed no cell: a redundant
+  // sphere, a dimension raise); with CavityRecord::kMarked only the marked ones. Every other
+  // triangle of the triangulation before the insertion is still one.
+  struct DestroyedFacet {
+    std::array<VertexId, 3> v;
+    bool marked;
+  };
+  const std::vector<DestroyedFacet>& destroyed_facets() const { return destroyed_; }
+  void set_cavity_record(CavityRecord r);
+
+  // Facet marks (Tds3::facet_marked): a bit per triangle for the caller, on both sides of the
+  // facet. A triangle that an operation (insertion, flip, weight change, undo) keeps keeps
+  // its mark; one that it makes, or makes again, is unmarked; a dimension raise clears all.
+  bool facet_marked(CellId c, int i) const { return tds_.facet_marked(c, i); }
+  void mark_facet(CellId c, int i, bool on) { tds_.mark_facet(c, i, on); }
 
   // ---- access -------------------------------------------------------------------------------
   const Tds3& tds() const { return tds_; }
@@ -247,7 +263,7 @@ class RegularTriangulation {
   std::vector<CellId> region_, created_;
   std::vector<Tds3::Facet> boundary_;
   std::vector<VertexId> touched_;
-  std::vector<std::array<VertexId, 3>> destroyed_;  // options_.record_cavity
+  std::vector<DestroyedFacet> destroyed_;  // options_.record_cavity
 };
 
 }  // namespace skinmesh::delaunay

@@ -187,8 +187,22 @@ class Tds3 {
   // The cells that replaced dead cell c (empty for a live cell).
   std::span<const CellId> children(CellId c) const;
 
+  // ---- facet marks --------------------------------------------------------------------------
+  // One bit per facet for the caller (the surface mesher marks its candidate triangles: one
+  // look at a cell it already holds instead of a hash probe per destroyed triangle). A mark
+  // is set and cleared on both sides of the facet, and lives in the cell's live byte, so it
+  // costs no memory. cone() and replace() carry the marks of the boundary facets they keep
+  // over to the new cells; every facet they make is unmarked, as are all facets after
+  // raise_dimension(). A dead cell has no marks.
+  bool facet_marked(CellId c, int i) const { return (live_[c.value] >> (4 + i)) & 1u; }
+  void mark_facet(CellId c, int i, bool on) {
+    set_mark(c, i, on);
+    set_mark(neighbour(c, i), mirror_index(c, i), on);
+  }
+
   // ---- checking -----------------------------------------------------------------------------
-  // The combinatorial validity above; on failure `why` (if given) says what and where.
+  // The combinatorial validity above (facet marks the same on both sides included); on
+  // failure `why` (if given) says what and where.
   bool is_valid(std::string* why = nullptr) const;
   // Numbers of live vertices (with a cell), edges, triangles and cells (including infinite).
   std::array<std::size_t, 4> face_counts() const;
@@ -208,6 +222,11 @@ class Tds3 {
  private:
   CellId allocate_cell();
   void kill_cell(CellId c);
+  // live_[c]: bit 0 live, bit 4 + i the mark of facet i.
+  void set_mark(CellId c, int i, bool on) {
+    const auto bit = static_cast<unsigned char>(1u << (4 + i));
+    live_[c.value] = static_cast<unsigned char>(on ? live_[c.value] | bit : live_[c.value] & ~bit);
+  }
   void set_neighbour(CellId c, int i, CellId d, int j) {
     cells_[c.value].n[static_cast<std::size_t>(i)] = (d.value << 2) | static_cast<std::uint32_t>(j);
   }
@@ -221,7 +240,7 @@ class Tds3 {
   std::vector<EdgeSlot> edge_table_;
 
   PodVector<Cell> cells_;  // grows by realloc: no copy peak (pod_vector.hpp)
-  PodVector<unsigned char> live_;
+  PodVector<unsigned char> live_;  // bit 0: live; bits 4-7: facet marks
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
   std::size_t live_cells_ = 0;
