@@ -160,7 +160,7 @@ class Mesher {
   bool insert(const Point3& p, std::uint32_t component, std::uint32_t near,
               skin::MixedCell hint_cell = {});
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
-                  Point3* z, double* circumradius = nullptr) const;
+                  Crossing* z, double* circumradius = nullptr) const;
   void mark_star(std::uint32_t v, bool after_insert);
   void add_candidate(d::CellId c, int i, const Tri& t);
   void remove_candidate(const Tri& t);
@@ -274,7 +274,7 @@ void Mesher::push_edges(const Tri& t) {
 // Facet i of cell c is the triangle t: is it restricted (its Voronoi edge meets the skin at a
 // point z with |o - z| < eps^2/2 rho_t) with a circumradius below radius_factor rho_t?
 bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
-                        Point3* z, double* circumradius) const {
+                        Crossing* z, double* circumradius) const {
   const Point3 &a = samples_[t[0]].p, &b = samples_[t[1]].p, &cc = samples_[t[2]].p;
   const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
   const double reach = 2 * e_ / (1 - e_) * rho;
@@ -324,7 +324,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   }
   if (!best || (near_o && !(best_d < e_ * e_ / 2 * rho))) return false;
   if (!(norm(best->point - a) <= reach)) return false;
-  if (z) *z = best->point;
+  if (z) *z = *best;
   return true;
 }
 
@@ -512,10 +512,11 @@ bool Mesher::facet_triangle(d::CellId c, int i, Tri* t) const {
 }
 
 // Calls f(t, z, R, rho_t) when facet i of cell c, the triangle t, is restricted Delaunay: its
-// Voronoi edge meets the skin; z is the crossing nearest its circumcentre, R its circumradius.
+// Voronoi edge meets the skin; z is the crossing nearest its circumcentre (with its patch),
+// R its circumradius.
 template <class F>
 void Mesher::output_test(d::CellId c, int i, const Tri& t, F&& f) const {
-  Point3 z;
+  Crossing z;
   double R = 0;
   if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z, &R)) return;
   f(t, z, R, std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho}));
@@ -656,8 +657,10 @@ SampleResult Mesher::run() {
   std::vector<Restricted> found;
   std::vector<std::pair<Point3, std::uint32_t>> gaps;
   auto visit = [&](std::vector<Restricted>& into) {
-    return [&](const Tri& t, const Point3& z, double R, double rho) {
-      const Vec3 nz = sk_.gradient_in(sk_.locate(z, samples_[t[0]].cell), z);
+    return [&](const Tri& t, const Crossing& zc, double R, double rho) {
+      // The crossing's own patch: no point location (it was 1% of the run, perf on 1t7i).
+      const Point3& z = zc.point;
+      const Vec3 nz = sk_.gradient_in(zc.cell, z);
       const Point3& a = samples_[t[0]].p;
       const Vec3 fn = cross(samples_[t[1]].p - a, samples_[t[2]].p - a);
       into.push_back({t, dot(fn, nz) < 0});
@@ -741,7 +744,7 @@ SampleResult Mesher::run() {
     m.normals[k] = s.n;
     m.rho[k] = s.rho;
     m.component[k] = s.component;
-    m.atom[k] = sk_.nearest_sphere(s.p);
+    m.atom[k] = sk_.nearest_sphere(s.p, s.cell);
   }
   samples_ = {};
   m.triangles.reserve(faces.size());

@@ -591,8 +591,10 @@ std::uint32_t Skin::power_nearest(const Point3& x, std::uint32_t start) const {
 
 std::uint32_t Skin::body_component(const Point3& x) const { return body_component_near(x, {}); }
 
-std::uint32_t Skin::nearest_sphere(const Point3& x) const {
-  const MixedCell c = locate(x);
+std::uint32_t Skin::nearest_sphere(const Point3& x) const { return nearest_sphere(x, {}); }
+
+std::uint32_t Skin::nearest_sphere(const Point3& x, MixedCell hint) const {
+  const MixedCell c = locate(x, hint);
   return c.valid() ? power_nearest(x, cell_spheres(c)[0]) : kNone;
 }
 

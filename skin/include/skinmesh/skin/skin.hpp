@@ -229,6 +229,9 @@ class Skin {
   // The sphere nearest to x in power distance (for a point of the skin: the atom it belongs
   // to), kNone without spheres or for a non-finite x.
   std::uint32_t nearest_sphere(const Point3& x) const;
+  // The same with the point location started at `hint` (a patch at or next to x): the
+  // surface mesher asks once per output vertex and knows each vertex's patch.
+  std::uint32_t nearest_sphere(const Point3& x, MixedCell hint) const;
 
   std::size_t bytes() const;
   SkinStats stats() const;
