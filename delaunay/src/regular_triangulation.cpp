@@ -79,6 +79,7 @@ std::uint32_t RegularTriangulation::insert(const WeightedPoint& sphere,
   state_.push_back(State::kPending);
   tds_.add_vertex();
   destroyed_.clear();
+  created_.clear();
   insert_index(index, hint);
   return index;
 }

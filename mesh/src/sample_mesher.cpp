@@ -10,6 +10,7 @@
 #include <deque>
 #include <iostream>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <tuple>
 
@@ -350,8 +351,13 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       if (f.marked) dead.push_back(t);
     }
   }
-  tds.incident_cells(vv, star_);
-  const std::vector<d::CellId>& star = star_;
+  // Right after a cavity insertion v's star is the set of cells it made (no walk: the walk
+  // was 5% of the run, perf on 1t7i).
+  std::span<const d::CellId> star = dt_.created_cells();
+  if (!after_insert || star.empty()) {
+    tds.incident_cells(vv, star_);
+    star = star_;
+  }
   for (const Tri& t : dead) remove_candidate(t);
   // The facets containing v: in each star cell, the three facets other than the one opposite
   // v; each is shared by two star cells, taken from the one with the smaller id.

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Facet marks and the destroyed-triangle report of insertion, against snapshots: before each
-// insertion every triangle of the triangulation is listed (sorted vertex triples); after it,
-// the destroyed ones are exactly those listed before and gone after, each reported once, and
-// a mark survives exactly on the marked triangles that remain.
+// Facet marks, the destroyed-triangle report and the made cells of insertion, against
+// snapshots: before each insertion every triangle of the triangulation is listed (sorted
+// vertex triples); after it, the destroyed ones are exactly those listed before and gone
+// after, each reported once, and a mark survives exactly on the marked triangles that remain.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -176,6 +176,32 @@ TEST(FacetMarks, FlipInsertionKeepsTheMarksOfSurvivingTriangles) {
     kept += expect.size();
   }
   EXPECT_GT(kept, 1000u);
+}
+
+// created_cells() after a cavity insertion is the new vertex's star, as the walk finds it.
+TEST(FacetMarks, CreatedCellsAreTheNewVertexsStar) {
+  std::mt19937_64 rng(test::test_seed());
+  for (int family = 0; family < 3; ++family) {
+    RegularTriangulation t;
+    std::size_t checked = 0;
+    for (const WeightedPoint& p : test_points(rng, family, 300)) {
+      const bool was_3d = t.dimension() == 3;
+      const std::uint32_t i = t.insert(p);
+      const auto made = t.created_cells();
+      std::vector<CellId> got(made.begin(), made.end());
+      std::sort(got.begin(), got.end());
+      if (t.state(i) != RegularTriangulation::State::kVertex) {
+        EXPECT_TRUE(got.empty());  // a repeated grid point: nothing made
+        continue;
+      }
+      if (!was_3d) continue;
+      std::vector<CellId> star = t.tds().incident_cells(RegularTriangulation::vertex_of(i));
+      std::sort(star.begin(), star.end());
+      EXPECT_EQ(got, star) << "family " << family << " point " << i;
+      ++checked;
+    }
+    EXPECT_GT(checked, 100u);
+  }
 }
 
 TEST(FacetMarks, RecordingNeedsCavityInsertion) {

@@ -132,6 +132,11 @@ class RegularTriangulation {
     bool marked;
   };
   const std::vector<DestroyedFacet>& destroyed_facets() const { return destroyed_; }
+  // The cells the last insert() made by re-coning a conflict region: then every cell that
+  // holds the new vertex, its star (always with Insertion::kCavity once the triangulation is
+  // three-dimensional). Empty when it made its cells otherwise (flips, a raise of the
+  // dimension) or none (a redundant sphere).
+  std::span<const CellId> created_cells() const { return created_; }
   void set_cavity_record(CavityRecord r);
 
   // Facet marks (Tds3::facet_marked): a bit per triangle for the caller, on both sides of the
