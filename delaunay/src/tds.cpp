@@ -45,6 +45,19 @@ bool key_less(const FacetSlot& a, const FacetSlot& b) { return a.key.v < b.key.v
 
 [[noreturn]] void fail(const std::string& what) { throw std::logic_error("Tds3: " + what); }
 
+// kOtherTwo[f][j]: the two indices of 0..3 other than f and j (f != j).
+constexpr std::array<std::array<std::array<int, 2>, 4>, 4> kOtherTwo = [] {
+  std::array<std::array<std::array<int, 2>, 4>, 4> t{};
+  for (int f = 0; f < 4; ++f) {
+    for (int j = 0; j < 4; ++j) {
+      for (int k = 0, n = 0; k < 4; ++k) {
+        if (k != f && k != j && n < 2) t[at(f)][at(j)][at(n++)] = k;
+      }
+    }
+  }
+  return t;
+}();
+
 }  // namespace
 
 Tds3::Tds3() { vertex_cell_.push_back(kNoCell); }  // the infinite vertex
@@ -256,13 +269,12 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
     for (int j = 0; j < 4; ++j) {
       vertex_cell_[b.v[at(j)].value] = c;
       if (j == b.facet) continue;
-      // Facet j holds p and the edge of the boundary triangle without v_j.
-      std::uint32_t e[2];
-      for (int k = 0, n = 0; k < 4; ++k) {
-        if (k != j && k != b.facet) e[n++] = b.v[at(k)].value;
-      }
+      // Facet j holds p and the edge of the boundary triangle without v_j: the two indices
+      // other than j and the facet's (a table: the loop that found them was 12% of cone()).
+      const auto& other = kOtherTwo[at(b.facet)][at(j)];
+      const std::uint32_t e0 = b.v[at(other[0])].value, e1 = b.v[at(other[1])].value;
       const std::uint64_t key =
-          (static_cast<std::uint64_t>(std::min(e[0], e[1])) << 32) | std::max(e[0], e[1]);
+          (static_cast<std::uint64_t>(std::min(e0, e1)) << 32) | std::max(e0, e1);
       std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 20) & (size - 1);
       while (edge_table_[h].key != ~0ull && edge_table_[h].key != key) h = (h + 1) & (size - 1);
       if (edge_table_[h].key == key) {

@@ -75,9 +75,7 @@ class IncidenceLists {
 
   static std::uint32_t size_of(const Head& h) { return h.size_cls & kSizeMask; }
   static std::uint32_t cls_of(const Head& h) { return h.size_cls >> kSizeBits; }
-  static std::uint32_t capacity_of(const Head& h) {
-    return cls_of(h) == 0 ? 0 : 1u << cls_of(h);
-  }
+  static std::uint32_t capacity_of(const Head& h) { return cls_of(h) == 0 ? 0 : 1u << cls_of(h); }
   static std::uint32_t pack(std::uint32_t size, std::uint32_t cls) {
     return size | cls << kSizeBits;
   }

@@ -160,8 +160,8 @@ class Mesher {
   bool ball_free(const Point3& v, double rho_v, double slack = 1) const;
   bool insert(const Point3& p, std::uint32_t component, std::uint32_t near,
               skin::MixedCell hint_cell = {});
-  bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
-                  Crossing* z, double* circumradius = nullptr) const;
+  bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o, Crossing* z,
+                  double* circumradius = nullptr) const;
   void mark_star(std::uint32_t v, bool after_insert);
   void add_candidate(d::CellId c, int i, const Tri& t);
   void remove_candidate(const Tri& t);
@@ -344,9 +344,9 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       const auto& fv = f.v;
       if (!is_sample_vertex(fv[0]) || !is_sample_vertex(fv[1]) || !is_sample_vertex(fv[2]))
         continue;
-      const Tri t = sorted(d::RegularTriangulation::index_of(fv[0]),
-                           d::RegularTriangulation::index_of(fv[1]),
-                           d::RegularTriangulation::index_of(fv[2]));
+      const Tri t =
+          sorted(d::RegularTriangulation::index_of(fv[0]), d::RegularTriangulation::index_of(fv[1]),
+                 d::RegularTriangulation::index_of(fv[2]));
       if (destroyed_log_ && t[2] < destroyed_below_) destroyed_log_->push_back(t);
       if (f.marked) dead.push_back(t);
     }
@@ -558,8 +558,6 @@ void Mesher::extract(F&& f) const {
         if (s[j] && s[l]) d2[j][l] = d2[l][j] = squared_distance(s[j]->p, s[l]->p);
       }
     for (int i = 0; i < 4; ++i) {
-      const d::CellId nb = tds.neighbour(c, i);
-      if (!tds.is_infinite(nb) && nb.value < c.value) continue;  // each facet once
       const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
       const auto x = static_cast<std::size_t>(fv[0]), y = static_cast<std::size_t>(fv[1]),
                  w = static_cast<std::size_t>(fv[2]);
@@ -567,6 +565,10 @@ void Mesher::extract(F&& f) const {
       if (has_long_edge(d2[x][y], d2[y][w], d2[x][w],
                         reach_factor * std::min({s[x]->rho, s[y]->rho, s[w]->rho})))
         continue;
+      // Each facet once, from the cell with the smaller id unless the other is infinite
+      // (tested after the lengths: it reads the neighbour's record).
+      const d::CellId nb = tds.neighbour(c, i);
+      if (nb.value < c.value && !tds.is_infinite(nb)) continue;
       output_test(c, i, sorted(id[x], id[y], id[w]), f);
     }
   }

@@ -239,7 +239,7 @@ class Tds3 {
   };
   std::vector<EdgeSlot> edge_table_;
 
-  PodVector<Cell> cells_;  // grows by realloc: no copy peak (pod_vector.hpp)
+  PodVector<Cell> cells_;          // grows by realloc: no copy peak (pod_vector.hpp)
   PodVector<unsigned char> live_;  // bit 0: live; bits 4-7: facet marks
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
