@@ -39,6 +39,8 @@ constexpr const char* kOptions =
 --epsilon E      sampling density, 0 < E < 0.279 (default 0.18)
 --cavities C     keep (default), remove or only: the skins of the voids of the dual complex
 --shrink S       the skin's shrink factor, 0 < S < 1 (default 0.5)
+--no-scaffold    do not put the larger spheres' centres into the samples' Delaunay
+                 triangulation first (the same kind of mesh, 15-30% slower; for experiments)
 --json           print one JSON object on stdout
 --help           this text
 
@@ -82,6 +84,8 @@ int main(int argc, char** argv) {
           if (!(shrink > 0 && shrink < 1)) {
             cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1");
           }
+        } else if (a == "--no-scaffold") {
+          opt.scaffold = false;
         } else if (a == "--cavities") {
           const std::string v = value();
           if (v == "keep") {
@@ -174,6 +178,9 @@ int main(int argc, char** argv) {
         .number("rejected", r.stats.rejected)
         .number("gap_points", r.stats.gap_points)
         .number("gap_rounds", r.stats.gap_rounds)
+        .number("scaffold", r.stats.scaffold)
+        .number("scaffold_cuts", r.stats.scaffold_cuts)
+        .boolean("scaffold_rerun", r.stats.scaffold_rerun)
         .number("front_edges", r.stats.front_edges)
         .number("candidates", r.stats.candidates)
         .number("stale_candidates", r.stats.stale)

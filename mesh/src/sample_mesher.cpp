@@ -17,6 +17,7 @@
 #include "flat_hash.hpp"
 #include "incidence_lists.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/mesh/mesh_quality.hpp"
 
 namespace skinmesh::mesh {
 
@@ -153,8 +154,15 @@ class Mesher {
   SampleResult run();
 
  private:
+  // The triangulation's spheres are the scaffold (off_ of them) and then the samples.
   bool is_sample_vertex(d::VertexId v) const {
-    return v.value >= d::RegularTriangulation::kFirstSphereVertex;
+    return v.value >= d::RegularTriangulation::kFirstSphereVertex + off_;
+  }
+  std::uint32_t sample_of(d::VertexId v) const {
+    return d::RegularTriangulation::index_of(v) - off_;
+  }
+  d::VertexId vertex_of_sample(std::uint32_t s) const {
+    return d::RegularTriangulation::vertex_of(s + off_);
   }
   std::uint32_t nearest(const Point3& x, std::uint32_t start) const;
   bool ball_free(const Point3& v, double rho_v, double slack = 1) const;
@@ -178,6 +186,7 @@ class Mesher {
   void extract_around(std::uint32_t first, std::vector<Tri>& old, F&& f);
   void progress();
   void release_front();
+  void insert_scaffold();
 
   const skin::Skin& sk_;
   double g_, e_;
@@ -198,6 +207,8 @@ class Mesher {
   // (the ones an extraction before them may have kept).
   std::vector<Tri>* destroyed_log_ = nullptr;
   std::uint32_t destroyed_below_ = 0;
+  std::uint32_t off_ = 0;                  // scaffold spheres in dt_ before the samples
+  mutable std::size_t scaffold_cuts_ = 0;  // tests whose window a scaffold cell cut
   SampleStats stats_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
@@ -208,8 +219,9 @@ std::uint32_t Mesher::nearest(const Point3& x, std::uint32_t start) const {
   double best = squared_distance(x, samples_[cur].p);
   for (;;) {
     std::uint32_t next = cur;
-    for (const std::uint32_t u : dt_.adjacent_spheres(cur)) {
-      if (u >= samples_.size()) continue;  // virtual vertices of a lower-dimensional start
+    for (const std::uint32_t su : dt_.adjacent_spheres(cur + off_)) {
+      if (su < off_ || su - off_ >= samples_.size()) continue;  // scaffold, virtual vertices
+      const std::uint32_t u = su - off_;
       const double d2 = squared_distance(x, samples_[u].p);
       if (d2 < best) {
         best = d2;
@@ -299,7 +311,20 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   const d::RegularTriangulation::PowerEdge pe = dt_.power_edge(c, i);
   double lo = -half, hi = half;
   const double s0 = dot(pe.from - o, nt);
+  // The edge's ends are the power vertices of c and of its neighbour d across facet i (a ray
+  // from the finite one when the other is infinite). One with a scaffold apex that cuts the
+  // window means the scaffold changed what this test sees: noted (Scaffold, below).
+  const d::CellId d_cell = dt_.tds().neighbour(c, i);
+  auto scaffold_apex = [&](d::CellId cell, int apex) {
+    const d::VertexId v = dt_.tds().vertex(cell, apex);
+    return !is_sample_vertex(v) && v.value >= d::RegularTriangulation::kFirstSphereVertex;
+  };
+  auto note_cut = [&](double sk, d::CellId cell, int apex) {
+    if (off_ > 0 && sk > -half && sk < half && scaffold_apex(cell, apex)) ++scaffold_cuts_;
+  };
   if (pe.ray) {
+    const bool c_finite = !dt_.tds().is_infinite(c);
+    note_cut(s0, c_finite ? c : d_cell, c_finite ? i : dt_.tds().mirror_index(c, i));
     const double dir = dot(pe.direction, nt);
     if (dir > 0) {
       lo = std::max(lo, s0);
@@ -308,6 +333,8 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
     }
   } else {
     const double s1 = dot(pe.to - o, nt);
+    note_cut(s0, c, i);
+    note_cut(s1, d_cell, dt_.tds().mirror_index(c, i));
     lo = std::max(lo, std::min(s0, s1));
     hi = std::min(hi, std::max(s0, s1));
   }
@@ -335,7 +362,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
 void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
-  const d::VertexId vv = d::RegularTriangulation::vertex_of(v);
+  const d::VertexId vv = vertex_of_sample(v);
   std::vector<Tri>& dead = dead_;
   dead.clear();
   if (after_insert) {
@@ -344,9 +371,7 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       const auto& fv = f.v;
       if (!is_sample_vertex(fv[0]) || !is_sample_vertex(fv[1]) || !is_sample_vertex(fv[2]))
         continue;
-      const Tri t =
-          sorted(d::RegularTriangulation::index_of(fv[0]), d::RegularTriangulation::index_of(fv[1]),
-                 d::RegularTriangulation::index_of(fv[2]));
+      const Tri t = sorted(sample_of(fv[0]), sample_of(fv[1]), sample_of(fv[2]));
       if (destroyed_log_ && t[2] < destroyed_below_) destroyed_log_->push_back(t);
       if (f.marked) dead.push_back(t);
     }
@@ -394,15 +419,15 @@ bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near
   }
   std::optional<d::CellId> hint;
   if (!samples_.empty() && dt_.dimension() == 3) {
-    hint = dt_.tds().incident_cell(d::RegularTriangulation::vertex_of(near));
+    hint = dt_.tds().incident_cell(vertex_of_sample(near));
   }
-  const std::uint32_t index = dt_.insert(WeightedPoint{p, 0}, hint);
+  const std::uint32_t index = dt_.insert(WeightedPoint{p, 0}, hint) - off_;
   samples_.push_back(s);
   grid_.add(p, index);
   incident_.add_list();
   if (index != samples_.size() - 1) throw std::logic_error("sample mesher: index mismatch");
   ++stats_.samples;
-  if (dt_.state(index) != d::RegularTriangulation::State::kVertex) return true;
+  if (dt_.state(index + off_) != d::RegularTriangulation::State::kVertex) return true;
   if (dt_.dimension() == 3) mark_star(index, true);
   return true;
 }
@@ -456,6 +481,29 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
     if (!c || norm(c->point - vp) > 0.5 * A.rho) continue;
     if (insert(c->point, A.component, a, c->cell)) return;
   }
+}
+
+// Scaffold (SampleOptions::scaffold). A sphere's centre z lies at depth at least its shrunk
+// radius sqrt(s) r inside the body (the body holds the shrunk balls), and the skin's local
+// length scale is at most sqrt(s) r_max, the largest shrunk radius. With r >= 3/4 r_max, z is
+// farther than 3/4 rho(x) from every skin point x, while the tests look only at points y
+// within about (eps / (1 - eps) + eps^2 / 2) rho < rho / 4 of a triangle's vertices, near the
+// skin; such a y is nearer to those vertices than to z, so z changes no verdict of a
+// candidate test, and once the samples are an eps-sampling its Voronoi cell does not meet the
+// skin: the restricted triangles are those of the samples alone. Triangles with a scaffold
+// vertex are never samples' triangles (is_sample_vertex).
+void Mesher::insert_scaffold() {
+  double w_max = 0;
+  for (const WeightedPoint& b : sk_.spheres()) w_max = std::max(w_max, b.w);
+  const double f = opt_.scaffold_min_radius;
+  std::vector<WeightedPoint> centres;
+  for (const WeightedPoint& b : sk_.spheres()) {
+    if (b.w >= f * f * w_max && b.w > 0) centres.push_back({b.p, 0});  // r >= f r_max
+  }
+  if (centres.size() < 4) return;  // no gain; and keep the start of tiny inputs as it was
+  dt_.insert_all(centres);
+  off_ = static_cast<std::uint32_t>(centres.size());
+  stats_.scaffold = centres.size();
 }
 
 // Two seed triangles around the component's seed point (§4.4.1, Fig. 4.6): the seed and three
@@ -512,8 +560,7 @@ bool Mesher::facet_triangle(d::CellId c, int i, Tri* t) const {
   const auto& fv = d::kFacetVertex[static_cast<std::size_t>(i)];
   const d::VertexId x = tds.vertex(c, fv[0]), y = tds.vertex(c, fv[1]), w = tds.vertex(c, fv[2]);
   if (!is_sample_vertex(x) || !is_sample_vertex(y) || !is_sample_vertex(w)) return false;
-  *t = sorted(d::RegularTriangulation::index_of(x), d::RegularTriangulation::index_of(y),
-              d::RegularTriangulation::index_of(w));
+  *t = sorted(sample_of(x), sample_of(y), sample_of(w));
   return true;
 }
 
@@ -549,7 +596,7 @@ void Mesher::extract(F&& f) const {
         any_virtual = true;
         continue;
       }
-      id[j] = d::RegularTriangulation::index_of(v);
+      id[j] = sample_of(v);
       s[j] = &samples_[id[j]];
     }
     double d2[4][4] = {};
@@ -588,8 +635,8 @@ void Mesher::extract_around(std::uint32_t first, std::vector<Tri>& old, F&& f) {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
   for (std::uint32_t v = first; v < samples_.size(); ++v) {
-    if (dt_.state(v) != d::RegularTriangulation::State::kVertex) continue;
-    const d::VertexId vv = d::RegularTriangulation::vertex_of(v);
+    if (dt_.state(v + off_) != d::RegularTriangulation::State::kVertex) continue;
+    const d::VertexId vv = vertex_of_sample(v);
     tds.incident_cells(vv, star_);
     for (const d::CellId c : star_) {
       if (tds.is_infinite(c)) continue;  // its finite facet is also one of a finite star cell
@@ -601,8 +648,7 @@ void Mesher::extract_around(std::uint32_t first, std::vector<Tri>& old, F&& f) {
           if (t[2] >= first) continue;  // sorted: t[2] is the largest; a new vertex takes it
           const d::CellId nb = tds.neighbour(c, i);
           const d::VertexId w = tds.vertex(nb, tds.mirror_index(c, i));
-          if (is_sample_vertex(w) && d::RegularTriangulation::index_of(w) >= first &&
-              d::RegularTriangulation::index_of(w) < v)
+          if (is_sample_vertex(w) && sample_of(w) >= first && sample_of(w) < v)
             continue;  // taken in w's star
           old.push_back(t);
         } else {
@@ -633,6 +679,7 @@ SampleResult Mesher::run() {
     r = std::sqrt(std::max(r, 1e-300) * sk_.shrink());
     grid_.reset(std::max(g_ * r / (1 - g_), 1e-9 * sk_.scale()));
   }
+  if (opt_.scaffold) insert_scaffold();
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
     const bool cavity = comps[k].kind == skin::SkinComponent::Kind::kCavity;
     if ((opt_.cavities == Cavities::kRemove && cavity) ||
@@ -792,6 +839,7 @@ SampleResult Mesher::run() {
   stats_.seconds_gaps = std::chrono::duration<double>(t1b - t1x).count();
   stats_.seconds_extraction = std::chrono::duration<double>((t1x - t1) + (t2 - t1b)).count();
   stats_.gap_rounds = rounds;
+  stats_.scaffold_cuts = scaffold_cuts_;
   out.stats = stats_;
   out.angle_bound_deg = angle_bound_deg(g_, e_);
   return out;
@@ -799,11 +847,36 @@ SampleResult Mesher::run() {
 
 }  // namespace
 
+// With a scaffold the result is taken only when nothing shows that the scaffold mattered: no
+// test window was cut by a scaffold cell (then every verdict on a triangle of the samples is
+// the one without it), and the output is a closed oriented manifold with one component per
+// meshed skin component. Its triangles are restricted Delaunay for the samples alone (a
+// witness nearest to a, b, c among samples and scaffold is nearest among the samples), so a
+// closed surface of them, one per component, is the samples' whole restricted Delaunay
+// triangulation. Otherwise the run is repeated without the scaffold.
 SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
   const std::string why = check_parameters(options.gamma, options.epsilon);
   if (!why.empty()) throw std::invalid_argument(why);
-  Mesher m(skin, options);
-  return m.run();
+  SampleResult r = Mesher(skin, options).run();
+  if (r.stats.scaffold == 0) return r;
+  std::size_t expected = 0;
+  for (const skin::SkinComponent& c : skin.components()) {
+    const bool cavity = c.kind == skin::SkinComponent::Kind::kCavity;
+    expected += (options.cavities == Cavities::kRemove && cavity) ||
+                        (options.cavities == Cavities::kOnly && !cavity)
+                    ? 0
+                    : 1;
+  }
+  const MeshTopology topo = analyse_topology(r.mesh);
+  if (r.stats.scaffold_cuts == 0 && topo.closed_oriented_manifold() && topo.components == expected)
+    return r;
+  SampleOptions plain = options;
+  plain.scaffold = false;
+  const SampleStats first = r.stats;
+  r = Mesher(skin, plain).run();
+  r.stats.scaffold_rerun = true;
+  r.stats.scaffold_cuts = first.scaffold_cuts;
+  return r;
 }
 
 }  // namespace skinmesh::mesh

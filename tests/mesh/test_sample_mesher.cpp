@@ -103,6 +103,60 @@ TEST(SampleMesher, ParametersAreChecked) {
   EXPECT_NEAR(mesh::angle_bound_deg(0.15, 0.18), 19.98, 0.005);
 }
 
+// The scaffold (SampleOptions::scaffold, on by default) and the plain run both give
+// certified meshes; the scaffold is really used on these inputs (and not repeated away).
+TEST(SampleMesher, WithAndWithoutScaffold) {
+  test::Rng rng;
+  std::vector<std::vector<WeightedPoint>> inputs{test::cube_corners(0.75)};
+  for (int config = 0; config < 2; ++config) {
+    std::vector<WeightedPoint> sp;
+    for (int i = 0; i < 25; ++i) {
+      sp.push_back(
+          WeightedPoint::from_radius(test::uniform_point(rng, 0, 6), rng.uniform(0.8, 1.4)));
+    }
+    inputs.push_back(sp);
+  }
+  for (const auto& in : inputs) {
+    const Skin sk(in, {0.5});
+    if (!sk.singular_points().empty()) continue;
+    for (const bool scaffold : {true, false}) {
+      mesh::SampleOptions o;
+      o.scaffold = scaffold;
+      const auto r = mesh_of(sk, o);
+      EXPECT_EQ(r.stats.scaffold > 0, scaffold);
+      EXPECT_FALSE(r.stats.scaffold_rerun);
+      EXPECT_EQ(r.stats.scaffold_cuts, 0u);
+      check_mesh(sk, r, true);
+    }
+  }
+}
+
+// Small spheres on a big one's surface, all taken into the scaffold (scaffold_min_radius 0):
+// their centres lie about 0.2 inside the body where the big sphere's patch has rho 1.41, so
+// their Voronoi cells reach the samples' tests. The run notices (scaffold_cuts) and is
+// repeated without the scaffold; the result is certified like any other.
+TEST(SampleMesher, ScaffoldNearTheSkinIsNoticedAndTheRunRepeated) {
+  std::vector<WeightedPoint> in{WeightedPoint::from_radius({0, 0, 0}, 2)};
+  for (const Vec3 d : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1},
+                       Vec3{0, 0, -1}}) {
+    in.push_back(WeightedPoint::from_radius(Point3{0, 0, 0} + 1.45 * d, 0.3));
+  }
+  const Skin sk(in, {0.5});
+  ASSERT_TRUE(sk.singular_points().empty());
+  mesh::SampleOptions o;
+  o.scaffold_min_radius = 0;
+  const auto r = mesh_of(sk, o);
+  EXPECT_GT(r.stats.scaffold_cuts, 0u);
+  EXPECT_TRUE(r.stats.scaffold_rerun);
+  EXPECT_EQ(r.stats.scaffold, 0u);  // the result is the plain run's
+  check_mesh(sk, r, true);
+  // With the default threshold only the big sphere qualifies: too few for a scaffold.
+  const auto d = mesh_of(sk);
+  EXPECT_EQ(d.stats.scaffold, 0u);
+  EXPECT_FALSE(d.stats.scaffold_rerun);
+  check_mesh(sk, d, true);
+}
+
 TEST(SampleMesher, SmallMolecule) {
   const char* path = "/usr/share/pymol/data/demo/pept.pdb";
   std::error_code ec;

@@ -41,6 +41,19 @@ struct SampleOptions {
   double epsilon = 0.18;
   Cavities cavities = Cavities::kKeep;
   bool progress = false;  // a line on stderr every few seconds
+  // Insert the centres of the larger spheres (radius at least 3/4 of the largest) into the
+  // samples' Delaunay triangulation before the first sample: they lie deep inside the body
+  // (at least 3/4 of the largest local length scale from the skin), where their Voronoi
+  // cells never reach the parts of the samples' Voronoi edges that the tests look at, and
+  // they cut the large tetrahedra spanning the body that each insertion would otherwise
+  // destroy and rebuild. The output is the same restricted Delaunay triangulation of the
+  // samples; the run takes 15-30% less time (sample_mesher.cpp, "Scaffold"). The result is
+  // checked (sample_mesh()), and the run repeated without the scaffold if it fails.
+  bool scaffold = true;
+  // The radius, as a fraction of the largest, from which a sphere's centre joins the
+  // scaffold (for experiments and tests: below about 3/4 the scaffold may come near the skin
+  // and trigger the repeat).
+  double scaffold_min_radius = 0.75;
 };
 
 // The angle bound the theory gives for gamma and epsilon, in degrees.
@@ -65,6 +78,9 @@ struct SampleStats {
   std::size_t restricted_tests = 0;
   std::size_t gap_points = 0;  // points inserted at witnesses of too large triangles
   std::size_t gap_rounds = 0;
+  std::size_t scaffold = 0;       // sphere centres inserted as scaffold
+  std::size_t scaffold_cuts = 0;  // tests whose window a scaffold cell cut (then: rerun)
+  bool scaffold_rerun = false;    // the scaffold's run was not certified; this one has none
   double seconds_sampling = 0, seconds_gaps = 0, seconds_extraction = 0;
 };
 
