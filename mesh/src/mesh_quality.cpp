@@ -140,21 +140,38 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
     std::uint32_t lo, hi, tri;
     bool forward;  // traversed lo -> hi
   };
-  std::vector<HalfEdge> he;
-  he.reserve(3 * nt);
-  for (std::size_t t = 0; t < nt; ++t) {
-    const auto& tri = mesh.triangles[t];
+  // Sorted by (lo, hi, tri): a counting sort on lo (the vertex ids are dense; written in
+  // triangle order, so each bucket is already by tri), then each bucket, a vertex's few
+  // edges, by (hi, tri). A comparison sort of all half-edges was 5% of a mesher run.
+  std::vector<std::size_t> start(nv + 1, 0);
+  for (const auto& tri : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = tri[static_cast<std::size_t>(k)];
-      const std::uint32_t b = tri[static_cast<std::size_t>((k + 1) % 3)];
-      he.push_back({std::min(a, b), std::max(a, b), static_cast<std::uint32_t>(t), a < b});
+      ++start[std::min(tri[static_cast<std::size_t>(k)],
+                       tri[static_cast<std::size_t>((k + 1) % 3)]) +
+              1];
     }
   }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    if (x.lo != y.lo) return x.lo < y.lo;
-    if (x.hi != y.hi) return x.hi < y.hi;
-    return x.tri < y.tri;
-  });
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<HalfEdge> he(3 * nt);
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const auto& tri = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = tri[static_cast<std::size_t>(k)];
+        const std::uint32_t b = tri[static_cast<std::size_t>((k + 1) % 3)];
+        he[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), static_cast<std::uint32_t>(t),
+                                      a < b};
+      }
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    std::sort(he.begin() + static_cast<std::ptrdiff_t>(start[v]),
+              he.begin() + static_cast<std::ptrdiff_t>(start[v + 1]),
+              [](const HalfEdge& x, const HalfEdge& y) {
+                return x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri;
+              });
+  }
 
   std::string bad_edge, bad_vertex, bad_orientation, boundary, isolated;
   UnionFind uf(nt);
