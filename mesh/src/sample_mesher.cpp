@@ -55,10 +55,12 @@ struct U64Hash {
   std::uint64_t operator()(std::uint64_t k) const { return detail::mix64(k); }
 };
 
+// Three compare-exchanges (std::sort's call showed in the profile: 2% of a run).
 Tri sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-  Tri t{a, b, c};
-  std::sort(t.begin(), t.end());
-  return t;
+  if (b < a) std::swap(a, b);
+  if (c < b) std::swap(b, c);
+  if (b < a) std::swap(a, b);
+  return Tri{a, b, c};
 }
 
 // A hash grid of the samples for the gamma-ball queries (the Delaunay graph's vertex stars
