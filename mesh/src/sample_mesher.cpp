@@ -342,19 +342,34 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   }
   if (!(lo <= hi)) return false;
   const skin::MixedCell hint = samples_[t[0]].cell;
-  const std::vector<Crossing> xs = sk_.intersect_segment(o + lo * nt, o + hi * nt, hint);
-  const Crossing* best = nullptr;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (const Crossing& x : xs) {
-    const double dist = norm(x.point - o);
-    if (dist < best_d) {
-      best_d = dist;
-      best = &x;
+  // The crossing of [o + from nt, o + to nt] nearest to o.
+  auto nearest_crossing = [&](double from, double to, Crossing* best, double* best_d) {
+    const std::vector<Crossing> xs = sk_.intersect_segment(o + from * nt, o + to * nt, hint);
+    *best_d = std::numeric_limits<double>::infinity();
+    for (const Crossing& x : xs) {
+      const double dist = norm(x.point - o);
+      if (dist < *best_d) {
+        *best_d = dist;
+        *best = x;
+      }
     }
+    return !xs.empty();
+  };
+  Crossing best;
+  double best_d = 0;
+  const double narrow = e_ * e_ / 2 * rho;
+  bool found = false;
+  if (!near_o) {
+    // An output test looks for the crossing nearest o in a candidate's narrow window first:
+    // one found there at distance d <= narrow is the nearest of the whole window (a nearer
+    // one would lie in the narrow window too), and the walk is some 25 times shorter.
+    const double nlo = std::max(lo, -narrow), nhi = std::min(hi, narrow);
+    found = nlo <= nhi && nearest_crossing(nlo, nhi, &best, &best_d) && best_d <= narrow;
   }
-  if (!best || (near_o && !(best_d < e_ * e_ / 2 * rho))) return false;
-  if (!(norm(best->point - a) <= reach)) return false;
-  if (z) *z = *best;
+  if (!found && !nearest_crossing(lo, hi, &best, &best_d)) return false;
+  if (near_o && !(best_d < narrow)) return false;
+  if (!(norm(best.point - a) <= reach)) return false;
+  if (z) *z = best;
   return true;
 }
 
