@@ -51,6 +51,11 @@ Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad inpu
 
 int main(int argc, char** argv) {
   using namespace skinmesh;
+  // The resident memory of the started process (code and shared libraries, about 3.6 MB),
+  // so that the report can say what the job itself added.
+  struct rusage at_start {};
+  getrusage(RUSAGE_SELF, &at_start);
+  const double start_bytes = static_cast<double>(at_start.ru_maxrss) * 1024.0;
   cli::SphereInput in;
   bool json = false;
   double shrink = 0.5;
@@ -135,6 +140,9 @@ int main(int argc, char** argv) {
   const double peak_bytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
   const double per_vertex =
       peak_bytes / static_cast<double>(std::max<std::size_t>(r.mesh.vertex_count(), 1));
+  const double job_per_vertex =
+      (peak_bytes - start_bytes) /
+      static_cast<double>(std::max<std::size_t>(r.mesh.vertex_count(), 1));
 
   const bool cavities_only = opt.cavities == mesh::Cavities::kOnly;
   const bool cavities_removed = opt.cavities == mesh::Cavities::kRemove;
@@ -187,6 +195,8 @@ int main(int argc, char** argv) {
         .number("restricted_tests", r.stats.restricted_tests)
         .number("peak_memory_bytes", peak_bytes)
         .number("bytes_per_vertex", per_vertex)
+        .number("start_memory_bytes", start_bytes)
+        .number("job_bytes_per_vertex", job_per_vertex)
         .add("output", output.empty() ? "null" : cli::JsonObject::str(output))
         .number("seconds_skin", secs(t0, t1))
         .number("seconds_sampling", r.stats.seconds_sampling)
@@ -219,7 +229,8 @@ int main(int argc, char** argv) {
               << static_cast<double>(r.mesh.triangle_count()) / std::max(secs(t1, t2), 1e-9)
               << " triangles per second (the mesher, skin built)\n"
               << "peak memory      " << peak_bytes / 1048576.0 << " MiB, " << per_vertex
-              << " bytes per vertex\n";
+              << " bytes per vertex (" << job_per_vertex << " above the process's start, "
+              << start_bytes / 1048576.0 << " MiB)\n";
   }
   if (!ok) {
     std::cerr << kTool << ": the mesh is not "

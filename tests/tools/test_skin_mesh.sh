@@ -64,6 +64,8 @@ json one 'j["components"] == 1' 'j["euler"] == 2' 'j["min_angle_deg"] >= j["angl
   'abs(j["angle_bound_deg"] - 19.978) < 0.01' 'j["closed"] and j["manifold"] and j["oriented"]' -- "$dir/one.xyzr"
 json two 'j["components"] == 1' 'j["euler"] == 2' -- "$dir/two.xyzr"
 json memory 'j["peak_memory_bytes"] > 0' 'abs(j["bytes_per_vertex"] * j["vertices"] - j["peak_memory_bytes"]) < 1e-6 * j["peak_memory_bytes"]' \
+  '0 < j["start_memory_bytes"] <= j["peak_memory_bytes"]' \
+  'abs(j["job_bytes_per_vertex"] * j["vertices"] - (j["peak_memory_bytes"] - j["start_memory_bytes"])) < 1e-6 * j["peak_memory_bytes"]' \
   'j["candidates"] >= j["triangles"] - j["gap_points"]' 'j["front_edges"] > 0' -- "$dir/two.xyzr"
 json cube 'j["components"] == 2' 'j["euler"] == 4' \
   'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr"
