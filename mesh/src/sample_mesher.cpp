@@ -501,14 +501,16 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
 }
 
 // Scaffold (SampleOptions::scaffold). A sphere's centre z lies at depth at least its shrunk
-// radius sqrt(s) r inside the body (the body holds the shrunk balls), and the skin's local
-// length scale is at most sqrt(s) r_max, the largest shrunk radius. With r >= 3/4 r_max, z is
-// farther than 3/4 rho(x) from every skin point x, while the tests look only at points y
-// within about (eps / (1 - eps) + eps^2 / 2) rho < rho / 4 of a triangle's vertices, near the
-// skin; such a y is nearer to those vertices than to z, so z changes no verdict of a
-// candidate test, and once the samples are an eps-sampling its Voronoi cell does not meet the
-// skin: the restricted triangles are those of the samples alone. Triangles with a scaffold
-// vertex are never samples' triangles (is_sample_vertex).
+// radius sqrt(s) r inside the body (the body holds every shrunk ball: F(x) <= |x - z|^2 - s r^2
+// by DESIGN.md's definition of F). On the sphere patches the local length scale is a shrunk
+// radius, at most sqrt(s) r_max, and with r >= 3/4 r_max such a z is farther than 3/4 rho from
+// those patches, while the tests look only at points y within about
+// (eps / (1 - eps) + eps^2 / 2) rho < rho / 4 of a triangle's vertices, near the skin: such a
+// y is nearer to the vertices than to z, and z changes no verdict. Elsewhere rho can exceed
+// sqrt(s) r_max (the concave patches of a large void), so the argument is not a proof; the
+// result is certified instead (sample_mesh(): no test window cut by a scaffold cell, and one
+// closed manifold per component) and the run repeated without the scaffold when it is not.
+// Triangles with a scaffold vertex are never samples' triangles (is_sample_vertex).
 void Mesher::insert_scaffold() {
   double w_max = 0;
   for (const WeightedPoint& b : sk_.spheres()) w_max = std::max(w_max, b.w);

@@ -194,7 +194,7 @@ class Tds3 {
   // costs no memory. cone() and replace() carry the marks of the boundary facets they keep
   // over to the new cells; every facet they make is unmarked, as are all facets after
   // raise_dimension(). A dead cell has no marks.
-  bool facet_marked(CellId c, int i) const { return (live_[c.value] >> (4 + i)) & 1u; }
+  bool facet_marked(CellId c, int i) const { return ((live_[c.value] >> (4 + i)) & 1) != 0; }
   void mark_facet(CellId c, int i, bool on) {
     set_mark(c, i, on);
     set_mark(neighbour(c, i), mirror_index(c, i), on);

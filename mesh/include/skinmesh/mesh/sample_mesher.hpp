@@ -43,10 +43,10 @@ struct SampleOptions {
   bool progress = false;  // a line on stderr every few seconds
   // Insert the centres of the larger spheres (radius at least 3/4 of the largest) into the
   // samples' Delaunay triangulation before the first sample: they lie deep inside the body
-  // (at least 3/4 of the largest local length scale from the skin), where their Voronoi
-  // cells never reach the parts of the samples' Voronoi edges that the tests look at, and
-  // they cut the large tetrahedra spanning the body that each insertion would otherwise
-  // destroy and rebuild. The output is the same restricted Delaunay triangulation of the
+  // (at least 3/4 of the largest shrunk radius from the skin), where their Voronoi cells
+  // do not reach the parts of the samples' Voronoi edges that the tests look at, and they
+  // cut the large tetrahedra spanning the body that each insertion would otherwise destroy
+  // and rebuild. The output is the same restricted Delaunay triangulation of the
   // samples; the run takes 15-30% less time (sample_mesher.cpp, "Scaffold"). The result is
   // checked (sample_mesh()), and the run repeated without the scaffold if it fails.
   bool scaffold = true;
