@@ -4,6 +4,7 @@
 // maximum resident set, so the first benchmark to mesh a large molecule sets it).
 //   build/release/bench/bench_mesh
 //   build/release/bench/bench_mesh --benchmark_filter=1hpv
+// Each molecule twice: with the scaffold (the default) and without (/plain), the gain it gives.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -26,13 +27,15 @@ double peak_rss_bytes() {
   return static_cast<double>(u.ru_maxrss) * 1024.0;
 }
 
-void mesh_molecule(benchmark::State& state, const std::string& path) {
+void mesh_molecule(benchmark::State& state, const std::string& path, bool scaffold) {
   const std::vector<WeightedPoint> spheres = skin::read_spheres_file(path, {});
   const skin::Skin sk(spheres, {0.5});
   std::size_t triangles = 0, vertices = 0;
   double min_angle = 0;
+  mesh::SampleOptions o;
+  o.scaffold = scaffold;
   for (auto _ : state) {
-    const mesh::SampleResult r = mesh::sample_mesh(sk, {});
+    const mesh::SampleResult r = mesh::sample_mesh(sk, o);
     triangles = r.mesh.triangle_count();
     vertices = r.mesh.vertex_count();
     min_angle = mesh::min_angle_deg(r.mesh);
@@ -59,11 +62,16 @@ int main(int argc, char** argv) {
   std::error_code ec;
   for (const auto& f : files) {
     if (!std::filesystem::exists(f, ec)) continue;
-    benchmark::RegisterBenchmark(("BM_SampleMesh/" + f.filename().string()).c_str(),
-                                 [p = f.string()](benchmark::State& s) { mesh_molecule(s, p); })
-        ->Unit(benchmark::kSecond)
-        ->Iterations(1)
-        ->UseRealTime();
+    for (const bool scaffold : {true, false}) {
+      const std::string name =
+          "BM_SampleMesh/" + f.filename().string() + (scaffold ? "" : "/plain");
+      benchmark::RegisterBenchmark(
+          name.c_str(),
+          [p = f.string(), scaffold](benchmark::State& s) { mesh_molecule(s, p, scaffold); })
+          ->Unit(benchmark::kSecond)
+          ->Iterations(1)
+          ->UseRealTime();
+    }
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
