@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   const auto t1 = clock::now();
   const mesh::SampleResult r = mesh::sample_mesh(sk, opt);
   const auto t2 = clock::now();
-  const mesh::MeshTopology topo = mesh::analyse_topology(r.mesh);
+  const mesh::MeshTopology& topo = r.topology;
   const mesh::AngleHistogram hist = mesh::angle_histogram(r.mesh);
   const double min_angle = r.mesh.triangles.empty() ? 0 : mesh::min_angle_deg(r.mesh);
   if (!output.empty()) {

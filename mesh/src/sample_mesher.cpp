@@ -825,24 +825,36 @@ SampleResult Mesher::run() {
   for (const Tri& f : faces) m.triangles.push_back({remap[f[0]], remap[f[1]], remap[f[2]]});
   faces = {};
   remap = {};
-  // Per-component summaries: vertices, triangles, and edges as sorted (component, edge) keys.
+  // Per-component summaries: vertices, triangles, and the distinct (component, edge) pairs,
+  // bucketed by the edge's lower vertex (a counting sort; sorting all the pairs was 1% of a
+  // run) and each bucket sorted by (upper vertex, component).
   std::vector<ComponentSummary> summary(comps.size());
-  std::vector<std::pair<std::uint32_t, std::uint64_t>> edges;
-  edges.reserve(3 * m.triangles.size());
-  for (const auto& f : m.triangles) {
-    const std::uint32_t k = m.component[f[0]];
-    ++summary[k].triangles;
-    for (std::size_t j = 0; j < 3; ++j) {
-      const std::uint64_t x = f[j], y = f[(j + 1) % 3];
-      edges.emplace_back(k, std::min(x, y) << 32 | std::max(x, y));
+  std::vector<std::size_t> edge_count(comps.size(), 0);
+  {
+    std::vector<std::uint32_t> start(used + 1, 0);
+    for (const auto& f : m.triangles) {
+      for (std::size_t j = 0; j < 3; ++j) ++start[std::min(f[j], f[(j + 1) % 3]) + 1];
+    }
+    for (std::size_t v = 0; v < used; ++v) start[v + 1] += start[v];
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> upper(3 * m.triangles.size());
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& f : m.triangles) {
+      const std::uint32_t k = m.component[f[0]];
+      ++summary[k].triangles;
+      for (std::size_t j = 0; j < 3; ++j) {
+        const std::uint32_t x = f[j], y = f[(j + 1) % 3];
+        upper[fill[std::min(x, y)]++] = {std::max(x, y), k};
+      }
+    }
+    for (std::size_t v = 0; v < used; ++v) {
+      const auto b = upper.begin() + static_cast<std::ptrdiff_t>(start[v]);
+      const auto e = upper.begin() + static_cast<std::ptrdiff_t>(start[v + 1]);
+      std::sort(b, e);
+      for (auto it = b; it != e; ++it) {
+        if (it == b || *it != *(it - 1)) ++edge_count[it->second];
+      }
     }
   }
-  std::sort(edges.begin(), edges.end());
-  std::vector<std::size_t> edge_count(comps.size(), 0);
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    if (i == 0 || edges[i] != edges[i - 1]) ++edge_count[edges[i].first];
-  }
-  edges = {};
   for (const std::uint32_t c : m.component) ++summary[c].vertices;
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
     ComponentSummary& cs = summary[k];
@@ -877,6 +889,7 @@ SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
   const std::string why = check_parameters(options.gamma, options.epsilon);
   if (!why.empty()) throw std::invalid_argument(why);
   SampleResult r = Mesher(skin, options).run();
+  r.topology = analyse_topology(r.mesh);
   if (r.stats.scaffold == 0) return r;
   std::size_t expected = 0;
   for (const skin::SkinComponent& c : skin.components()) {
@@ -886,13 +899,14 @@ SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
                     ? 0
                     : 1;
   }
-  const MeshTopology topo = analyse_topology(r.mesh);
+  const MeshTopology& topo = r.topology;
   if (r.stats.scaffold_cuts == 0 && topo.closed_oriented_manifold() && topo.components == expected)
     return r;
   SampleOptions plain = options;
   plain.scaffold = false;
   const SampleStats first = r.stats;
   r = Mesher(skin, plain).run();
+  r.topology = analyse_topology(r.mesh);
   r.stats.scaffold_rerun = true;
   r.stats.scaffold_cuts = first.scaffold_cuts;
   return r;

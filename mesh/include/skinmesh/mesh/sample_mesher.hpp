@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/surface_mesh.hpp"
 #include "skinmesh/skin/skin.hpp"
 
@@ -86,6 +87,7 @@ struct SampleStats {
 
 struct SampleResult {
   SurfaceMesh mesh;
+  MeshTopology topology;  // analyse_topology(mesh), computed once (the run checks it)
   std::vector<ComponentSummary> components;
   SampleStats stats;
   double angle_bound_deg = 0;
