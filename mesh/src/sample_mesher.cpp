@@ -689,14 +689,15 @@ SampleResult Mesher::run() {
   const auto t0 = clock::now();
   const auto& comps = sk_.components();
   {
-    // Grid cells of a gamma-ball's reach gamma rho / (1 - gamma) (ball_free) on a typical
-    // patch: the skin's rho is at most the largest shrunk radius, and about it on most of a
-    // molecule. A query then meets 2 to 3 cells per axis (with cells of half a ball, as
-    // before, 5 to 6: 150 hash probes per query were 5% of the run).
+    // Grid cells of twice a gamma-ball's reach gamma rho / (1 - gamma) (ball_free) on a
+    // typical patch: the sphere patches' rho is the shrunk radius, about the largest on most
+    // of a molecule. A query then meets at most 2 cells per axis, 8 hash probes, most of them
+    // misses (cells of one reach, 2 to 3 per axis, cost 2-4% more time; of half a ball, 5 to
+    // 6 per axis, 150 probes per query were 5% of the run).
     double r = 0;
     for (const WeightedPoint& b : sk_.spheres()) r = std::max(r, b.w);
     r = std::sqrt(std::max(r, 1e-300) * sk_.shrink());
-    grid_.reset(std::max(g_ * r / (1 - g_), 1e-9 * sk_.scale()));
+    grid_.reset(std::max(2 * g_ * r / (1 - g_), 1e-9 * sk_.scale()));
   }
   if (opt_.scaffold) insert_scaffold();
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
