@@ -691,7 +691,7 @@ SampleResult Mesher::run() {
   {
     // Grid cells of twice a gamma-ball's reach gamma rho / (1 - gamma) (ball_free) on a
     // typical patch: the sphere patches' rho is the shrunk radius, about the largest on most
-    // of a molecule. A query then meets at most 2 cells per axis, 8 hash probes, most of them
+    // of a molecule. A query then meets 2 cells per axis there, 8 hash probes, most of them
     // misses (cells of one reach, 2 to 3 per axis, cost 2-4% more time; of half a ball, 5 to
     // 6 per axis, 150 probes per query were 5% of the run).
     double r = 0;
