@@ -454,13 +454,6 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
   for (const CellId c : region_) visit_[c.value] = in;
   for (std::size_t k = 0; k < region_.size(); ++k) {
     const CellId r = region_[k];
-    // The four marks and cells first, so that their cache misses overlap (the mark's load
-    // was the hottest instruction of insertion).
-    for (int i = 0; i < 4; ++i) {
-      const CellId d = tds_.neighbour(r, i);
-      __builtin_prefetch(&visit_[d.value]);
-      __builtin_prefetch(&tds_.cell(d));
-    }
     for (int i = 0; i < 4; ++i) {
       const CellId d = tds_.neighbour(r, i);
       if (visit_[d.value] == in || visit_[d.value] == out) continue;
