@@ -51,7 +51,7 @@ Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad inpu
 
 int main(int argc, char** argv) {
   using namespace skinmesh;
-  // The resident memory of the started process (code and shared libraries, about 3.6 MB),
+  // The resident memory of the started process (code and shared libraries, about 3 MB),
   // so that the report can say what the job itself added.
   struct rusage at_start {};
   getrusage(RUSAGE_SELF, &at_start);
@@ -144,13 +144,7 @@ int main(int argc, char** argv) {
       (peak_bytes - start_bytes) /
       static_cast<double>(std::max<std::size_t>(r.mesh.vertex_count(), 1));
 
-  const bool cavities_only = opt.cavities == mesh::Cavities::kOnly;
-  const bool cavities_removed = opt.cavities == mesh::Cavities::kRemove;
-  std::size_t expected = 0;
-  for (const skin::SkinComponent& c : sk.components()) {
-    const bool cav = c.kind == skin::SkinComponent::Kind::kCavity;
-    expected += (cavities_only && !cav) || (cavities_removed && cav) ? 0 : 1;
-  }
+  const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
   const bool ok = topo.closed && topo.edge_manifold && topo.vertex_manifold && topo.oriented &&
                   topo.components == expected && sk.singular_points().empty();
   if (json) {

@@ -701,10 +701,7 @@ SampleResult Mesher::run() {
   }
   if (opt_.scaffold) insert_scaffold();
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
-    const bool cavity = comps[k].kind == skin::SkinComponent::Kind::kCavity;
-    if ((opt_.cavities == Cavities::kRemove && cavity) ||
-        (opt_.cavities == Cavities::kOnly && !cavity))
-      continue;
+    if (!meshes_component(comps[k], opt_.cavities)) continue;
     seed(comps[k], k);
     while (!front_.empty()) {
       const auto [a, b] = front_.front();
@@ -879,6 +876,17 @@ SampleResult Mesher::run() {
 
 }  // namespace
 
+bool meshes_component(const skin::SkinComponent& c, Cavities which) {
+  const bool cavity = c.kind == skin::SkinComponent::Kind::kCavity;
+  return !((which == Cavities::kRemove && cavity) || (which == Cavities::kOnly && !cavity));
+}
+
+std::size_t meshed_components(const skin::Skin& skin, Cavities which) {
+  std::size_t n = 0;
+  for (const skin::SkinComponent& c : skin.components()) n += meshes_component(c, which) ? 1u : 0u;
+  return n;
+}
+
 // With a scaffold the result is taken only when nothing shows that the scaffold mattered: no
 // test window was cut by a scaffold cell (then every verdict on a triangle of the samples is
 // the one without it), and the output is a closed oriented manifold with one component per
@@ -892,16 +900,9 @@ SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
   SampleResult r = Mesher(skin, options).run();
   r.topology = analyse_topology(r.mesh);
   if (r.stats.scaffold == 0) return r;
-  std::size_t expected = 0;
-  for (const skin::SkinComponent& c : skin.components()) {
-    const bool cavity = c.kind == skin::SkinComponent::Kind::kCavity;
-    expected += (options.cavities == Cavities::kRemove && cavity) ||
-                        (options.cavities == Cavities::kOnly && !cavity)
-                    ? 0
-                    : 1;
-  }
   const MeshTopology& topo = r.topology;
-  if (r.stats.scaffold_cuts == 0 && topo.closed_oriented_manifold() && topo.components == expected)
+  if (r.stats.scaffold_cuts == 0 && topo.closed_oriented_manifold() &&
+      topo.components == meshed_components(skin, options.cavities))
     return r;
   SampleOptions plain = options;
   plain.scaffold = false;

@@ -37,6 +37,11 @@ namespace skinmesh::mesh {
 
 enum class Cavities { kKeep, kRemove, kOnly };
 
+// Whether `which` meshes skin component c, and how many of the skin's components it meshes
+// (each becomes one closed mesh component).
+bool meshes_component(const skin::SkinComponent& c, Cavities which);
+std::size_t meshed_components(const skin::Skin& skin, Cavities which);
+
 struct SampleOptions {
   double gamma = 0.15;
   double epsilon = 0.18;
