@@ -235,55 +235,71 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
 void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, VertexId p,
                 std::vector<CellId>& created) {
   created.clear();
-  // The new cells are allocated after the region dies, so copy what is needed first.
-  struct Boundary {
-    std::array<VertexId, 4> v;
-    int facet;
-    CellId outside;
-    int mirror;
-    bool marked;
-  };
-  thread_local std::vector<Boundary> boundary;
-  boundary.clear();
+  for (const CellId c : region) live_[c.value] |= kInRegion;
+  // A new cell per boundary facet, linked to the cell outside. The region cell's reference
+  // across that facet then names the new cell instead: the rotations below find it there. The
+  // new cells take free slots before the region dies, so the region stays readable.
   for (const Facet& f : facets) {
-    Boundary b{cells_[f.cell.value].v, f.index, neighbour(f.cell, f.index),
-               mirror_index(f.cell, f.index), facet_marked(f.cell, f.index)};
-    b.v[at(f.index)] = p;
-    boundary.push_back(b);
+    const CellId c = allocate_cell();
+    Cell& nc = cells_[c.value];
+    Cell& rc = cells_[f.cell.value];
+    const auto i = at(f.index);
+    nc.v = rc.v;
+    nc.v[i] = p;
+    nc.n = {~0u, ~0u, ~0u, ~0u};
+    const std::uint32_t outside = rc.n[i];
+    const bool marked = facet_marked(f.cell, f.index);
+    nc.n[i] = outside;
+    cells_[outside >> 2].n[outside & 3u] = (c.value << 2) | static_cast<std::uint32_t>(f.index);
+    rc.n[i] = c.value << 2;
+    if (marked) set_mark(c, f.index, true);
+    created.push_back(c);
+  }
+  // The new cells' facets through p. Facet j of the cell made on facet i of region cell r
+  // holds p and the edge ab of r's two other vertices; across it is the cell made on the next
+  // boundary facet around ab, found by turning around ab through the region, starting in r
+  // with y = v_j. In a cell with vertices a, b, x and y, leave through the facet opposite y
+  // (it holds a, b and x). The cell across is either a region cell (go on there, with x as the
+  // new y) or the new cell made on that facet, whose facet through p, a and b is opposite x.
+  // Most turns take one or two steps (the hash table over the boundary edges that this
+  // replaces was a quarter of an insertion's time, perf on random points).
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    const CellId c = created[k];
+    const int i = facets[k].index;
+    for (int j = 0; j < 4; ++j) {
+      if (j == i || cells_[c.value].n[at(j)] != ~0u) continue;
+      const Cell& r = cells_[facets[k].cell.value];
+      const VertexId a = r.v[at(kOtherTwo[at(i)][at(j)][0])];
+      const VertexId b = r.v[at(kOtherTwo[at(i)][at(j)][1])];
+      CellId cur = facets[k].cell;
+      VertexId y = r.v[at(j)];
+      for (;;) {
+        const Cell& cc = cells_[cur.value];
+        int iy = 0, ix = 0;
+        for (int m = 0; m < 4; ++m) {
+          const VertexId v = cc.v[at(m)];
+          if (v == y) {
+            iy = m;
+          } else if (v != a && v != b) {
+            ix = m;
+          }
+        }
+        const CellId next{cc.n[at(iy)] >> 2};
+        if ((live_[next.value] & kInRegion) == 0) {
+          link(c, j, next, ix);
+          break;
+        }
+        y = cc.v[at(ix)];
+        cur = next;
+      }
+    }
   }
   for (const CellId c : region) {
     for (const VertexId v : cells_[c.value].v) vertex_cell_[v.value] = kNoCell;
     kill_cell(c);
   }
-  // Open addressing over the edges of the boundary: each is shared by exactly two new cells.
-  std::size_t size = 16;
-  while (size < 4 * boundary.size()) size *= 2;
-  edge_table_.assign(size, EdgeSlot{~0ull, kNoCell, 0});
-  for (const Boundary& b : boundary) {
-    const CellId c = allocate_cell();
-    cells_[c.value].v = b.v;
-    created.push_back(c);
-    set_neighbour(c, b.facet, b.outside, b.mirror);
-    set_neighbour(b.outside, b.mirror, c, b.facet);
-    if (b.marked) set_mark(c, b.facet, true);
-    for (int j = 0; j < 4; ++j) {
-      vertex_cell_[b.v[at(j)].value] = c;
-      if (j == b.facet) continue;
-      // Facet j holds p and the edge of the boundary triangle without v_j: the two indices
-      // other than j and the facet's (a table: the loop that found them was 12% of cone()).
-      const auto& other = kOtherTwo[at(b.facet)][at(j)];
-      const std::uint32_t e0 = b.v[at(other[0])].value, e1 = b.v[at(other[1])].value;
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(std::min(e0, e1)) << 32) | std::max(e0, e1);
-      std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 20) & (size - 1);
-      while (edge_table_[h].key != ~0ull && edge_table_[h].key != key) h = (h + 1) & (size - 1);
-      if (edge_table_[h].key == key) {
-        link(c, j, edge_table_[h].cell, edge_table_[h].facet);
-        edge_table_[h].key = ~0ull - 1;  // matched: a tombstone that no key equals
-      } else {
-        edge_table_[h] = {key, c, j};
-      }
-    }
+  for (const CellId c : created) {
+    for (const VertexId v : cells_[c.value].v) vertex_cell_[v.value] = c;
   }
   if (keep_history_) {
     const auto first = static_cast<std::uint32_t>(history_children_.size());
@@ -626,13 +642,11 @@ void Tds3::shrink_to_fit() {
   }
   free_.shrink_to_fit();
   vertex_cell_.shrink_to_fit();
-  edge_table_ = {};
 }
 
 std::size_t Tds3::bytes() const {
   return cells_.capacity() * sizeof(Cell) + live_.capacity() + free_.capacity() * sizeof(CellId) +
-         vertex_cell_.capacity() * sizeof(CellId) + edge_table_.capacity() * sizeof(EdgeSlot) +
-         history_bytes();
+         vertex_cell_.capacity() * sizeof(CellId) + history_bytes();
 }
 
 }  // namespace skinmesh::delaunay

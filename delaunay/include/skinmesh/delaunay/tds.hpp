@@ -212,17 +212,19 @@ class Tds3 {
     cells_.reserve(n);
     live_.reserve(n);
   }
-  // Returns unused capacity and the scratch space of cone() to the allocator.
+  // Returns unused capacity to the allocator.
   void shrink_to_fit();
 
-  // Bytes held by the structure (capacity, not size, scratch included), and of that the history.
+  // Bytes held by the structure (capacity, not size), and of that the history.
   std::size_t bytes() const;
   std::size_t history_bytes() const;
 
  private:
   CellId allocate_cell();
   void kill_cell(CellId c);
-  // live_[c]: bit 0 live, bit 4 + i the mark of facet i.
+  // live_[c]: bit 0 live, bit 1 in cone()'s region (only during cone()), bit 4 + i the mark
+  // of facet i.
+  static constexpr unsigned char kInRegion = 2;
   void set_mark(CellId c, int i, bool on) {
     const auto bit = static_cast<unsigned char>(1u << (4 + i));
     live_[c.value] = static_cast<unsigned char>(on ? live_[c.value] | bit : live_[c.value] & ~bit);
@@ -231,16 +233,8 @@ class Tds3 {
     cells_[c.value].n[static_cast<std::size_t>(i)] = (d.value << 2) | static_cast<std::uint32_t>(j);
   }
 
-  // Scratch space of cone(), kept to avoid allocation per insertion.
-  struct EdgeSlot {
-    std::uint64_t key;
-    CellId cell;
-    int facet;
-  };
-  std::vector<EdgeSlot> edge_table_;
-
   PodVector<Cell> cells_;          // grows by realloc: no copy peak (pod_vector.hpp)
-  PodVector<unsigned char> live_;  // bit 0: live; bits 4-7: facet marks
+  PodVector<unsigned char> live_;  // bit 0: live; bit 1: in cone()'s region; bits 4-7: marks
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
   std::size_t live_cells_ = 0;
