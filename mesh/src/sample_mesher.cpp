@@ -169,7 +169,7 @@ class Mesher {
   std::uint32_t nearest(const Point3& x, std::uint32_t start) const;
   bool ball_free(const Point3& v, double rho_v, double slack = 1) const;
   bool insert(const Point3& p, std::uint32_t component, std::uint32_t near,
-              skin::MixedCell hint_cell = {});
+              skin::MixedCell hint_cell = {}, bool hint_holds_p = false);
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o, Crossing* z,
                   double* circumradius = nullptr) const;
   void mark_star(std::uint32_t v, bool after_insert);
@@ -418,11 +418,14 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   }
 }
 
+// hint_holds_p: p is a crossing found in hint_cell (Skin::project), which holds it up to the
+// rounding of the walk; its location would only confirm it (a plane evaluation per candidate
+// point, 1% of the run).
 bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near,
-                    skin::MixedCell hint_cell) {
+                    skin::MixedCell hint_cell, bool hint_holds_p) {
   Sample s;
   s.p = p;
-  const skin::MixedCell cell = sk_.locate(p, hint_cell);
+  const skin::MixedCell cell = hint_holds_p ? hint_cell : sk_.locate(p, hint_cell);
   if (!cell.valid()) return false;
   s.cell = cell;
   s.rho = sk_.local_length_scale_in(cell, p);
@@ -496,7 +499,7 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
     }
     const auto c = sk_.project(vp, A.n, A.cell);
     if (!c || norm(c->point - vp) > 0.5 * A.rho) continue;
-    if (insert(c->point, A.component, a, c->cell)) return;
+    if (insert(c->point, A.component, a, c->cell, true)) return;
   }
 }
 

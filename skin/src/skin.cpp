@@ -435,7 +435,9 @@ std::vector<MixedCell> Skin::neighbours(MixedCell c) const {
 
 MixedCell Skin::locate(const Point3& x) const { return locate(x, MixedCell{}); }
 
-MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
+MixedCell Skin::locate(const Point3& x, MixedCell hint) const { return locate(x, hint, nullptr); }
+
+MixedCell Skin::locate(const Point3& x, MixedCell hint, std::vector<CellPlane>* planes) const {
   const Impl& m = *impl_;
   if (m.grid.empty() || !std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
     return {};
@@ -450,7 +452,9 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
     MixedCell pick;
     std::size_t violated = 0;
     const bool greedy = step < kGreedySteps;
+    if (planes) planes->clear();
     for_each_plane(cur, [&](const CellPlane& p) {
+      if (planes) planes->push_back(p);
       const double v = dot(p.n, x - Point3{}) + p.c;
       if (v < -m.tol) {
         ++violated;
@@ -490,6 +494,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
       }
     }
   }
+  if (planes) this->planes(best, *planes);
   return best;
 }
 

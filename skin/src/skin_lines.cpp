@@ -131,15 +131,18 @@ struct Skin::LineWalk {
 
   void run() {
     const double tol = 1e-12 * skin.scale();
-    MixedCell cell = skin.locate(a, start);
+    // The location computes the start cell's half-spaces: the first step takes them.
+    thread_local std::vector<CellPlane> buf;
+    MixedCell cell = skin.locate(a, start, &buf);
     if (!cell.valid()) return;
+    bool have_planes = true;
     double t = 0;
     bool out_t = outside(skin.value_in(cell, a));
-    thread_local std::vector<CellPlane> buf;
     int stalls = 0;
     double nudge = tol / std::max(norm(u), 1e-300);
     for (std::size_t guard = 0; guard < 100000000 && out.size() < max_crossings; ++guard) {
-      skin.planes(cell, buf);
+      if (!have_planes) skin.planes(cell, buf);
+      have_planes = false;
       const Point3 xt = at(t);
       double t_exit = kInf;
       MixedCell next;
