@@ -349,9 +349,36 @@ PatchQuadric Skin::quadric(MixedCell c) const {
 
 Vec3 Skin::delta_part(MixedCell c, Vec3 v) const { return impl_->frame(*this, c).delta_part(v); }
 
-// Calls f(plane) for each half-space of mu_X, facets first, until f returns false.
+// Calls f(plane) for each half-space of mu_X, facets first, until f returns false. The
+// half-spaces of the last cells asked for are kept per thread (a small direct-mapped cache):
+// the walks of the mesher start again and again in the few cells around a new sample, and
+// computing them was a sixth of its run.
 template <class F>
 void Skin::for_each_plane(MixedCell c, F&& fn) const {
+  struct Slot {
+    std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
+    MixedCell cell;
+    std::vector<CellPlane> planes;
+  };
+  static constexpr std::size_t kSlots = 256;
+  thread_local std::array<Slot, kSlots> cache;
+  Slot& slot = cache[(c.index * 4u + c.dim) % kSlots];
+  if (slot.skin != impl_->id || !(slot.cell == c)) {
+    slot.planes.clear();
+    compute_planes(c, slot.planes);
+    slot.cell = c;
+    slot.skin = impl_->id;
+  }
+  for (const CellPlane& p : slot.planes) {
+    if (!fn(p)) return;
+  }
+}
+
+void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
+  auto fn = [&](const CellPlane& p) {
+    out.push_back(p);
+    return true;
+  };
   const Impl& m = *impl_;
   const Frame f = m.frame(*this, c);
   const auto ids = cell_spheres(c);
