@@ -450,28 +450,38 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
   ++epoch_;
   const std::uint32_t in = 2 * epoch_, out = 2 * epoch_ + 1;
   destroyed_.clear();
+  boundary_.clear();
+  touched_.clear();
   region_ = seed;
   for (const CellId c : region_) visit_[c.value] = in;
-  for (std::size_t k = 0; k < region_.size(); ++k) {
-    const CellId r = region_[k];
-    for (int i = 0; i < 4; ++i) {
-      const CellId d = tds_.neighbour(r, i);
-      if (visit_[d.value] == in || visit_[d.value] == out) continue;
-      const bool take = in_conflict(d, q);
-      visit_[d.value] = take ? in : out;
-      if (take) region_.push_back(d);
+  // Without weights a vertex is hidden only by a sphere at its centre, which lies in the
+  // closure of the located cell only as one of its corners (every cell holding a vertex's
+  // point has the vertex): when no corner of the seed is q, no vertex can lose its cells, and
+  // the region's vertices need not be looked at again after the cone (2% of an insertion).
+  bool may_hide = !all_weights_zero_ || seed.size() != 1;
+  if (!may_hide) {
+    const Point3& x = spheres_[q].p;
+    for (const VertexId v : tds_.cell(seed[0]).v) {
+      if (v.value >= kFirstSphereVertex && spheres_[index_of(v)].p == x) may_hide = true;
     }
   }
-  touched_.clear();
-  boundary_.clear();
-  for (const CellId r : region_) {
+  // One pass grows the region and sorts its facets: a neighbour outside it makes a boundary
+  // facet, one inside an interior facet (destroyed).
+  for (std::size_t k = 0; k < region_.size(); ++k) {
+    const CellId r = region_[k];
     if (record) record->removed.push_back(tds_.cell(r).v);
     for (int i = 0; i < 4; ++i) {
-      touched_.push_back(tds_.vertex(r, i));
-      const CellId n = tds_.neighbour(r, i);
-      if (visit_[n.value] != in) {
+      if (may_hide) touched_.push_back(tds_.vertex(r, i));
+      const CellId d = tds_.neighbour(r, i);
+      std::uint32_t& mark = visit_[d.value];
+      if (mark != in && mark != out) {
+        const bool take = in_conflict(d, q);
+        mark = take ? in : out;
+        if (take) region_.push_back(d);
+      }
+      if (mark != in) {
         boundary_.push_back({r, i});
-      } else if (options_.record_cavity != CavityRecord::kNone && r.value < n.value) {
+      } else if (options_.record_cavity != CavityRecord::kNone && r.value < d.value) {
         const bool marked = tds_.facet_marked(r, i);
         if (!marked && options_.record_cavity == CavityRecord::kMarked) continue;
         const auto& f = kFacetVertex[at(i)];

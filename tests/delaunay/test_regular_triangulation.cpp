@@ -208,6 +208,33 @@ TEST(RegularTriangulation, DegenerateFamilies) {
   }
 }
 
+// Without weights only a point at a vertex's centre hides it (the insertion skips the search
+// for hidden vertices otherwise): exact duplicates of unweighted points, inserted after and
+// among the others, leave one vertex per centre, the cells of the brute-force construction.
+TEST(RegularTriangulation, UnweightedDuplicatesHideOneOfEachPair) {
+  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  const auto s = random_spheres(rng, 40, 0.0);
+  std::vector<WeightedPoint> d = s;
+  for (std::size_t i = 0; i < 40; i += 3) d.push_back(s[i]);
+  for (const auto order : {InsertionOrder::kInput, InsertionOrder::kRandom, InsertionOrder::kHilbert}) {
+    for (const auto insertion : {Insertion::kCavity, Insertion::kFlips}) {
+      TriangulationOptions o{Locator::kWalk, order, 11};
+      o.insertion = insertion;
+      RegularTriangulation t(o);
+      t.insert_all(d);
+      EXPECT_TRUE(valid(t));
+      for (std::uint32_t k = 40; k < d.size(); ++k) {
+        const std::uint32_t i = (k - 40) * 3;
+        const bool a = t.state(i) == RegularTriangulation::State::kVertex;
+        const bool b = t.state(k) == RegularTriangulation::State::kVertex;
+        EXPECT_NE(a, b) << "sphere " << i << " and its copy " << k;
+      }
+      EXPECT_EQ(t.redundant_count(), d.size() - 40);
+      EXPECT_EQ(sorted_cells(t), brute_force_regular_cells(d));
+    }
+  }
+}
+
 TEST(RegularTriangulation, EveryLocatorAndOrderGivesTheSameCells) {
   auto rng = std::mt19937_64(skinmesh::test::test_seed());
   for (int set = 0; set < 6; ++set) {
