@@ -275,7 +275,9 @@ MixedCell Skin::vertex_cell(std::uint32_t sphere) const {
   return v == kNone ? MixedCell{} : MixedCell{0, v};
 }
 
-Frame Skin::Impl::frame(const Skin& skin, MixedCell c) const {
+// A reference into the per-thread cache: valid until the next frame() of another cell (a
+// copy cost as much as the patch's value).
+const Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
   struct Cached {
     std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
     MixedCell cell;
@@ -333,7 +335,7 @@ Vec3 Frame::delta_part(Vec3 v) const {
 }
 
 PatchQuadric Skin::quadric(MixedCell c) const {
-  const Frame f = impl_->frame(*this, c);
+  const Frame& f = impl_->frame(*this, c);
   PatchQuadric q;
   q.centre = f.z;
   q.weight = f.w;
@@ -380,7 +382,7 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
     return true;
   };
   const Impl& m = *impl_;
-  const Frame f = m.frame(*this, c);
+  const Frame& f = m.frame(*this, c);
   const auto ids = cell_spheres(c);
   const double s = s_;
   // Facets of delta_X: lambda_k(p) >= 0 with p = z + P_delta(x - z)/(1-s).
@@ -528,20 +530,26 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint, std::vector<CellPlane>* 
 // ---------------------------------------------------------------------------------------
 // Values
 
-double Skin::value_in(MixedCell c, const Point3& x) const {
-  const Frame f = impl_->frame(*this, c);
+// The quadric of c at x and its gradient: with r = x - z_X split into its delta and nu parts,
+// Q = |r_nu|^2 - s/(1-s) |r_delta|^2 + s w_X and grad Q = 2 r_nu - 2s/(1-s) r_delta.
+double Skin::value_gradient_in(MixedCell c, const Point3& x, Vec3* gradient) const {
+  const Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   const Vec3 rd = f.delta_part(r);
   const Vec3 rn = r - rd;
-  return squared_norm(rn) - s_ / (1 - s_) * squared_norm(rd) + s_ * f.w;
+  const double k = s_ / (1 - s_);
+  if (gradient) *gradient = 2.0 * rn - (2 * k) * rd;
+  return squared_norm(rn) - k * squared_norm(rd) + s_ * f.w;
+}
+
+double Skin::value_in(MixedCell c, const Point3& x) const {
+  return value_gradient_in(c, x, nullptr);
 }
 
 Vec3 Skin::gradient_in(MixedCell c, const Point3& x) const {
-  const Frame f = impl_->frame(*this, c);
-  const Vec3 r = x - f.z;
-  const Vec3 rd = f.delta_part(r);
-  const Vec3 rn = r - rd;
-  return 2.0 * rn - (2 * s_ / (1 - s_)) * rd;
+  Vec3 g;
+  value_gradient_in(c, x, &g);
+  return g;
 }
 
 double Skin::value(const Point3& x) const {
@@ -562,7 +570,7 @@ Vec3 Skin::normal(const Point3& x) const {
 }
 
 double Skin::local_length_scale_in(MixedCell c, const Point3& x) const {
-  const Frame f = impl_->frame(*this, c);
+  const Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   if (s_ == 0.5 || c.dim == 0 || c.dim == 3) return norm(r);
   // The level set of Q through x: its shape operator is the Hessian 2A restricted to the

@@ -65,7 +65,7 @@ struct Skin::Impl {
   // The frame of cell c. The last one built on this thread is kept: a line walk asks for the
   // same cell's frame for its faces, its quadric and the polishing of each root (3 to 5
   // times), and building one reads the simplex's spheres (cache misses: 7% of the mesher).
-  Frame frame(const Skin& skin, MixedCell c) const;
+  const Frame& frame(const Skin& skin, MixedCell c) const;
   Frame build_frame(const Skin& skin, MixedCell c) const;
 };
 

@@ -63,8 +63,9 @@ struct Skin::LineWalk {
   void add(double t, MixedCell c, bool entering, double lo, double hi, double A) {
     for (int it = 0; it < 4; ++it) {
       const Point3 p = at(t);
-      const double f = skin.value_in(c, p);
-      const double g = dot(skin.gradient_in(c, p), u);
+      Vec3 grad;
+      const double f = skin.value_gradient_in(c, p, &grad);
+      const double g = dot(grad, u);
       if (!std::isfinite(f) || f == 0) break;
       double r[2];
       const int n = solve_quadratic(A, g, f, r);

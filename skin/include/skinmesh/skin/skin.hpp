@@ -183,6 +183,8 @@ class Skin {
   double value_in(MixedCell c, const Point3& x) const;  // the quadric of c, anywhere
   Vec3 gradient(const Point3& x) const;
   Vec3 gradient_in(MixedCell c, const Point3& x) const;
+  // Both at once (the line walk polishes its roots with the two).
+  double value_gradient_in(MixedCell c, const Point3& x, Vec3* gradient) const;
   Vec3 normal(const Point3& x) const;  // gradient normalised (zero at a cell centre)
   // The local length scale rho (thesis §2.2.3): the reciprocal of the larger principal
   // curvature of the level set of Q_X through x. For s = 1/2 it equals |x - z_X| exactly
