@@ -61,8 +61,7 @@ void RegularTriangulation::insert_all(std::span<const WeightedPoint> spheres) {
 }
 
 void RegularTriangulation::release_scratch() {
-  visit_ = {};
-  epoch_ = 0;
+  left_ = {};
   region_ = {};
   boundary_ = {};
   created_ = {};
@@ -440,20 +439,16 @@ void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint
 // left without cells are hidden (redundant). `record`, if given, receives what undo() needs.
 void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& seed,
                                   WeightChange* record) {
-  if (visit_.size() < tds_.cell_slots()) {
-    visit_.resize(tds_.cell_slots() + tds_.cell_slots() / 2 + 16, 0);
-  }
-  if (epoch_ >= 0x7ffffffeu) {
-    std::fill(visit_.begin(), visit_.end(), 0);
-    epoch_ = 0;
-  }
-  ++epoch_;
-  const std::uint32_t in = 2 * epoch_, out = 2 * epoch_ + 1;
+  // The region's cells carry Tds3::kTraversalIn, the cells tested and left kTraversalOut
+  // (in the cells' live byte: an epoch array indexed by cell was 4 bytes a cell and a cache
+  // miss a test); the out marks are cleared before the cone, which kills the region.
+  constexpr unsigned char in = Tds3::kTraversalIn, out = Tds3::kTraversalOut;
   destroyed_.clear();
   boundary_.clear();
   touched_.clear();
   region_ = seed;
-  for (const CellId c : region_) visit_[c.value] = in;
+  for (const CellId c : region_) tds_.set_traversal_mark(c, in);
+  left_.clear();
   // Without weights a vertex is hidden only by a sphere at its centre, which lies in the
   // closure of the located cell only as one of its corners (every cell holding a vertex's
   // point has the vertex): when no corner of the seed is q, no vertex can lose its cells, and
@@ -473,11 +468,12 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
     for (int i = 0; i < 4; ++i) {
       if (may_hide) touched_.push_back(tds_.vertex(r, i));
       const CellId d = tds_.neighbour(r, i);
-      std::uint32_t& mark = visit_[d.value];
-      if (mark != in && mark != out) {
+      unsigned char mark = tds_.traversal_mark(d);
+      if (mark == 0) {
         const bool take = in_conflict(d, q);
         mark = take ? in : out;
-        if (take) region_.push_back(d);
+        tds_.set_traversal_mark(d, mark);
+        (take ? region_ : left_).push_back(d);
       }
       if (mark != in) {
         boundary_.push_back({r, i});
@@ -490,6 +486,7 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
       }
     }
   }
+  for (const CellId c : left_) tds_.set_traversal_mark(c, 0);
   tds_.cone(region_, boundary_, vertex_of(q), created_);
   stats_.cells_created += created_.size();
   stats_.cells_destroyed += region_.size();
@@ -826,8 +823,7 @@ std::size_t RegularTriangulation::redundant_count() const {
 
 std::size_t RegularTriangulation::bytes() const {
   return tds_.bytes() + spheres_.capacity() * sizeof(WeightedPoint) + state_.capacity() +
-         visit_.capacity() * sizeof(std::uint32_t) +
-         (region_.capacity() + created_.capacity()) * sizeof(CellId) +
+         (region_.capacity() + created_.capacity() + left_.capacity()) * sizeof(CellId) +
          touched_.capacity() * sizeof(VertexId);
 }
 

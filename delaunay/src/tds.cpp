@@ -573,6 +573,7 @@ bool Tds3::is_valid(std::string* why) const {
   for (std::uint32_t c = 0; c < cells_.size(); ++c) {
     if (!live_[c]) continue;
     ++live;
+    if (traversal_mark(CellId{c}) != 0) return bad(c, "a traversal mark is left set");
     const Cell& cl = cells_[c];
     for (int i = 0; i < 4; ++i) {
       if (cl.v[at(i)].value >= vertex_cell_.size()) return bad(c, "unknown vertex");

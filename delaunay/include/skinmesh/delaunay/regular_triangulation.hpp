@@ -263,9 +263,8 @@ class RegularTriangulation {
   std::uint64_t rng_state_;
   TriangulationStats stats_;
   // Scratch space of insertion, kept between insertions.
-  std::vector<std::uint32_t> visit_;
-  std::uint32_t epoch_ = 0;
   std::vector<CellId> region_, created_;
+  std::vector<CellId> left_;  // cells the region's search tested and left
   std::vector<Tds3::Facet> boundary_;
   std::vector<VertexId> touched_;
   std::vector<DestroyedFacet> destroyed_;  // options_.record_cavity

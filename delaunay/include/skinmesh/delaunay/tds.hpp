@@ -200,6 +200,21 @@ class Tds3 {
     set_mark(neighbour(c, i), mirror_index(c, i), on);
   }
 
+  // ---- traversal marks ----------------------------------------------------------------------
+  // Two bits per cell for a caller's traversal (the conflict region's search marks the cells
+  // it took and the ones it tested and left), kept in the live byte: no array indexed by cell
+  // id, and the byte is read anyway. The caller clears what it set; cone() accepts region
+  // cells marked kTraversalIn (its own mark) and kills them, which clears them. is_valid()
+  // requires every mark clear.
+  static constexpr unsigned char kTraversalIn = 2, kTraversalOut = 4;
+  unsigned char traversal_mark(CellId c) const {
+    return static_cast<unsigned char>(live_[c.value] & (kTraversalIn | kTraversalOut));
+  }
+  void set_traversal_mark(CellId c, unsigned char m) {
+    live_[c.value] = static_cast<unsigned char>(
+        (live_[c.value] & ~(kTraversalIn | kTraversalOut)) | m);
+  }
+
   // ---- checking -----------------------------------------------------------------------------
   // The combinatorial validity above (facet marks the same on both sides included); on
   // failure `why` (if given) says what and where.
@@ -222,9 +237,9 @@ class Tds3 {
  private:
   CellId allocate_cell();
   void kill_cell(CellId c);
-  // live_[c]: bit 0 live, bit 1 in cone()'s region (only during cone()), bit 4 + i the mark
-  // of facet i.
-  static constexpr unsigned char kInRegion = 2;
+  // live_[c]: bit 0 live, bits 1-2 the traversal marks (bit 1 is also cone()'s region
+  // mark), bit 4 + i the mark of facet i.
+  static constexpr unsigned char kInRegion = kTraversalIn;
   void set_mark(CellId c, int i, bool on) {
     const auto bit = static_cast<unsigned char>(1u << (4 + i));
     live_[c.value] = static_cast<unsigned char>(on ? live_[c.value] | bit : live_[c.value] & ~bit);
@@ -234,7 +249,7 @@ class Tds3 {
   }
 
   PodVector<Cell> cells_;          // grows by realloc: no copy peak (pod_vector.hpp)
-  PodVector<unsigned char> live_;  // bit 0: live; bit 1: in cone()'s region; bits 4-7: marks
+  PodVector<unsigned char> live_;  // bit 0: live; bits 1-2: traversal; bits 4-7: facet marks
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
   std::size_t live_cells_ = 0;
