@@ -113,10 +113,14 @@ class SampleGrid {
   std::vector<std::uint32_t> next_;
 };
 
-struct Sample {
+// A sample: its position and local length scale apart from the rest (Mesher::sites_), 32
+// bytes in a row: the tests and the extraction's scan read them at random, the rest rarely.
+struct Site {
   Point3 p;
-  Vec3 n;
   double rho = 0;
+};
+struct Sample {
+  Vec3 n;
   std::uint32_t component = 0;
   skin::MixedCell cell;  // its patch: a start for walks near it
 };
@@ -194,7 +198,8 @@ class Mesher {
   double g_, e_;
   SampleOptions opt_;
   d::RegularTriangulation dt_;
-  std::vector<Sample> samples_;
+  std::vector<Site> sites_;
+  std::vector<Sample> samples_;  // parallel to sites_
   SampleGrid grid_;
   detail::IncidenceLists incident_;  // candidate triangles at each sample
   // The candidate triangles are the marked facets of dt_ (a triangle destroyed is no longer
@@ -218,13 +223,13 @@ class Mesher {
 // Greedy descent on the Delaunay graph of the samples: ends at the nearest sample.
 std::uint32_t Mesher::nearest(const Point3& x, std::uint32_t start) const {
   std::uint32_t cur = start;
-  double best = squared_distance(x, samples_[cur].p);
+  double best = squared_distance(x, sites_[cur].p);
   for (;;) {
     std::uint32_t next = cur;
     for (const std::uint32_t su : dt_.adjacent_spheres(cur + off_)) {
       if (su < off_ || su - off_ >= samples_.size()) continue;  // scaffold, virtual vertices
       const std::uint32_t u = su - off_;
-      const double d2 = squared_distance(x, samples_[u].p);
+      const double d2 = squared_distance(x, sites_[u].p);
       if (d2 < best) {
         best = d2;
         next = u;
@@ -243,16 +248,16 @@ bool Mesher::ball_free(const Point3& v, double rho_v, double slack) const {
   const double reach = g_ * rho_v / (1 - g_) * (1 + 1e-9);
   bool free = true;
   grid_.visit(v, reach, [&](std::uint32_t u) {
-    const double dist = norm(samples_[u].p - v);
-    if (dist < slack * g_ * rho_v || dist < slack * g_ * samples_[u].rho) free = false;
+    const double dist = norm(sites_[u].p - v);
+    if (dist < slack * g_ * rho_v || dist < slack * g_ * sites_[u].rho) free = false;
     return free;
   });
   return free;
 }
 
 Vec3 Mesher::oriented_normal(const Tri& t) const {
-  const Point3& a = samples_[t[0]].p;
-  Vec3 n = cross(samples_[t[1]].p - a, samples_[t[2]].p - a);
+  const Point3& a = sites_[t[0]].p;
+  Vec3 n = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
   const Vec3 avg = samples_[t[0]].n + samples_[t[1]].n + samples_[t[2]].n;
   if (dot(n, avg) < 0) n = -n;
   const double l = norm(n);
@@ -290,8 +295,8 @@ void Mesher::push_edges(const Tri& t) {
 // point z with |o - z| < eps^2/2 rho_t) with a circumradius below radius_factor rho_t?
 bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o,
                         Crossing* z, double* circumradius) const {
-  const Point3 &a = samples_[t[0]].p, &b = samples_[t[1]].p, &cc = samples_[t[2]].p;
-  const double rho = std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho});
+  const Point3 &a = sites_[t[0]].p, &b = sites_[t[1]].p, &cc = sites_[t[2]].p;
+  const double rho = std::min({sites_[t[0]].rho, sites_[t[1]].rho, sites_[t[2]].rho});
   const double reach = 2 * e_ / (1 - e_) * rho;
   // Most facets of a new vertex's star reach across the body: rejected before any construction.
   if (has_long_edge(squared_distance(a, b), squared_distance(b, cc), squared_distance(a, cc),
@@ -424,16 +429,15 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
 bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near,
                     skin::MixedCell hint_cell, bool hint_holds_p) {
   Sample s;
-  s.p = p;
   const skin::MixedCell cell = hint_holds_p ? hint_cell : sk_.locate(p, hint_cell);
   if (!cell.valid()) return false;
   s.cell = cell;
-  s.rho = sk_.local_length_scale_in(cell, p);
+  const double rho = sk_.local_length_scale_in(cell, p);
   const Vec3 g = sk_.gradient_in(cell, p);
-  if (!(s.rho > 0) || !(norm(g) > 0)) return false;
+  if (!(rho > 0) || !(norm(g) > 0)) return false;
   s.n = g / norm(g);
   s.component = component;
-  if (!ball_free(p, s.rho)) {
+  if (!ball_free(p, rho)) {
     ++stats_.rejected;
     return false;
   }
@@ -442,6 +446,7 @@ bool Mesher::insert(const Point3& p, std::uint32_t component, std::uint32_t near
     hint = dt_.tds().incident_cell(vertex_of_sample(near));
   }
   const std::uint32_t index = dt_.insert(WeightedPoint{p, 0}, hint) - off_;
+  sites_.push_back({p, rho});
   samples_.push_back(s);
   grid_.add(p, index);
   incident_.add_list();
@@ -464,23 +469,23 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
   if (tris.empty()) return;
   if (tris.size() == 2 && dot(oriented_normal(tris[0]), oriented_normal(tris[1])) >= 0) return;
   const Sample& A = samples_[a];
-  const Sample& B = samples_[b];
-  Vec3 ab = B.p - A.p;
+  const Site &As = sites_[a], &Bs = sites_[b];
+  Vec3 ab = Bs.p - As.p;
   ab = ab - dot(ab, A.n) * A.n;  // in a's tangent plane
   const double len = norm(ab);
   if (!(len > 0)) return;
   const Vec3 u = ab / len;
   Vec3 w = cross(A.n, u);
-  const Point3 t = A.p + 0.5 * ab;
+  const Point3 t = As.p + 0.5 * ab;
   double side = 0;
   for (const Tri& tr : tris) {
     for (const std::uint32_t k : tr) {
-      if (k != a && k != b) side += dot(samples_[k].p - t, w);
+      if (k != a && k != b) side += dot(sites_[k].p - t, w);
     }
   }
   if (side > 0) w = -w;
   // The corner point m of the gamma-circles of a and b in the tangent plane.
-  const double ra = g_ * A.rho, rb = g_ * B.rho;
+  const double ra = g_ * As.rho, rb = g_ * Bs.rho;
   const double x = (len * len + ra * ra - rb * rb) / (2 * len);
   const double y2 = ra * ra - x * x;
   // The thesis's placement first; when it lands inside the restricted union of balls (or its
@@ -493,12 +498,12 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
     const Point3 vp = t + (f * y) * w;
     // Cheap pre-check on the unprojected point (projection moves it by about y^2 / rho):
     // clearly inside a gamma-ball means rejected after projection too.
-    if (!ball_free(vp, 0.9 * A.rho, 0.9)) {
+    if (!ball_free(vp, 0.9 * As.rho, 0.9)) {
       ++stats_.rejected;
       continue;
     }
     const auto c = sk_.project(vp, A.n, A.cell);
-    if (!c || norm(c->point - vp) > 0.5 * A.rho) continue;
+    if (!c || norm(c->point - vp) > 0.5 * As.rho) continue;
     if (insert(c->point, A.component, a, c->cell, true)) return;
   }
 }
@@ -594,7 +599,7 @@ void Mesher::output_test(d::CellId c, int i, const Tri& t, F&& f) const {
   Crossing z;
   double R = 0;
   if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z, &R)) return;
-  f(t, z, R, std::min({samples_[t[0]].rho, samples_[t[1]].rho, samples_[t[2]].rho}));
+  f(t, z, R, std::min({sites_[t[0]].rho, sites_[t[1]].rho, sites_[t[2]].rho}));
 }
 
 // output_test on every triangle of the samples' Delaunay triangulation. Each cell's vertices
@@ -610,7 +615,7 @@ void Mesher::extract(F&& f) const {
     const d::CellId c{k};
     if (!tds.is_live(c) || tds.is_infinite(c)) continue;
     std::array<std::uint32_t, 4> id{};
-    std::array<const Sample*, 4> s{};
+    std::array<const Site*, 4> s{};
     bool any_virtual = false;
     for (std::size_t j = 0; j < 4; ++j) {
       const d::VertexId v = tds.vertex(c, static_cast<int>(j));
@@ -619,7 +624,7 @@ void Mesher::extract(F&& f) const {
         continue;
       }
       id[j] = sample_of(v);
-      s[j] = &samples_[id[j]];
+      s[j] = &sites_[id[j]];
     }
     double d2[4][4] = {};
     for (std::size_t j = 0; j < 4; ++j)
@@ -736,8 +741,8 @@ SampleResult Mesher::run() {
       // The crossing's own patch: no point location (it was 1% of the run, perf on 1t7i).
       const Point3& z = zc.point;
       const Vec3 nz = sk_.gradient_in(zc.cell, z);
-      const Point3& a = samples_[t[0]].p;
-      const Vec3 fn = cross(samples_[t[1]].p - a, samples_[t[2]].p - a);
+      const Point3& a = sites_[t[0]].p;
+      const Vec3 fn = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
       into.push_back({t, dot(fn, nz) < 0});
       if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
     };
@@ -815,13 +820,14 @@ SampleResult Mesher::run() {
     const std::uint32_t k = remap[v];
     if (k == ~std::uint32_t{0}) continue;
     const Sample& s = samples_[v];
-    m.positions[k] = s.p;
+    m.positions[k] = sites_[v].p;
     m.normals[k] = s.n;
-    m.rho[k] = s.rho;
+    m.rho[k] = sites_[v].rho;
     m.component[k] = s.component;
-    m.atom[k] = sk_.nearest_sphere(s.p, s.cell);
+    m.atom[k] = sk_.nearest_sphere(sites_[v].p, s.cell);
   }
   samples_ = {};
+  sites_ = {};
   m.triangles.reserve(faces.size());
   for (const Tri& f : faces) m.triangles.push_back({remap[f[0]], remap[f[1]], remap[f[2]]});
   faces = {};
