@@ -155,7 +155,13 @@ d::TriangulationOptions triangulation_options() {
 class Mesher {
  public:
   Mesher(const skin::Skin& sk, const SampleOptions& o)
-      : sk_(sk), g_(o.gamma), e_(o.epsilon), opt_(o), dt_(triangulation_options()) {}
+      : sk_(sk),
+        g_(o.gamma),
+        e_(o.epsilon),
+        small_(e_ / (1 - e_)),
+        narrow_(e_ * e_ / 2),
+        opt_(o),
+        dt_(triangulation_options()) {}
 
   SampleResult run();
 
@@ -196,6 +202,9 @@ class Mesher {
 
   const skin::Skin& sk_;
   double g_, e_;
+  // The factors of rho in the tests: the small circumradius eps/(1-eps) (Lemma 4.2.1; twice
+  // it is the reach of a witness, restricted()) and the narrow window eps^2/2 (Lemma 4.2.2).
+  double small_, narrow_;
   SampleOptions opt_;
   d::RegularTriangulation dt_;
   std::vector<Site> sites_;
@@ -297,7 +306,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
                         Crossing* z, double* circumradius) const {
   const Point3 &a = sites_[t[0]].p, &b = sites_[t[1]].p, &cc = sites_[t[2]].p;
   const double rho = std::min({sites_[t[0]].rho, sites_[t[1]].rho, sites_[t[2]].rho});
-  const double reach = 2 * e_ / (1 - e_) * rho;
+  const double reach = 2 * small_ * rho;
   // Most facets of a new vertex's star reach across the body: rejected before any construction.
   if (has_long_edge(squared_distance(a, b), squared_distance(b, cc), squared_distance(a, cc),
                     std::min(radius_factor * rho, reach)))
@@ -312,7 +321,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   // lies on the line through o along the triangle's normal; it is clipped to that stretch
   // first, so that the walk is short and starts next to the samples.
   if (!(R <= reach)) return false;  // every point z of the Voronoi edge has |z - a| >= R
-  const double half = near_o ? e_ * e_ / 2 * rho : std::sqrt(std::max(0.0, reach * reach - R * R));
+  const double half = near_o ? narrow_ * rho : std::sqrt(std::max(0.0, reach * reach - R * R));
   Vec3 nt = cross(b - a, cc - a);
   nt = nt / norm(nt);
   const d::RegularTriangulation::PowerEdge pe = dt_.power_edge(c, i);
@@ -362,7 +371,7 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   };
   Crossing best;
   double best_d = 0;
-  const double narrow = e_ * e_ / 2 * rho;
+  const double narrow = narrow_ * rho;
   bool found = false;
   if (!near_o) {
     // An output test looks for the crossing nearest o in a candidate's narrow window first:
@@ -418,7 +427,7 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       if (!facet_triangle(c, i, &t)) continue;
       if (!after_insert && dt_.facet_marked(c, i)) continue;
       ++stats_.restricted_tests;
-      if (restricted(c, i, t, e_ / (1 - e_), true, nullptr)) add_candidate(c, i, t);
+      if (restricted(c, i, t, small_, true, nullptr)) add_candidate(c, i, t);
     }
   }
 }
@@ -610,7 +619,7 @@ template <class F>
 void Mesher::extract(F&& f) const {
   if (dt_.dimension() < 3) return;
   const d::Tds3& tds = dt_.tds();
-  const double reach_factor = 2 * e_ / (1 - e_);
+  const double reach_factor = 2 * small_;
   for (std::uint32_t k = 0; k < tds.cell_slots(); ++k) {
     const d::CellId c{k};
     if (!tds.is_live(c) || tds.is_infinite(c)) continue;
@@ -744,7 +753,7 @@ SampleResult Mesher::run() {
       const Point3& a = sites_[t[0]].p;
       const Vec3 fn = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
       into.push_back({t, dot(fn, nz) < 0});
-      if (R >= e_ / (1 - e_) * rho) gaps.emplace_back(z, t[0]);
+      if (R >= small_ * rho) gaps.emplace_back(z, t[0]);
     };
   };
   found.reserve(candidate_count_ + candidate_count_ / 8);  // about the output's size
