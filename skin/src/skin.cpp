@@ -351,12 +351,11 @@ PatchQuadric Skin::quadric(MixedCell c) const {
 
 Vec3 Skin::delta_part(MixedCell c, Vec3 v) const { return impl_->frame(*this, c).delta_part(v); }
 
-// Calls f(plane) for each half-space of mu_X, facets first, until f returns false. The
-// half-spaces of the last cells asked for are kept per thread (a small direct-mapped cache):
-// the walks of the mesher start again and again in the few cells around a new sample, and
-// computing them was a sixth of its run.
-template <class F>
-void Skin::for_each_plane(MixedCell c, F&& fn) const {
+// The half-spaces of mu_X, facets first. Those of the last cells asked for are kept per
+// thread (a small direct-mapped cache): the walks of the mesher start again and again in the
+// few cells around a new sample, and computing them was a sixth of its run. The span is valid
+// until the next call on this thread.
+std::span<const CellPlane> Skin::cached_planes(MixedCell c) const {
   struct Slot {
     std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
     MixedCell cell;
@@ -371,7 +370,13 @@ void Skin::for_each_plane(MixedCell c, F&& fn) const {
     slot.cell = c;
     slot.skin = impl_->id;
   }
-  for (const CellPlane& p : slot.planes) {
+  return slot.planes;
+}
+
+// Calls f(plane) for each half-space of mu_X, facets first, until f returns false.
+template <class F>
+void Skin::for_each_plane(MixedCell c, F&& fn) const {
+  for (const CellPlane& p : cached_planes(c)) {
     if (!fn(p)) return;
   }
 }
@@ -464,9 +469,7 @@ std::vector<MixedCell> Skin::neighbours(MixedCell c) const {
 
 MixedCell Skin::locate(const Point3& x) const { return locate(x, MixedCell{}); }
 
-MixedCell Skin::locate(const Point3& x, MixedCell hint) const { return locate(x, hint, nullptr); }
-
-MixedCell Skin::locate(const Point3& x, MixedCell hint, std::vector<CellPlane>* planes) const {
+MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
   const Impl& m = *impl_;
   if (m.grid.empty() || !std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
     return {};
@@ -481,9 +484,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint, std::vector<CellPlane>* 
     MixedCell pick;
     std::size_t violated = 0;
     const bool greedy = step < kGreedySteps;
-    if (planes) planes->clear();
     for_each_plane(cur, [&](const CellPlane& p) {
-      if (planes) planes->push_back(p);
       const double v = dot(p.n, x - Point3{}) + p.c;
       if (v < -m.tol) {
         ++violated;
@@ -523,7 +524,6 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint, std::vector<CellPlane>* 
       }
     }
   }
-  if (planes) this->planes(best, *planes);
   return best;
 }
 

@@ -132,22 +132,19 @@ struct Skin::LineWalk {
 
   void run() {
     const double tol = 1e-12 * skin.scale();
-    // The location computes the start cell's half-spaces: the first step takes them.
-    thread_local std::vector<CellPlane> buf;
-    MixedCell cell = skin.locate(a, start, &buf);
+    MixedCell cell = skin.locate(a, start);
     if (!cell.valid()) return;
-    bool have_planes = true;
     double t = 0;
     bool out_t = outside(skin.value_in(cell, a));
     int stalls = 0;
     double nudge = tol / std::max(norm(u), 1e-300);
     for (std::size_t guard = 0; guard < 100000000 && out.size() < max_crossings; ++guard) {
-      if (!have_planes) skin.planes(cell, buf);
-      have_planes = false;
+      // The cell's half-spaces come from the skin's per-thread cache (the location has just
+      // asked for the first cell's): read in place, not copied.
       const Point3 xt = at(t);
       double t_exit = kInf;
       MixedCell next;
-      for (const CellPlane& p : buf) {
+      for (const CellPlane& p : skin.cached_planes(cell)) {
         const double slope = dot(p.n, u);
         if (slope >= 0) continue;
         const double v = dot(p.n, xt - Point3{}) + p.c;  // distance at t

@@ -247,10 +247,9 @@ class Skin {
   Frame impl_frame(MixedCell c) const;
   template <class F>
   void for_each_plane(MixedCell c, F&& fn) const;
+  // The half-spaces of c, computed, and from the per-thread cache (valid until the next call).
   void compute_planes(MixedCell c, std::vector<CellPlane>& out) const;
-  // locate(x, hint) that leaves the half-spaces of the cell it returns in `planes` (it has
-  // computed them to check x against them): the line walk starts with them.
-  MixedCell locate(const Point3& x, MixedCell hint, std::vector<CellPlane>* planes) const;
+  std::span<const CellPlane> cached_planes(MixedCell c) const;
   void build_complex();
   void build_grid();
   void build_components();
