@@ -416,17 +416,40 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   }
   for (const Tri& t : dead) remove_candidate(t);
   // The facets containing v: in each star cell, the three facets other than the one opposite
-  // v; each is shared by two star cells, taken from the one with the smaller id.
+  // v; each is shared by two star cells, taken from the one with the smaller id. Most of them
+  // reach across the body: the long-edge shortcut is applied here first, on the distances of
+  // the cell's corners measured once (restricted() applies it again, exactly; this one is
+  // looser by 1e-6, so it never drops a triangle that restricted() would take).
+  const Site& sv = sites_[v];
+  const double l2 = 4 * small_ * small_ * (1 + 1e-6);
   for (const d::CellId c : star) {
     const int iv = tds.index_of(c, vv);
+    std::array<const Site*, 4> s{};
+    std::array<std::uint32_t, 4> id{};
+    std::array<double, 4> dv{};
+    for (int j = 0; j < 4; ++j) {
+      const d::VertexId x = tds.vertex(c, j);
+      if (j == iv || !is_sample_vertex(x)) continue;
+      const auto k = static_cast<std::size_t>(j);
+      id[k] = sample_of(x);
+      s[k] = &sites_[id[k]];
+      dv[k] = squared_distance(sv.p, s[k]->p);
+    }
     for (int i = 0; i < 4; ++i) {
       if (i == iv) continue;
       const d::CellId nb = tds.neighbour(c, i);
       if (nb.value < c.value) continue;
-      Tri t;
-      if (!facet_triangle(c, i, &t)) continue;
+      std::size_t j = 0, k = 0;  // the facet's corners other than v
+      for (std::size_t m = 0, n = 0; m < 4; ++m) {
+        if (static_cast<int>(m) != i && static_cast<int>(m) != iv) (n++ == 0 ? j : k) = m;
+      }
+      if (!s[j] || !s[k]) continue;  // a scaffold, virtual or infinite corner
       if (!after_insert && dt_.facet_marked(c, i)) continue;
       ++stats_.restricted_tests;
+      const double rho = std::min({sv.rho, s[j]->rho, s[k]->rho});
+      const double lim = l2 * rho * rho;
+      if (dv[j] > lim || dv[k] > lim || squared_distance(s[j]->p, s[k]->p) > lim) continue;
+      const Tri t = sorted(v, id[j], id[k]);
       if (restricted(c, i, t, small_, true, nullptr)) add_candidate(c, i, t);
     }
   }
