@@ -219,6 +219,7 @@ class Mesher {
   std::vector<d::CellId> star_;
   std::vector<Tri> dead_;
   std::vector<Tri> tris_;  // process()'s candidates at the edge
+  mutable std::vector<Crossing> crossings_;  // restricted()'s walks
   // When set, the triangles insertions destroy whose vertices are all below destroyed_below_
   // (the ones an extraction before them may have kept).
   std::vector<Tri>* destroyed_log_ = nullptr;
@@ -358,7 +359,8 @@ bool Mesher::restricted(d::CellId c, int i, const Tri& t, double radius_factor, 
   const skin::MixedCell hint = samples_[t[0]].cell;
   // The crossing of [o + from nt, o + to nt] nearest to o.
   auto nearest_crossing = [&](double from, double to, Crossing* best, double* best_d) {
-    const std::vector<Crossing> xs = sk_.intersect_segment(o + from * nt, o + to * nt, hint);
+    std::vector<Crossing>& xs = crossings_;
+    sk_.intersect_segment(o + from * nt, o + to * nt, hint, xs);
     *best_d = std::numeric_limits<double>::infinity();
     for (const Crossing& x : xs) {
       const double dist = norm(x.point - o);

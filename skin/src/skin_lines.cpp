@@ -221,6 +221,15 @@ std::vector<Crossing> Skin::intersect_segment_from(const Point3& a, const Point3
   return std::move(w.out);
 }
 
+void Skin::intersect_segment(const Point3& a, const Point3& b, MixedCell hint,
+                             std::vector<Crossing>& out) const {
+  out.clear();
+  if (!finite(a) || !finite(b)) return;
+  LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, std::move(out), hint};
+  w.run();
+  out = std::move(w.out);
+}
+
 std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& direction,
                                           std::size_t max_crossings, MixedCell hint) const {
   if (!finite(origin) || !finite(direction) || !(norm(direction) > 0)) return {};
@@ -241,8 +250,9 @@ std::optional<Crossing> Skin::project(const Point3& x, const Vec3& direction,
   if (!c0.valid()) return std::nullopt;
   const double far = norm(x - box_min_) + norm(x - box_max_) + scale_;
   double len = std::max(0.1 * local_length_scale_in(c0, x), 1e-6 * scale_);
+  thread_local std::vector<Crossing> xs;  // reused: a projection per candidate point
   for (; len < far; len *= 4) {
-    const std::vector<Crossing> xs = intersect_segment_from(x - len * d, x + len * d, c0);
+    intersect_segment(x - len * d, x + len * d, c0, xs);
     const Crossing* best = nullptr;
     double best_dist = kInf;
     for (const Crossing& c : xs) {

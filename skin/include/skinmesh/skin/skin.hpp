@@ -203,6 +203,10 @@ class Skin {
   std::vector<Crossing> intersect_segment(const Point3& a, const Point3& b, MixedCell hint) const {
     return intersect_segment_from(a, b, hint);
   }
+  // The same into `out` (replaced), reusing its storage: for callers that walk many short
+  // segments (the mesher's restricted tests; an allocation per walk was 1% of a run).
+  void intersect_segment(const Point3& a, const Point3& b, MixedCell hint,
+                         std::vector<Crossing>& out) const;
   // Crossings of the ray origin + t direction, t >= 0 (at most max_crossings of them).
   std::vector<Crossing> intersect_ray(const Point3& origin, const Vec3& direction,
                                       std::size_t max_crossings = ~std::size_t{0},
