@@ -257,9 +257,11 @@ std::uint32_t Mesher::nearest(const Point3& x, std::uint32_t start) const {
 bool Mesher::ball_free(const Point3& v, double rho_v, double slack) const {
   const double reach = g_ * rho_v / (1 - g_) * (1 + 1e-9);
   bool free = true;
+  const double own = slack * g_ * rho_v;
   grid_.visit(v, reach, [&](std::uint32_t u) {
-    const double dist = norm(sites_[u].p - v);
-    if (dist < slack * g_ * rho_v || dist < slack * g_ * sites_[u].rho) free = false;
+    // |u - v| < slack gamma max(rho_v, rho_u), squared (no root per sample).
+    const double r = std::max(own, slack * g_ * sites_[u].rho);
+    if (squared_distance(sites_[u].p, v) < r * r) free = false;
     return free;
   });
   return free;

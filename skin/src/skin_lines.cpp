@@ -156,7 +156,8 @@ struct Skin::LineWalk {
       }
       const double t_end = std::min(t_exit, t_max);
       // The cell's quadratic along the line, centred at t.
-      const Frame f = skin.impl_frame(cell);
+      // The cached frame, by reference: nothing below asks for another cell's before A, B, C.
+      const Frame& f = skin.impl_->frame(skin, cell);
       const Vec3 r0 = xt - f.z;
       const Vec3 r0d = f.delta_part(r0), r0n = r0 - r0d;
       const Vec3 ud = f.delta_part(u), un = u - ud;
@@ -197,8 +198,6 @@ struct Skin::LineWalk {
     }
   }
 };
-
-Frame Skin::impl_frame(MixedCell c) const { return impl_->frame(*this, c); }
 
 namespace {
 bool finite(const Point3& p) {

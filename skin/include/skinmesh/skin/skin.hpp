@@ -248,7 +248,6 @@ class Skin {
  private:
   struct LineWalk;
   friend struct LineWalk;
-  Frame impl_frame(MixedCell c) const;
   template <class F>
   void for_each_plane(MixedCell c, F&& fn) const;
   // The half-spaces of c, computed, and from the per-thread cache (valid until the next call).
