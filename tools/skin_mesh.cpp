@@ -187,6 +187,7 @@ int main(int argc, char** argv) {
         .number("candidates", r.stats.candidates)
         .number("stale_candidates", r.stats.stale)
         .number("restricted_tests", r.stats.restricted_tests)
+        .number("witnesses_reused", r.stats.witnesses_reused)
         .number("peak_memory_bytes", peak_bytes)
         .number("bytes_per_vertex", per_vertex)
         .number("start_memory_bytes", start_bytes)

@@ -56,6 +56,15 @@ class IncidenceLists {
     return true;
   }
 
+  // Removes the first entry {a, b} or {b, a}; false when neither is there.
+  bool erase_unordered(std::uint32_t v, std::uint32_t a, std::uint32_t b) {
+    for (const Entry& e : at(v)) {
+      if (e.u == a && e.w == b) return erase(v, e);
+      if (e.u == b && e.w == a) return erase(v, e);
+    }
+    return false;
+  }
+
   std::size_t bytes() const {
     std::size_t b = heads_.capacity() * sizeof(Head) + pool_.capacity() * sizeof(Entry);
     for (const auto& f : free_) b += f.capacity() * sizeof(std::uint32_t);

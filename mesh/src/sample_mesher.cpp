@@ -183,7 +183,9 @@ class Mesher {
   bool restricted(d::CellId c, int i, const Tri& t, double radius_factor, bool near_o, Crossing* z,
                   double* circumradius = nullptr) const;
   void mark_star(std::uint32_t v, bool after_insert);
-  void add_candidate(d::CellId c, int i, const Tri& t);
+  void add_candidate(d::CellId c, int i, const Tri& t, bool flip);
+  bool witness_flip(const Tri& t, const Crossing& z) const;
+  bool reusable_witness(d::CellId c, int i, const Tri& t, bool* flip) const;
   void remove_candidate(const Tri& t);
   void push_edges(const Tri& t);
   void process(std::uint32_t a, std::uint32_t b);
@@ -226,6 +228,7 @@ class Mesher {
   std::uint32_t destroyed_below_ = 0;
   std::uint32_t off_ = 0;                  // scaffold spheres in dt_ before the samples
   mutable std::size_t scaffold_cuts_ = 0;  // tests whose window a scaffold cell cut
+  mutable std::size_t witnesses_reused_ = 0;  // output tests answered by reusable_witness()
   SampleStats stats_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
@@ -276,11 +279,13 @@ Vec3 Mesher::oriented_normal(const Tri& t) const {
   return l > 0 ? n / l : n;
 }
 
-// Facet i of cell c, the triangle t, is not a candidate yet.
-void Mesher::add_candidate(d::CellId c, int i, const Tri& t) {
+// Facet i of cell c, the triangle t, is not a candidate yet. `flip`: its witness's normal asks
+// for the order t0 t2 t1 (witness_flip), kept in the order of t0's entry (reusable_witness).
+void Mesher::add_candidate(d::CellId c, int i, const Tri& t, bool flip) {
   dt_.mark_facet(c, i, true);
   ++candidate_count_;
-  incident_.push(t[0], {t[1], t[2]});
+  incident_.push(t[0], flip ? detail::IncidenceLists::Entry{t[2], t[1]}
+                            : detail::IncidenceLists::Entry{t[1], t[2]});
   incident_.push(t[1], {t[0], t[2]});
   incident_.push(t[2], {t[0], t[1]});
   ++stats_.candidates;
@@ -290,11 +295,50 @@ void Mesher::add_candidate(d::CellId c, int i, const Tri& t) {
 // t was a candidate, destroyed by the last insertion.
 void Mesher::remove_candidate(const Tri& t) {
   --candidate_count_;
-  incident_.erase(t[0], {t[1], t[2]});
+  incident_.erase_unordered(t[0], t[1], t[2]);
   incident_.erase(t[1], {t[0], t[2]});
   incident_.erase(t[2], {t[0], t[1]});
   ++stats_.stale;
   push_edges(t);
+}
+
+// Whether the skin's outward normal at the witness z of t (sorted) asks for the order t0 t2 t1.
+bool Mesher::witness_flip(const Tri& t, const Crossing& z) const {
+  // The crossing's own patch: no point location (it was 1% of the run, perf on 1t7i).
+  const Vec3 nz = sk_.gradient_in(z.cell, z.point);
+  const Point3& a = sites_[t[0]].p;
+  const Vec3 fn = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
+  return dot(fn, nz) < 0;
+}
+
+// A candidate's own test stands for its output test when facet i of c (the triangle t) still
+// has the two cells it was tested with. A cell is made, at the insertion of its newest vertex,
+// and never changes; so when neither apex is newer than t's newest vertex t2, both cells were
+// made at t2's insertion and the facet has had them ever since, its test included: its Voronoi
+// edge is the one tested. The output test would then find the same crossing: it searches the
+// same narrow window first (eps^2/2 rho about o; its wide window sqrt(reach^2 - R^2) holds it,
+// R < eps/(1-eps) rho being at most half the reach), finds the crossing there, and takes it
+// (restricted()). Its verdict, its witness's orientation (kept in the candidate's entry) and
+// "no gap" (R < eps/(1-eps) rho) are known: no walk. 98% of the output's triangles are such
+// candidates.
+bool Mesher::reusable_witness(d::CellId c, int i, const Tri& t, bool* flip) const {
+  const d::Tds3& tds = dt_.tds();
+  if (!tds.facet_marked(c, i)) return false;
+  const d::CellId nb = tds.neighbour(c, i);
+  for (const d::VertexId apex : {tds.vertex(c, i), tds.vertex(nb, tds.mirror_index(c, i))}) {
+    if (is_sample_vertex(apex) && sample_of(apex) > t[2]) return false;
+  }
+  for (const detail::IncidenceLists::Entry& e : incident_.at(t[0])) {
+    if (e.u == t[1] && e.w == t[2]) {
+      *flip = false;
+      return true;
+    }
+    if (e.u == t[2] && e.w == t[1]) {
+      *flip = true;
+      return true;
+    }
+  }
+  return false;  // not reached: a marked facet of samples is a candidate
 }
 
 void Mesher::push_edges(const Tri& t) {
@@ -454,7 +498,8 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       const double lim = l2 * rho * rho;
       if (dv[j] > lim || dv[k] > lim || squared_distance(s[j]->p, s[k]->p) > lim) continue;
       const Tri t = sorted(v, id[j], id[k]);
-      if (restricted(c, i, t, small_, true, nullptr)) add_candidate(c, i, t);
+      Crossing z;
+      if (restricted(c, i, t, small_, true, &z)) add_candidate(c, i, t, witness_flip(t, z));
     }
   }
 }
@@ -627,15 +672,23 @@ bool Mesher::facet_triangle(d::CellId c, int i, Tri* t) const {
   return true;
 }
 
-// Calls f(t, z, R, rho_t) when facet i of cell c, the triangle t, is restricted Delaunay: its
-// Voronoi edge meets the skin; z is the crossing nearest its circumcentre (with its patch),
-// R its circumradius.
+// Calls f(t, flip, gap) when facet i of cell c, the triangle t, is restricted Delaunay: its
+// Voronoi edge meets the skin; flip is witness_flip() of the crossing nearest its circumcentre
+// (the witness), and gap that crossing's point when the circumradius is at least
+// eps/(1-eps) rho_t (Lemma 4.2.1's bound: a gap in the sampling), else null.
 template <class F>
 void Mesher::output_test(d::CellId c, int i, const Tri& t, F&& f) const {
+  bool flip = false;
+  if (reusable_witness(c, i, t, &flip)) {
+    ++witnesses_reused_;
+    f(t, flip, nullptr);
+    return;
+  }
   Crossing z;
   double R = 0;
   if (!restricted(c, i, t, std::numeric_limits<double>::infinity(), false, &z, &R)) return;
-  f(t, z, R, std::min({sites_[t[0]].rho, sites_[t[1]].rho, sites_[t[2]].rho}));
+  const double rho = std::min({sites_[t[0]].rho, sites_[t[1]].rho, sites_[t[2]].rho});
+  f(t, witness_flip(t, z), R >= small_ * rho ? &z.point : nullptr);
 }
 
 // output_test on every triangle of the samples' Delaunay triangulation. Each cell's vertices
@@ -773,14 +826,9 @@ SampleResult Mesher::run() {
   std::vector<Restricted> found;
   std::vector<std::pair<Point3, std::uint32_t>> gaps;
   auto visit = [&](std::vector<Restricted>& into) {
-    return [&](const Tri& t, const Crossing& zc, double R, double rho) {
-      // The crossing's own patch: no point location (it was 1% of the run, perf on 1t7i).
-      const Point3& z = zc.point;
-      const Vec3 nz = sk_.gradient_in(zc.cell, z);
-      const Point3& a = sites_[t[0]].p;
-      const Vec3 fn = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
-      into.push_back({t, dot(fn, nz) < 0});
-      if (R >= small_ * rho) gaps.emplace_back(z, t[0]);
+    return [&](const Tri& t, bool flip, const Point3* gap) {
+      into.push_back({t, flip});
+      if (gap) gaps.emplace_back(*gap, t[0]);
     };
   };
   found.reserve(candidate_count_ + candidate_count_ / 8);  // about the output's size
@@ -914,6 +962,7 @@ SampleResult Mesher::run() {
   stats_.seconds_extraction = std::chrono::duration<double>((t1x - t1) + (t2 - t1b)).count();
   stats_.gap_rounds = rounds;
   stats_.scaffold_cuts = scaffold_cuts_;
+  stats_.witnesses_reused = witnesses_reused_;
   out.stats = stats_;
   out.angle_bound_deg = angle_bound_deg(g_, e_);
   return out;

@@ -78,3 +78,23 @@ TEST(IncidenceLists, ErasedBlocksAreReusedNotLeaked) {
 }
 
 }  // namespace
+
+// erase_unordered takes {a, b} in either order, the first such entry, and keeps the others'
+// order (the mesher keeps a candidate's witness orientation in the order of one entry).
+// Not inlined: with every push in view GCC 12 warns about the free-list branch it proves dead.
+[[gnu::noinline]] void push_all(IncidenceLists& lists, std::uint32_t v,
+                                std::initializer_list<Entry> entries) {
+  for (const Entry e : entries) lists.push(v, e);
+}
+
+TEST(IncidenceLists, EraseUnorderedTakesEitherOrder) {
+  IncidenceLists lists;
+  lists.add_list();
+  push_all(lists, 0, {{1, 2}, {4, 3}, {5, 6}, {3, 4}});
+  EXPECT_TRUE(lists.erase_unordered(0, 3, 4));  // the entry {4, 3}, the first of the two
+  expect_same(lists, {{{1, 2}, {5, 6}, {3, 4}}});
+  EXPECT_TRUE(lists.erase_unordered(0, 2, 1));
+  EXPECT_FALSE(lists.erase_unordered(0, 1, 2));
+  EXPECT_FALSE(lists.erase_unordered(0, 7, 5));
+  EXPECT_EQ(lists.at(0).size(), 2u);
+}

@@ -66,7 +66,8 @@ json two 'j["components"] == 1' 'j["euler"] == 2' -- "$dir/two.xyzr"
 json memory 'j["peak_memory_bytes"] > 0' 'abs(j["bytes_per_vertex"] * j["vertices"] - j["peak_memory_bytes"]) < 1e-6 * j["peak_memory_bytes"]' \
   '0 < j["start_memory_bytes"] <= j["peak_memory_bytes"]' \
   'abs(j["job_bytes_per_vertex"] * j["vertices"] - (j["peak_memory_bytes"] - j["start_memory_bytes"])) < 1e-6 * j["peak_memory_bytes"]' \
-  'j["candidates"] >= j["triangles"] - j["gap_points"]' 'j["front_edges"] > 0' -- "$dir/two.xyzr"
+  'j["candidates"] >= j["triangles"] - j["gap_points"]' 'j["front_edges"] > 0' \
+  '0 < j["witnesses_reused"] <= j["triangles"]' -- "$dir/two.xyzr"
 json cube 'j["components"] == 2' 'j["euler"] == 4' \
   'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr"
 json cube-remove 'j["components"] == 1' 'j["component_list"][0]["kind"] == "outer"' -- "$dir/cube.xyzr" --cavities remove

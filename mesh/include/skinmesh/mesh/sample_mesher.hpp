@@ -82,6 +82,8 @@ struct SampleStats {
   std::size_t candidates = 0;   // candidate triangles marked during the run
   std::size_t stale = 0;        // candidates removed because they stopped being Delaunay
   std::size_t restricted_tests = 0;
+  // output tests answered by the candidate's own test (its two cells unchanged since)
+  std::size_t witnesses_reused = 0;
   std::size_t gap_points = 0;  // points inserted at witnesses of too large triangles
   std::size_t gap_rounds = 0;
   std::size_t scaffold = 0;       // sphere centres inserted as scaffold
