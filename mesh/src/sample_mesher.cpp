@@ -469,7 +469,6 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
   // the cell's corners measured once (restricted() applies it again, exactly; this one is
   // looser by 1e-6, so it never drops a triangle that restricted() would take).
   const Site& sv = sites_[v];
-  const double l2 = 4 * small_ * small_ * (1 + 1e-6);
   for (const d::CellId c : star) {
     const int iv = tds.index_of(c, vv);
     std::array<const Site*, 4> s{};
@@ -495,8 +494,9 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       if (!after_insert && dt_.facet_marked(c, i)) continue;
       ++stats_.restricted_tests;
       const double rho = std::min({sv.rho, s[j]->rho, s[k]->rho});
-      const double lim = l2 * rho * rho;
-      if (dv[j] > lim || dv[k] > lim || squared_distance(s[j]->p, s[k]->p) > lim) continue;
+      if (has_long_edge(dv[j], dv[k], squared_distance(s[j]->p, s[k]->p),
+                        small_ * rho * (1 + 1e-6)))
+        continue;
       const Tri t = sorted(v, id[j], id[k]);
       Crossing z;
       if (restricted(c, i, t, small_, true, &z)) add_candidate(c, i, t, witness_flip(t, z));
