@@ -268,28 +268,26 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
     const int i = facets[k].index;
     for (int j = 0; j < 4; ++j) {
       if (j == i || cells_[c.value].n[at(j)] != ~0u) continue;
-      const Cell& r = cells_[facets[k].cell.value];
-      const VertexId a = r.v[at(kOtherTwo[at(i)][at(j)][0])];
-      const VertexId b = r.v[at(kOtherTwo[at(i)][at(j)][1])];
+      // In r the facet opposite y = v_j is left first, and x = v_i.
       CellId cur = facets[k].cell;
-      VertexId y = r.v[at(j)];
+      int iy = j, ix = i;
       for (;;) {
-        const Cell& cc = cells_[cur.value];
-        int iy = 0, ix = 0;
-        for (int m = 0; m < 4; ++m) {
-          const VertexId v = cc.v[at(m)];
-          if (v == y) {
-            iy = m;
-          } else if (v != a && v != b) {
-            ix = m;
-          }
-        }
-        const CellId next{cc.n[at(iy)] >> 2};
+        const std::uint32_t across = cells_[cur.value].n[at(iy)];
+        const CellId next{across >> 2};
         if ((live_[next.value] & kInRegion) == 0) {
           link(c, j, next, ix);
           break;
         }
-        y = cc.v[at(ix)];
+        // In the region cell across, entered through its facet m (holding a, b and x), the
+        // vertex at m is the new x and the old x the new y (an interior facet's mirror is
+        // intact; only boundary references were redirected to the new cells).
+        const int m = static_cast<int>(across & 3u);
+        const VertexId x = cells_[cur.value].v[at(ix)];
+        const Cell& nc = cells_[next.value];
+        int ny = 0;
+        while (ny == m || nc.v[at(ny)] != x) ++ny;
+        iy = ny;
+        ix = m;
         cur = next;
       }
     }
