@@ -133,6 +133,19 @@ bool has_long_edge(double ab2, double bc2, double ac2, double limit) {
   return ab2 > l2 || bc2 > l2 || ac2 > l2;
 }
 
+// kOtherTwo[a][b]: the two indices of 0..3 other than a and b (a != b), ascending.
+constexpr std::array<std::array<std::array<std::size_t, 2>, 4>, 4> kOtherTwo = [] {
+  std::array<std::array<std::array<std::size_t, 2>, 4>, 4> t{};
+  for (std::size_t a = 0; a < 4; ++a) {
+    for (std::size_t b = 0; b < 4; ++b) {
+      for (std::size_t m = 0, n = 0; m < 4; ++m) {
+        if (m != a && m != b && n < 2) t[a][b][n++] = m;
+      }
+    }
+  }
+  return t;
+}();
+
 // Circumcentre of a triangle in space.
 Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
   const Vec3 ab = b - a, ac = c - a;
@@ -486,10 +499,7 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       if (i == iv) continue;
       const d::CellId nb = tds.neighbour(c, i);
       if (nb.value < c.value) continue;
-      std::size_t j = 0, k = 0;  // the facet's corners other than v
-      for (std::size_t m = 0, n = 0; m < 4; ++m) {
-        if (static_cast<int>(m) != i && static_cast<int>(m) != iv) (n++ == 0 ? j : k) = m;
-      }
+      const auto [j, k] = kOtherTwo[static_cast<std::size_t>(iv)][static_cast<std::size_t>(i)];
       if (!s[j] || !s[k]) continue;  // a scaffold, virtual or infinite corner
       if (!after_insert && dt_.facet_marked(c, i)) continue;
       ++stats_.restricted_tests;
