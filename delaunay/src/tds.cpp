@@ -67,20 +67,14 @@ VertexId Tds3::add_vertex() {
   return VertexId{static_cast<std::uint32_t>(vertex_cell_.size() - 1)};
 }
 
-CellId Tds3::allocate_cell() {
-  CellId c;
-  if (!free_.empty()) {
-    c = free_.back();
-    free_.pop_back();
-  } else {
-    c = CellId{static_cast<std::uint32_t>(cells_.size())};
-    if (c.value >= (1u << 30)) fail("more than 2^30 cells");
-    cells_.emplace_back();
-    live_.push_back(0);
-    if (keep_history_) {
-      history_first_.push_back(0);
-      history_count_.push_back(0);
-    }
+CellId Tds3::allocate_new_cell() {
+  const CellId c{static_cast<std::uint32_t>(cells_.size())};
+  if (c.value >= (1u << 30)) fail("more than 2^30 cells");
+  cells_.emplace_back();
+  live_.push_back(0);
+  if (keep_history_) {
+    history_first_.push_back(0);
+    history_count_.push_back(0);
   }
   live_[c.value] = 1;
   ++live_cells_;

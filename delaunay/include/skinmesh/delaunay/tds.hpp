@@ -235,7 +235,16 @@ class Tds3 {
   std::size_t history_bytes() const;
 
  private:
-  CellId allocate_cell();
+  // A recycled slot when there is one (inline: cone() takes one per new cell), else a new one.
+  CellId allocate_cell() {
+    if (free_.empty()) return allocate_new_cell();
+    const CellId c = free_.back();
+    free_.pop_back();
+    live_[c.value] = 1;
+    ++live_cells_;
+    return c;
+  }
+  CellId allocate_new_cell();
   void kill_cell(CellId c);
   // live_[c]: bit 0 live, bits 1-2 the traversal marks (bit 1 is also cone()'s region
   // mark), bit 4 + i the mark of facet i.
