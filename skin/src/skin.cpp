@@ -382,10 +382,6 @@ void Skin::for_each_plane(MixedCell c, F&& fn) const {
 }
 
 void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
-  auto fn = [&](const CellPlane& p) {
-    out.push_back(p);
-    return true;
-  };
   const Impl& m = *impl_;
   const Frame& f = m.frame(*this, c);
   const auto ids = cell_spheres(c);
@@ -415,9 +411,8 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
       const double lz = (k == 0 ? 1.0 : 0.0) + dot(gk, f.z - f.v0);  // lambda_k(z_X)
       const Vec3 n = gk / len;
       // signed distance of x to the face: ((1-s) lambda_k(z) + g.(x - z)) / |g|
-      if (!fn(CellPlane{n, (1 - s) * lz / len - dot(n, f.z - Point3{}),
-                        MixedCell{static_cast<std::uint8_t>(c.dim - 1), facet[k]}}))
-        return;
+      out.push_back(CellPlane{n, (1 - s) * lz / len - dot(n, f.z - Point3{}),
+                              MixedCell{static_cast<std::uint8_t>(c.dim - 1), facet[k]}});
     }
   }
   // Link vertices: pi_j(q) - pi_i(q) >= 0 with q = z + P_nu(x - z)/s.
@@ -431,9 +426,8 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
       const double len = norm(u);
       const double g = squared_distance(f.z, bj.p) - bj.w - f.w;  // pi_j(z) - w_X
       const Vec3 n = u / len;
-      if (!fn(CellPlane{n, s * g / (2 * len) - dot(n, f.z - Point3{}),
-                        MixedCell{static_cast<std::uint8_t>(c.dim + 1), cf.entry[k].cell}}))
-        return;
+      out.push_back(CellPlane{n, s * g / (2 * len) - dot(n, f.z - Point3{}),
+                              MixedCell{static_cast<std::uint8_t>(c.dim + 1), cf.entry[k].cell}});
     }
   }
 }
