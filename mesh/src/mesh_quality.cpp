@@ -249,6 +249,8 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
       continue;
     }
     ++out.vertices;
+    constexpr std::size_t kSmall = 16;
+    const bool small = e - b <= kSmall;
     comps.clear();
     link.clear();
     link_vertices.clear();
@@ -259,22 +261,45 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
       const std::size_t k = tri[0] == v ? 0 : (tri[1] == v ? 1 : 2);
       const std::array<std::uint32_t, 2> ab = {tri[(k + 1) % 3], tri[(k + 2) % 3]};
       link.push_back(ab);
-      link_vertices.push_back(ab[0]);
-      link_vertices.push_back(ab[1]);
+      if (!small) {
+        link_vertices.push_back(ab[0]);
+        link_vertices.push_back(ab[1]);
+      }
     }
     std::sort(comps.begin(), comps.end());
     comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
     for (const std::uint32_t c : comps) ++out.component_euler[c];
 
-    std::sort(link_vertices.begin(), link_vertices.end());
-    link_vertices.erase(std::unique(link_vertices.begin(), link_vertices.end()),
-                        link_vertices.end());
+    // The link's vertices, numbered: by a scan of the few seen so far for a vertex of up to
+    // kSmall triangles (most of a mesh; the sort and binary searches below were 1% of a mesher
+    // run), by sorting otherwise.
+    std::uint32_t seen[2 * kSmall];
+    std::size_t n_seen = 0;
+    if (small) {
+      for (const auto& ab : link) {
+        for (const std::uint32_t x : ab) {
+          std::size_t i = 0;
+          while (i < n_seen && seen[i] != x) ++i;
+          if (i == n_seen) seen[n_seen++] = x;
+        }
+      }
+    } else {
+      std::sort(link_vertices.begin(), link_vertices.end());
+      link_vertices.erase(std::unique(link_vertices.begin(), link_vertices.end()),
+                          link_vertices.end());
+    }
+    const std::size_t n_link = small ? n_seen : link_vertices.size();
     const auto local_id = [&](std::uint32_t x) {
+      if (small) {
+        std::size_t i = 0;
+        while (seen[i] != x) ++i;
+        return i;
+      }
       return static_cast<std::size_t>(
           std::lower_bound(link_vertices.begin(), link_vertices.end(), x) - link_vertices.begin());
     };
-    local.reset(link_vertices.size());
-    degree.assign(link_vertices.size(), 0);
+    local.reset(n_link);
+    degree.assign(n_link, 0);
     for (const auto& ab : link) {
       const std::size_t x = local_id(ab[0]), y = local_id(ab[1]);
       ++degree[x];
@@ -282,7 +307,7 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
       local.unite(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y));
     }
     std::size_t fans = 0;
-    for (std::size_t i = 0; i < link_vertices.size(); ++i)
+    for (std::size_t i = 0; i < n_link; ++i)
       fans += local.find(static_cast<std::uint32_t>(i)) == i ? std::size_t{1} : 0;
     const bool branching = std::any_of(degree.begin(), degree.end(), [](int d) { return d > 2; });
     if (fans > 1 || branching) {

@@ -271,6 +271,52 @@ TEST(MeshTopology, TwoDisksAtOneVertexAreTwoFans) {
   EXPECT_EQ(t.euler, 5 - 6 + 2);
 }
 
+// Vertices of many triangles take the sorting path of the fan check (more than 16), few the
+// scanning path: the same verdicts either side of the threshold.
+TEST(MeshTopology, FanCheckOnVerticesOfFewAndManyTriangles) {
+  for (const std::uint32_t k : {3u, 15u, 16u, 17u, 40u}) {
+    const SurfaceMesh d = test::disk(k);
+    const MeshTopology one = mesh::analyse_topology(d);
+    EXPECT_TRUE(one.vertex_manifold) << k;  // the centre: one fan
+    EXPECT_EQ(one.euler, 1) << k;
+    // Two disks sharing their centre (the second's rim shifted): two fans at the centre.
+    SurfaceMesh two = test::merged(d, d);
+    const auto shift = static_cast<std::uint32_t>(d.positions.size());
+    for (std::size_t t = d.triangles.size(); t < two.triangles.size(); ++t) {
+      for (auto& v : two.triangles[t]) v = v == shift ? 0 : v;
+    }
+    const MeshTopology t2 = mesh::analyse_topology(two);
+    EXPECT_FALSE(t2.vertex_manifold) << k;
+    EXPECT_TRUE(t2.edge_manifold) << k;
+    EXPECT_NE(t2.problem.find("vertex 0: its " + std::to_string(2 * k) + " triangles form 2 fans"),
+              std::string::npos)
+        << k << ": " << t2.problem;
+    // Three triangles on one spoke of the disk: the centre's link branches.
+    SurfaceMesh book = d;
+    book.positions.push_back({0.5, 0.5, 1});
+    book.triangles.push_back({0, 1, static_cast<std::uint32_t>(book.positions.size() - 1)});
+    const MeshTopology t3 = mesh::analyse_topology(book);
+    EXPECT_FALSE(t3.vertex_manifold) << k;
+    EXPECT_FALSE(t3.edge_manifold) << k;
+  }
+  // A closed surface whose two poles have 24 triangles each.
+  SurfaceMesh bi;
+  bi.positions = {{0, 0, 1}, {0, 0, -1}};
+  const std::uint32_t n = 24;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    bi.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t p = 2 + i, q = 2 + (i + 1) % n;
+    bi.triangles.push_back({0, p, q});
+    bi.triangles.push_back({1, q, p});
+  }
+  const MeshTopology tb = mesh::analyse_topology(bi);
+  EXPECT_TRUE(tb.closed_oriented_manifold()) << tb.problem;
+  EXPECT_EQ(tb.euler, 2);
+}
+
 TEST(MeshTopology, IsolatedVerticesAreReportedNotCounted) {
   SurfaceMesh m = test::octahedron();
   m.positions.push_back({7, 7, 7});
