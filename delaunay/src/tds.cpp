@@ -45,19 +45,6 @@ bool key_less(const FacetSlot& a, const FacetSlot& b) { return a.key.v < b.key.v
 
 [[noreturn]] void fail(const std::string& what) { throw std::logic_error("Tds3: " + what); }
 
-// kOtherTwo[f][j]: the two indices of 0..3 other than f and j (f != j).
-constexpr std::array<std::array<std::array<int, 2>, 4>, 4> kOtherTwo = [] {
-  std::array<std::array<std::array<int, 2>, 4>, 4> t{};
-  for (int f = 0; f < 4; ++f) {
-    for (int j = 0; j < 4; ++j) {
-      for (int k = 0, n = 0; k < 4; ++k) {
-        if (k != f && k != j && n < 2) t[at(f)][at(j)][at(n++)] = k;
-      }
-    }
-  }
-  return t;
-}();
-
 }  // namespace
 
 Tds3::Tds3() { vertex_cell_.push_back(kNoCell); }  // the infinite vertex

@@ -56,13 +56,17 @@ class IncidenceLists {
     return true;
   }
 
-  // Removes the first entry {a, b} or {b, a}; false when neither is there.
-  bool erase_unordered(std::uint32_t v, std::uint32_t a, std::uint32_t b) {
+  // The first entry {a, b} or {b, a} of v's list, or null.
+  const Entry* find_unordered(std::uint32_t v, std::uint32_t a, std::uint32_t b) const {
     for (const Entry& e : at(v)) {
-      if (e.u == a && e.w == b) return erase(v, e);
-      if (e.u == b && e.w == a) return erase(v, e);
+      if ((e.u == a && e.w == b) || (e.u == b && e.w == a)) return &e;
     }
-    return false;
+    return nullptr;
+  }
+  // Removes that entry; false when there is none.
+  bool erase_unordered(std::uint32_t v, std::uint32_t a, std::uint32_t b) {
+    const Entry* e = find_unordered(v, a, b);
+    return e != nullptr && erase(v, *e);
   }
 
   std::size_t bytes() const {

@@ -133,19 +133,6 @@ bool has_long_edge(double ab2, double bc2, double ac2, double limit) {
   return ab2 > l2 || bc2 > l2 || ac2 > l2;
 }
 
-// kOtherTwo[a][b]: the two indices of 0..3 other than a and b (a != b), ascending.
-constexpr std::array<std::array<std::array<std::size_t, 2>, 4>, 4> kOtherTwo = [] {
-  std::array<std::array<std::array<std::size_t, 2>, 4>, 4> t{};
-  for (std::size_t a = 0; a < 4; ++a) {
-    for (std::size_t b = 0; b < 4; ++b) {
-      for (std::size_t m = 0, n = 0; m < 4; ++m) {
-        if (m != a && m != b && n < 2) t[a][b][n++] = m;
-      }
-    }
-  }
-  return t;
-}();
-
 // Circumcentre of a triangle in space.
 Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
   const Vec3 ab = b - a, ac = c - a;
@@ -332,8 +319,8 @@ bool Mesher::witness_flip(const Tri& t, const Crossing& z) const {
 // same narrow window first (eps^2/2 rho about o; its wide window sqrt(reach^2 - R^2) holds it,
 // R < eps/(1-eps) rho being at most half the reach), finds the crossing there, and takes it
 // (restricted()). Its verdict, its witness's orientation (kept in the candidate's entry) and
-// "no gap" (R < eps/(1-eps) rho) are known: no walk. 98% of the output's triangles are such
-// candidates.
+// "no gap" (R < eps/(1-eps) rho) are known: no walk. 98% of the output's triangles are
+// candidates, 61% with both cells unchanged (1t7i).
 bool Mesher::reusable_witness(d::CellId c, int i, const Tri& t, bool* flip) const {
   const d::Tds3& tds = dt_.tds();
   if (!tds.facet_marked(c, i)) return false;
@@ -341,17 +328,10 @@ bool Mesher::reusable_witness(d::CellId c, int i, const Tri& t, bool* flip) cons
   for (const d::VertexId apex : {tds.vertex(c, i), tds.vertex(nb, tds.mirror_index(c, i))}) {
     if (is_sample_vertex(apex) && sample_of(apex) > t[2]) return false;
   }
-  for (const detail::IncidenceLists::Entry& e : incident_.at(t[0])) {
-    if (e.u == t[1] && e.w == t[2]) {
-      *flip = false;
-      return true;
-    }
-    if (e.u == t[2] && e.w == t[1]) {
-      *flip = true;
-      return true;
-    }
-  }
-  return false;  // not reached: a marked facet of samples is a candidate
+  const detail::IncidenceLists::Entry* e = incident_.find_unordered(t[0], t[1], t[2]);
+  if (!e) return false;  // not reached: a marked facet of samples is a candidate
+  *flip = e->u == t[2];
+  return true;
 }
 
 void Mesher::push_edges(const Tri& t) {
@@ -499,7 +479,8 @@ void Mesher::mark_star(std::uint32_t v, bool after_insert) {
       if (i == iv) continue;
       const d::CellId nb = tds.neighbour(c, i);
       if (nb.value < c.value) continue;
-      const auto [j, k] = kOtherTwo[static_cast<std::size_t>(iv)][static_cast<std::size_t>(i)];
+      const auto& other = d::kOtherTwo[static_cast<std::size_t>(iv)][static_cast<std::size_t>(i)];
+      const auto j = static_cast<std::size_t>(other[0]), k = static_cast<std::size_t>(other[1]);
       if (!s[j] || !s[k]) continue;  // a scaffold, virtual or infinite corner
       if (!after_insert && dt_.facet_marked(c, i)) continue;
       ++stats_.restricted_tests;

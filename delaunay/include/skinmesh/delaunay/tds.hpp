@@ -58,6 +58,21 @@ inline constexpr CellId kNoCell{0xffffffffu};
 inline constexpr std::array<std::array<int, 3>, 4> kFacetVertex = {
     {{1, 3, 2}, {0, 2, 3}, {0, 3, 1}, {0, 1, 2}}};
 
+// kOtherTwo[a][b]: the two indices of 0..3 other than a and b (a != b), ascending: the
+// corners of facet b of a cell other than vertex a.
+inline constexpr std::array<std::array<std::array<int, 2>, 4>, 4> kOtherTwo = [] {
+  std::array<std::array<std::array<int, 2>, 4>, 4> t{};
+  for (std::size_t a = 0; a < 4; ++a) {
+    for (std::size_t b = 0; b < 4; ++b) {
+      for (int m = 0, n = 0; m < 4; ++m) {
+        if (m != static_cast<int>(a) && m != static_cast<int>(b) && n < 2)
+          t[a][b][static_cast<std::size_t>(n++)] = m;
+      }
+    }
+  }
+  return t;
+}();
+
 // Parity of a permutation of 0..3 (true = even).
 constexpr bool is_even_permutation(std::array<int, 4> p) {
   int inversions = 0;
