@@ -7,7 +7,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <iostream>
 #include <limits>
 #include <span>
@@ -216,7 +215,9 @@ class Mesher {
   // The candidate triangles are the marked facets of dt_ (a triangle destroyed is no longer
   // one); their number:
   std::size_t candidate_count_ = 0;
-  std::deque<std::pair<std::uint32_t, std::uint32_t>> front_;
+  // The front edges still to look at, taken last in, first out (the thesis's queue Q leaves
+  // the order open; see run()).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> front_;
   // Scratch of mark_star and process, kept to reuse its storage.
   std::vector<d::CellId> star_;
   std::vector<Tri> dead_;
@@ -791,9 +792,15 @@ SampleResult Mesher::run() {
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
     if (!meshes_component(comps[k], opt_.cavities)) continue;
     seed(comps[k], k);
+    // Last in, first out: the edges of the newest candidates come first, so the front grows
+    // around the latest sample and the work stays in the few cells, samples and mixed cells
+    // already in cache. In first-in-first-out order the front is a ring around the seed whose
+    // length grows with the surface, and each step reads records last touched one ring ago:
+    // that order took 12% more time on 1t7i and 20% more on 1iye (user time, 10 and 5
+    // interleaved runs), for the same guarantees (none of them depends on the order).
     while (!front_.empty()) {
-      const auto [a, b] = front_.front();
-      front_.pop_front();
+      const auto [a, b] = front_.back();
+      front_.pop_back();
       process(a, b);
       progress();
     }
@@ -842,8 +849,8 @@ SampleResult Mesher::run() {
     for (const auto& [z, a] : pending) {
       if (insert(z, samples_[a].component, a, samples_[a].cell)) ++inserted;
       while (!front_.empty()) {
-        const auto [x, y] = front_.front();
-        front_.pop_front();
+        const auto [x, y] = front_.back();
+        front_.pop_back();
         process(x, y);
         progress();
       }
