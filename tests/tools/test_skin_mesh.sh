@@ -112,6 +112,16 @@ if "$table" --skin-mesh "$tool" "$dir/one.xyzr" "$dir/cube.xyzr" >"$dir/table" 2
 else
   bad "mesh-table exit status"; cat "$dir/err"
 fi
+# --repeat: the same row from two runs (medians of the timings), the mesh compared between runs.
+if "$table" --skin-mesh "$tool" --repeat 2 "$dir/cube.xyzr" >"$dir/table2" 2>"$dir/err"; then
+  tri_table=$(grep '^| cube.xyzr |' "$dir/table2" | cut -d'|' -f5 | tr -d ' ')
+  grep -q 'median of 2' "$dir/table2" && [ "$tri_table" = "$tri_json" ] && ok ||
+    { bad "mesh-table --repeat 2: triangles '$tri_table' vs $tri_json"; cat "$dir/table2"; }
+else
+  bad "mesh-table --repeat 2 exit status"; cat "$dir/err"
+fi
+"$table" --skin-mesh "$tool" --repeat 0 "$dir/cube.xyzr" >/dev/null 2>"$dir/err"
+[ $? -eq 2 ] && grep -q -- '--repeat' "$dir/err" && ok || bad "mesh-table --repeat 0: exit 2 naming the option"
 "$table" --skin-mesh "$tool" "$dir/nope.xyzr" >/dev/null 2>"$dir/err"
 [ $? -eq 2 ] && grep -q 'nope.xyzr' "$dir/err" && ok || bad "mesh-table on a missing file: exit 2 naming it"
 
