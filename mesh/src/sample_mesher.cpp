@@ -187,6 +187,7 @@ class Mesher {
   bool reusable_witness(d::CellId c, int i, const Tri& t, bool* flip) const;
   void remove_candidate(const Tri& t);
   void push_edges(const Tri& t);
+  void drain_front();
   void process(std::uint32_t a, std::uint32_t b);
   void seed(const skin::SkinComponent& c, std::uint32_t index);
   Vec3 oriented_normal(const Tri& t) const;
@@ -216,7 +217,7 @@ class Mesher {
   // one); their number:
   std::size_t candidate_count_ = 0;
   // The front edges still to look at, taken last in, first out (the thesis's queue Q leaves
-  // the order open; see run()).
+  // the order open; see drain_front()).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> front_;
   // Scratch of mark_star and process, kept to reuse its storage.
   std::vector<d::CellId> star_;
@@ -773,6 +774,21 @@ void Mesher::extract_around(std::uint32_t first, std::vector<Tri>& old, F&& f) {
   }
 }
 
+// Last in, first out: the edges of the newest candidates come first, so the front grows around
+// the latest sample and the work stays in the few cells, samples and mixed cells already in
+// cache. In first-in-first-out order the front is a ring around the seed whose length grows
+// with the surface, and each step reads records last touched one ring ago: that order took 12%
+// more time on 1t7i and 20% more on 1iye (user time, 10 and 5 interleaved runs), for the same
+// guarantees (none of them depends on the order).
+void Mesher::drain_front() {
+  while (!front_.empty()) {
+    const auto [a, b] = front_.back();
+    front_.pop_back();
+    process(a, b);
+    progress();
+  }
+}
+
 SampleResult Mesher::run() {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -792,18 +808,7 @@ SampleResult Mesher::run() {
   for (std::uint32_t k = 0; k < comps.size(); ++k) {
     if (!meshes_component(comps[k], opt_.cavities)) continue;
     seed(comps[k], k);
-    // Last in, first out: the edges of the newest candidates come first, so the front grows
-    // around the latest sample and the work stays in the few cells, samples and mixed cells
-    // already in cache. In first-in-first-out order the front is a ring around the seed whose
-    // length grows with the surface, and each step reads records last touched one ring ago:
-    // that order took 12% more time on 1t7i and 20% more on 1iye (user time, 10 and 5
-    // interleaved runs), for the same guarantees (none of them depends on the order).
-    while (!front_.empty()) {
-      const auto [a, b] = front_.back();
-      front_.pop_back();
-      process(a, b);
-      progress();
-    }
+    drain_front();
   }
   const auto t1 = clock::now();
 
@@ -848,12 +853,7 @@ SampleResult Mesher::run() {
     std::size_t inserted = 0;
     for (const auto& [z, a] : pending) {
       if (insert(z, samples_[a].component, a, samples_[a].cell)) ++inserted;
-      while (!front_.empty()) {
-        const auto [x, y] = front_.back();
-        front_.pop_back();
-        process(x, y);
-        progress();
-      }
+      drain_front();
     }
     destroyed_log_ = nullptr;
     stats_.gap_points += inserted;
