@@ -39,8 +39,9 @@ constexpr const char* kOptions =
 --epsilon E      sampling density, 0 < E < 0.279 (default 0.18)
 --cavities C     keep (default), remove or only: the skins of the voids of the dual complex
 --shrink S       the skin's shrink factor, 0 < S < 1 (default 0.5)
---no-scaffold    do not put the larger spheres' centres into the samples' Delaunay
-                 triangulation first (the same kind of mesh, 15-30% slower; for experiments)
+--no-scaffold    do not put the larger spheres' centres and points around the body into
+                 the samples' Delaunay triangulation first (the same kind of mesh, slower;
+                 for experiments)
 --json           print one JSON object on stdout
 --help           this text
 
@@ -181,6 +182,7 @@ int main(int argc, char** argv) {
         .number("gap_points", r.stats.gap_points)
         .number("gap_rounds", r.stats.gap_rounds)
         .number("scaffold", r.stats.scaffold)
+        .number("scaffold_outer", r.stats.scaffold_outer)
         .number("scaffold_cuts", r.stats.scaffold_cuts)
         .boolean("scaffold_rerun", r.stats.scaffold_rerun)
         .number("front_edges", r.stats.front_edges)

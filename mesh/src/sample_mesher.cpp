@@ -201,6 +201,7 @@ class Mesher {
   void progress();
   void release_front();
   void insert_scaffold();
+  std::vector<Point3> outer_scaffold(double r_max) const;
 
   const skin::Skin& sk_;
   double g_, e_;
@@ -592,19 +593,74 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
 // sqrt(s) r_max (the concave patches of a large void), so the argument is not a proof; the
 // result is certified instead (sample_mesh(): no test window cut by a scaffold cell, and one
 // closed manifold per component) and the run repeated without the scaffold when it is not.
+// Outside the body the tetrahedra span the concavities and the space around the molecule,
+// and most of them are destroyed and rebuilt by each insertion nearby: outer points cut
+// them. The body lies in the union of the spheres (a convex combination's power function is
+// the same combination of the spheres' ones, so where it is negative one of theirs is; and
+// shrinking a ball keeps it inside), so a point at least D from every sphere is at least D
+// from the skin; with D = r_max / 2 it is farther than the tests look (about rho / 4 beyond
+// the vertices, rho at most sqrt(s) r_max on the sphere patches), and the same certificate
+// covers the rest. On 1t7i: 30.8 -> 26.3 cells made per sample, 30% fewer star triangles
+// tested, 7.0% fewer instructions, 6% less time (16% on 1iye); no structure of
+// ../shared/data/pdb repeats the run (at r_max / 4 1t7i did).
 // Triangles with a scaffold vertex are never samples' triangles (is_sample_vertex).
 void Mesher::insert_scaffold() {
   double w_max = 0;
   for (const WeightedPoint& b : sk_.spheres()) w_max = std::max(w_max, b.w);
   const double f = opt_.scaffold_min_radius;
-  std::vector<WeightedPoint> centres;
+  std::vector<WeightedPoint> points;
   for (const WeightedPoint& b : sk_.spheres()) {
-    if (b.w >= f * f * w_max && b.w > 0) centres.push_back({b.p, 0});  // r >= f r_max
+    if (b.w >= f * f * w_max && b.w > 0) points.push_back({b.p, 0});  // r >= f r_max
   }
-  if (centres.size() < 4) return;  // no gain; and keep the start of tiny inputs as it was
-  dt_.insert_all(centres);
-  off_ = static_cast<std::uint32_t>(centres.size());
-  stats_.scaffold = centres.size();
+  if (points.size() < 4) return;  // no gain; and keep the start of tiny inputs as it was
+  const std::vector<Point3> outer = outer_scaffold(std::sqrt(w_max));
+  for (const Point3& q : outer) points.push_back({q, 0});
+  dt_.insert_all(points);
+  off_ = static_cast<std::uint32_t>(points.size());
+  stats_.scaffold = points.size();
+  stats_.scaffold_outer = outer.size();
+}
+
+// The outer scaffold points (SampleOptions::outer_scaffold_distance): candidates at distance
+// r_i + D from each sphere's centre along the 6 axes and the 8 diagonals, taken in that
+// order when no sphere is nearer than D (|q - z_j| >= r_j + D) and no point taken is
+// within 0.6 r_max.
+std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
+  const double dist = opt_.outer_scaffold_distance * r_max;
+  std::vector<Point3> out;
+  if (!(dist > 0)) return out;
+  const double spacing = 0.6 * r_max;
+  const std::span<const WeightedPoint> spheres = sk_.spheres();
+  SampleGrid near_spheres, taken;
+  near_spheres.reset(r_max + dist);
+  taken.reset(spacing);
+  for (std::uint32_t j = 0; j < spheres.size(); ++j) near_spheres.add(spheres[j].p, j);
+  const double a = 1 / std::sqrt(3.0);
+  const Vec3 directions[14] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},  {0, 0, 1},
+                               {0, 0, -1}, {a, a, a},  {a, a, -a},  {a, -a, a},  {a, -a, -a},
+                               {-a, a, a}, {-a, a, -a}, {-a, -a, a}, {-a, -a, -a}};
+  for (const WeightedPoint& b : spheres) {
+    if (!(b.w > 0)) continue;
+    const double r = std::sqrt(b.w);
+    for (const Vec3& u : directions) {
+      const Point3 q = b.p + (r + dist) * u;
+      bool free = true;
+      near_spheres.visit(q, r_max + dist, [&](std::uint32_t j) {
+        const double rj = std::sqrt(std::max(spheres[j].w, 0.0));
+        free = squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - 1e-12);
+        return free;
+      });
+      if (!free) continue;
+      taken.visit(q, spacing, [&](std::uint32_t k) {
+        free = squared_distance(q, out[k]) >= spacing * spacing;
+        return free;
+      });
+      if (!free) continue;
+      taken.add(q, static_cast<std::uint32_t>(out.size()));
+      out.push_back(q);
+    }
+  }
+  return out;
 }
 
 // Two seed triangles around the component's seed point (§4.4.1, Fig. 4.6): the seed and three

@@ -124,6 +124,7 @@ TEST(SampleMesher, WithAndWithoutScaffold) {
       o.scaffold = scaffold;
       const auto r = mesh_of(sk, o);
       EXPECT_EQ(r.stats.scaffold > 0, scaffold);
+      EXPECT_EQ(r.stats.scaffold_outer > 0, scaffold);  // points outside the body too
       EXPECT_FALSE(r.stats.scaffold_rerun);
       EXPECT_EQ(r.stats.scaffold_cuts, 0u);
       check_mesh(sk, r, true);
@@ -155,6 +156,32 @@ TEST(SampleMesher, ScaffoldNearTheSkinIsNoticedAndTheRunRepeated) {
   EXPECT_EQ(d.stats.scaffold, 0u);
   EXPECT_FALSE(d.stats.scaffold_rerun);
   check_mesh(sk, d, true);
+}
+
+// Outer scaffold points put right outside the spheres (outer_scaffold_distance 1/100 of the
+// largest radius, where the default is 1/2) come within reach of the samples' tests: the run
+// notices and is repeated without the scaffold, and the result is certified like any other.
+TEST(SampleMesher, OuterScaffoldNearTheSkinIsNoticedAndTheRunRepeated) {
+  test::Rng rng;
+  std::vector<WeightedPoint> in;
+  for (int i = 0; i < 25; ++i)
+    in.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, 6), rng.uniform(0.8, 1.4)));
+  const Skin sk(in, {0.5});
+  ASSERT_TRUE(sk.singular_points().empty());
+  mesh::SampleOptions o;
+  o.outer_scaffold_distance = 0.01;
+  const auto r = mesh_of(sk, o);
+  EXPECT_GT(r.stats.scaffold_cuts, 0u);
+  EXPECT_TRUE(r.stats.scaffold_rerun);
+  EXPECT_EQ(r.stats.scaffold, 0u);  // the result is the plain run's
+  check_mesh(sk, r, true);
+  // Without outer points the same input keeps its scaffold of centres.
+  o.outer_scaffold_distance = 0;
+  const auto c = mesh_of(sk, o);
+  EXPECT_GT(c.stats.scaffold, 0u);
+  EXPECT_EQ(c.stats.scaffold_outer, 0u);
+  EXPECT_FALSE(c.stats.scaffold_rerun);
+  check_mesh(sk, c, true);
 }
 
 TEST(SampleMesher, SmallMolecule) {

@@ -72,7 +72,7 @@ json cube 'j["components"] == 2' 'j["euler"] == 4' \
   'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr"
 json cube-remove 'j["components"] == 1' 'j["component_list"][0]["kind"] == "outer"' -- "$dir/cube.xyzr" --cavities remove
 json cube-only 'j["components"] == 1' 'j["component_list"][0]["kind"] == "cavity"' -- "$dir/cube.xyzr" --cavities only
-json cube-scaffold 'j["scaffold"] == 8' 'not j["scaffold_rerun"]' 'j["scaffold_cuts"] == 0' 'j["euler"] == 4' -- "$dir/cube.xyzr"
+json cube-scaffold 'j["scaffold"] - j["scaffold_outer"] == 8' 'j["scaffold_outer"] > 0' 'not j["scaffold_rerun"]' 'j["scaffold_cuts"] == 0' 'j["euler"] == 4' -- "$dir/cube.xyzr"
 json cube-plain 'j["scaffold"] == 0' 'not j["scaffold_rerun"]' 'j["euler"] == 4' 'j["components"] == 2' -- "$dir/cube.xyzr" --no-scaffold
 json coarser 'abs(j["angle_bound_deg"] - 13.004) < 0.01' 'j["min_angle_deg"] >= j["angle_bound_deg"]' -- "$dir/one.xyzr" --gamma 0.15 --epsilon 0.25
 

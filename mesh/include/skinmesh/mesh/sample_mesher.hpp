@@ -60,6 +60,15 @@ struct SampleOptions {
   // scaffold (for experiments and tests: below about 3/4 the scaffold may come near the skin
   // and trigger the repeat).
   double scaffold_min_radius = 0.75;
+  // With the scaffold, points outside the body too: around each sphere, in 14 directions, at
+  // this distance (a fraction of the largest sphere radius) beyond its surface, kept when no
+  // sphere is nearer than that and no kept point within 0.6 of the largest radius. The body
+  // lies in the union of the spheres, so they are at least this far from the skin; they cut
+  // the large tetrahedra outside it (on 1t7i 15% fewer cells made per sample and 30% fewer
+  // star triangles to test; sample_mesher.cpp, "Scaffold"). 0: none. The same check applies
+  // (for experiments and tests: at about 1/4 the points come near the skin's test windows
+  // and trigger the repeat).
+  double outer_scaffold_distance = 0.5;
 };
 
 // The angle bound the theory gives for gamma and epsilon, in degrees.
@@ -86,7 +95,8 @@ struct SampleStats {
   std::size_t witnesses_reused = 0;
   std::size_t gap_points = 0;  // points inserted at witnesses of too large triangles
   std::size_t gap_rounds = 0;
-  std::size_t scaffold = 0;       // sphere centres inserted as scaffold
+  std::size_t scaffold = 0;       // scaffold points inserted: sphere centres and outer points
+  std::size_t scaffold_outer = 0; // of them outside the body (outer_scaffold_distance)
   std::size_t scaffold_cuts = 0;  // tests whose window a scaffold cell cut (then: rerun)
   bool scaffold_rerun = false;    // the scaffold's run was not certified; this one has none
   double seconds_sampling = 0, seconds_gaps = 0, seconds_extraction = 0;
