@@ -4,7 +4,8 @@
 // maximum resident set, so the first benchmark to mesh a large molecule sets it).
 //   build/release/bench/bench_mesh
 //   build/release/bench/bench_mesh --benchmark_filter=1hpv
-// Each molecule twice: with the scaffold (the default) and without (/plain), the gain it gives.
+// Each molecule three times: with the scaffold (the default: sphere centres and points outside
+// the body), with the centres alone (/inner) and without (/plain), the gains they give.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -27,13 +28,16 @@ double peak_rss_bytes() {
   return static_cast<double>(u.ru_maxrss) * 1024.0;
 }
 
-void mesh_molecule(benchmark::State& state, const std::string& path, bool scaffold) {
+enum class Scaffold { kFull, kInner, kNone };
+
+void mesh_molecule(benchmark::State& state, const std::string& path, Scaffold scaffold) {
   const std::vector<WeightedPoint> spheres = skin::read_spheres_file(path, {});
   const skin::Skin sk(spheres, {0.5});
   std::size_t triangles = 0, vertices = 0;
   double min_angle = 0;
   mesh::SampleOptions o;
-  o.scaffold = scaffold;
+  o.scaffold = scaffold != Scaffold::kNone;
+  if (scaffold == Scaffold::kInner) o.outer_scaffold_distance = 0;
   for (auto _ : state) {
     const mesh::SampleResult r = mesh::sample_mesh(sk, o);
     triangles = r.mesh.triangle_count();
@@ -62,9 +66,11 @@ int main(int argc, char** argv) {
   std::error_code ec;
   for (const auto& f : files) {
     if (!std::filesystem::exists(f, ec)) continue;
-    for (const bool scaffold : {true, false}) {
-      const std::string name =
-          "BM_SampleMesh/" + f.filename().string() + (scaffold ? "" : "/plain");
+    for (const Scaffold scaffold : {Scaffold::kFull, Scaffold::kInner, Scaffold::kNone}) {
+      const std::string name = "BM_SampleMesh/" + f.filename().string() +
+                               (scaffold == Scaffold::kFull    ? ""
+                                : scaffold == Scaffold::kInner ? "/inner"
+                                                               : "/plain");
       benchmark::RegisterBenchmark(
           name.c_str(),
           [p = f.string(), scaffold](benchmark::State& s) { mesh_molecule(s, p, scaffold); })

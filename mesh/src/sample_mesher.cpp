@@ -273,13 +273,13 @@ bool Mesher::ball_free(const Point3& v, double rho_v, double slack) const {
   return free;
 }
 
+// t's normal, turned to the side of its vertices' skin normals, of length twice its area: the
+// front test only compares the signs of dot products (no root and division per triangle).
 Vec3 Mesher::oriented_normal(const Tri& t) const {
   const Point3& a = sites_[t[0]].p;
-  Vec3 n = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
+  const Vec3 n = cross(sites_[t[1]].p - a, sites_[t[2]].p - a);
   const Vec3 avg = samples_[t[0]].n + samples_[t[1]].n + samples_[t[2]].n;
-  if (dot(n, avg) < 0) n = -n;
-  const double l = norm(n);
-  return l > 0 ? n / l : n;
+  return dot(n, avg) < 0 ? -n : n;
 }
 
 // Facet i of cell c, the triangle t, is not a candidate yet. `flip`: its witness's normal asks
