@@ -132,6 +132,16 @@ TEST(SampleMesher, WithAndWithoutScaffold) {
   }
 }
 
+// A scaffold that reaches the samples' tests is noticed (scaffold_cuts), and the run repeated
+// without it; the result is certified like any other.
+void expect_repeated_without_scaffold(const Skin& sk, const mesh::SampleOptions& o) {
+  const auto r = mesh_of(sk, o);
+  EXPECT_GT(r.stats.scaffold_cuts, 0u);
+  EXPECT_TRUE(r.stats.scaffold_rerun);
+  EXPECT_EQ(r.stats.scaffold, 0u);  // the result is the plain run's
+  check_mesh(sk, r, true);
+}
+
 // Small spheres on a big one's surface, all taken into the scaffold (scaffold_min_radius 0):
 // their centres lie about 0.2 inside the body where the big sphere's patch has rho 1.41, so
 // their Voronoi cells reach the samples' tests. The run notices (scaffold_cuts) and is
@@ -146,11 +156,7 @@ TEST(SampleMesher, ScaffoldNearTheSkinIsNoticedAndTheRunRepeated) {
   ASSERT_TRUE(sk.singular_points().empty());
   mesh::SampleOptions o;
   o.scaffold_min_radius = 0;
-  const auto r = mesh_of(sk, o);
-  EXPECT_GT(r.stats.scaffold_cuts, 0u);
-  EXPECT_TRUE(r.stats.scaffold_rerun);
-  EXPECT_EQ(r.stats.scaffold, 0u);  // the result is the plain run's
-  check_mesh(sk, r, true);
+  expect_repeated_without_scaffold(sk, o);
   // With the default threshold only the big sphere qualifies: too few for a scaffold.
   const auto d = mesh_of(sk);
   EXPECT_EQ(d.stats.scaffold, 0u);
@@ -170,11 +176,7 @@ TEST(SampleMesher, OuterScaffoldNearTheSkinIsNoticedAndTheRunRepeated) {
   ASSERT_TRUE(sk.singular_points().empty());
   mesh::SampleOptions o;
   o.outer_scaffold_distance = 0.01;
-  const auto r = mesh_of(sk, o);
-  EXPECT_GT(r.stats.scaffold_cuts, 0u);
-  EXPECT_TRUE(r.stats.scaffold_rerun);
-  EXPECT_EQ(r.stats.scaffold, 0u);  // the result is the plain run's
-  check_mesh(sk, r, true);
+  expect_repeated_without_scaffold(sk, o);
   // Without outer points the same input keeps its scaffold of centres.
   o.outer_scaffold_distance = 0;
   const auto c = mesh_of(sk, o);
