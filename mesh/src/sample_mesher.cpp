@@ -624,7 +624,10 @@ void Mesher::insert_scaffold() {
 // The outer scaffold points (SampleOptions::outer_scaffold_distance): candidates at distance
 // r_i + D from each sphere's centre along the 6 axes and the 8 diagonals, taken in that
 // order when no sphere is nearer than D (|q - z_j| >= r_j + D) and no point taken is
-// within 0.6 r_max.
+// within 0.6 r_max. The grid's buckets are sized by the largest sphere: where most spheres
+// are far smaller, a bucket holds many of them, so the distance tests are counted and the
+// points found so far are used once 4096 per sphere have been made (the scaffold only saves
+// time; the molecules of ../shared/data/pdb make 300 to 570 per sphere).
 std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
   const double dist = opt_.outer_scaffold_distance * r_max;
   std::vector<Point3> out;
@@ -639,6 +642,7 @@ std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
   const Vec3 directions[14] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},  {0, 0, 1},
                                {0, 0, -1}, {a, a, a},  {a, a, -a},  {a, -a, a},  {a, -a, -a},
                                {-a, a, a}, {-a, a, -a}, {-a, -a, a}, {-a, -a, -a}};
+  std::size_t budget = 4096 * spheres.size();
   for (const WeightedPoint& b : spheres) {
     if (!(b.w > 0)) continue;
     const double r = std::sqrt(b.w);
@@ -647,9 +651,12 @@ std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
       bool free = true;
       near_spheres.visit(q, r_max + dist, [&](std::uint32_t j) {
         const double rj = std::sqrt(std::max(spheres[j].w, 0.0));
-        free = squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - 1e-12);
+        free = budget > 0 &&
+               squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - 1e-12);
+        if (budget > 0) --budget;
         return free;
       });
+      if (budget == 0) return out;
       if (!free) continue;
       taken.visit(q, spacing, [&](std::uint32_t k) {
         free = squared_distance(q, out[k]) >= spacing * spacing;
