@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <span>
 #include <stdexcept>
 #include <tuple>
@@ -201,6 +202,7 @@ class Mesher {
   void progress();
   void release_front();
   void insert_scaffold();
+  std::vector<std::uint32_t> scaffold_centres(double f) const;
   std::vector<Point3> outer_scaffold(double r_max) const;
 
   const skin::Skin& sk_;
@@ -586,11 +588,14 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
 // Scaffold (SampleOptions::scaffold). A sphere's centre z lies at depth at least its shrunk
 // radius sqrt(s) r inside the body (the body holds every shrunk ball: F(x) <= |x - z|^2 - s r^2
 // by DESIGN.md's definition of F). On the sphere patches the local length scale is a shrunk
-// radius, at most sqrt(s) r_max, and with r >= 3/4 r_max such a z is farther than 3/4 rho from
-// those patches, while the tests look only at points y within about
-// (eps / (1 - eps) + eps^2 / 2) rho < rho / 4 of a triangle's vertices, near the skin: such a
-// y is nearer to the vertices than to z, and z changes no verdict. Elsewhere rho can exceed
-// sqrt(s) r_max (the concave patches of a large void), so the argument is not a proof; the
+// radius sqrt(s) r_k, and the tests look only at points y within about
+// (eps / (1 - eps) + eps^2 / 2) rho < rho / 4 of a triangle's vertices, near the skin. With
+// r >= 3/4 r_k, z is farther than 3/4 rho from the patches of sphere k, and such a y is
+// nearer to the vertices than to z: z changes no verdict there. Only spheres k with
+// |z_k - z| < 2 r_k + r can have such y near z (the patch of k lies within sqrt(s) r_k of
+// z_k, its tests within a quarter of that beyond), so the rule is local: r at least 3/4 of
+// the largest radius among those spheres (scaffold_centres). Elsewhere rho can exceed the
+// shrunk radii (the concave patches of a large void), so the argument is not a proof; the
 // result is certified instead (sample_mesh(): no test window cut by a scaffold cell, and one
 // closed manifold per component) and the run repeated without the scaffold when it is not.
 // Outside the body the tetrahedra span the concavities and the space around the molecule,
@@ -607,11 +612,9 @@ void Mesher::process(std::uint32_t a, std::uint32_t b) {
 void Mesher::insert_scaffold() {
   double w_max = 0;
   for (const WeightedPoint& b : sk_.spheres()) w_max = std::max(w_max, b.w);
-  const double f = opt_.scaffold_min_radius;
   std::vector<WeightedPoint> points;
-  for (const WeightedPoint& b : sk_.spheres()) {
-    if (b.w >= f * f * w_max && b.w > 0) points.push_back({b.p, 0});  // r >= f r_max
-  }
+  for (const std::uint32_t j : scaffold_centres(opt_.scaffold_min_radius))
+    points.push_back({sk_.spheres()[j].p, 0});
   if (points.size() < 4) return;  // no gain; and keep the start of tiny inputs as it was
   const std::vector<Point3> outer = outer_scaffold(std::sqrt(w_max));
   for (const Point3& q : outer) points.push_back({q, 0});
@@ -619,6 +622,68 @@ void Mesher::insert_scaffold() {
   off_ = static_cast<std::uint32_t>(points.size());
   stats_.scaffold = points.size();
   stats_.scaffold_outer = outer.size();
+}
+
+// The spheres whose centres join the scaffold, in input order: radius r_j > 0 and at least
+// f times the radius of every sphere k with |z_k - z_j| < 2 r_k + r_j. Only a sphere with
+// r_k > r_j / f can exclude j, and it lies within 3 r_k of z_j; so each sphere is kept in
+// the grid of its level L (the least with 2^L >= 3 r_k, cells of side 2^L) and j queries
+// the 27 cells around it at the levels that can hold such spheres. Inputs with many large
+// spheres on one spot could make that quadratic: past 4096 distance tests per sphere the
+// global rule r_j >= f r_max, which implies the local one, decides instead.
+std::vector<std::uint32_t> Mesher::scaffold_centres(double f) const {
+  const std::span<const WeightedPoint> spheres = sk_.spheres();
+  std::vector<std::uint32_t> out;
+  double w_max = 0;
+  for (const WeightedPoint& b : spheres) w_max = std::max(w_max, b.w);
+  auto global_rule = [&] {
+    out.clear();
+    for (std::uint32_t j = 0; j < spheres.size(); ++j) {
+      if (spheres[j].w >= f * f * w_max && spheres[j].w > 0) out.push_back(j);
+    }
+    return out;
+  };
+  if (!(f > 0) || !(w_max > 0)) return global_rule();
+  auto level_of = [](double r) {  // the least L with 2^L >= 3 r
+    int e = 0;
+    (void)std::frexp(3 * r, &e);  // 3 r = m 2^e, 1/2 <= m < 1: 2^e >= 3 r > 2^(e-1)
+    return e;
+  };
+  struct Level {
+    SampleGrid grid;
+    std::vector<std::uint32_t> sphere;  // grid id -> sphere index
+  };
+  std::map<int, Level> levels;  // by L, a few dozen at most: radii span a few octaves
+  for (std::uint32_t k = 0; k < spheres.size(); ++k) {
+    if (!(spheres[k].w > 0)) continue;
+    const int L = level_of(std::sqrt(spheres[k].w));
+    auto [it, fresh] = levels.try_emplace(L);
+    if (fresh) it->second.grid.reset(std::ldexp(1.0, L));
+    it->second.grid.add(spheres[k].p, static_cast<std::uint32_t>(it->second.sphere.size()));
+    it->second.sphere.push_back(k);
+  }
+  std::size_t budget = 4096 * spheres.size();
+  for (std::uint32_t j = 0; j < spheres.size(); ++j) {
+    if (!(spheres[j].w > 0)) continue;
+    const double rj = std::sqrt(spheres[j].w);
+    bool keep = true;
+    // Levels holding radii above rj / f: 2^L / 3 >= r_k > rj / f.
+    for (auto it = levels.lower_bound(level_of(rj / f)); keep && it != levels.end(); ++it) {
+      const Level& lv = it->second;
+      lv.grid.visit(spheres[j].p, std::ldexp(1.0, it->first), [&](std::uint32_t id) {
+        if (budget == 0) return false;
+        --budget;
+        const WeightedPoint& k = spheres[lv.sphere[id]];
+        const double rk = std::sqrt(k.w);
+        if (rj < f * rk && squared_distance(k.p, spheres[j].p) < (2 * rk + rj) * (2 * rk + rj))
+          keep = false;
+        return keep;
+      });
+      if (budget == 0) return global_rule();
+    }
+    if (keep) out.push_back(j);
+  }
+  return out;
 }
 
 // The outer scaffold points (SampleOptions::outer_scaffold_distance): candidates at distance
@@ -858,12 +923,22 @@ SampleResult Mesher::run() {
   const auto& comps = sk_.components();
   {
     // Grid cells of twice a gamma-ball's reach gamma rho / (1 - gamma) (ball_free) on a
-    // typical patch: the sphere patches' rho is the shrunk radius, about the largest on most
-    // of a molecule. A query then meets 2 cells per axis there, 8 hash probes, most of them
-    // misses (cells of one reach, 2 to 3 per axis, cost 2-4% more time; of half a ball, 5 to
-    // 6 per axis, 150 probes per query were 5% of the run).
+    // typical patch: the sphere patches' rho is the shrunk radius, that of the median sphere
+    // (the largest would do on a molecule, whose radii differ little; one sphere 50 times the
+    // others made each query read every sample of their cluster: 92% of the run). A query
+    // then meets 2 cells per axis there, 8 hash probes, most of them misses (cells of one
+    // reach, 2 to 3 per axis, cost 2-4% more time; of half a ball, 5 to 6 per axis, 150
+    // probes per query were 5% of the run).
+    std::vector<double> w;
+    for (const WeightedPoint& b : sk_.spheres()) {
+      if (b.w > 0) w.push_back(b.w);
+    }
     double r = 0;
-    for (const WeightedPoint& b : sk_.spheres()) r = std::max(r, b.w);
+    if (!w.empty()) {
+      const auto mid = w.begin() + static_cast<std::ptrdiff_t>(w.size() / 2);
+      std::nth_element(w.begin(), mid, w.end());
+      r = *mid;
+    }
     r = std::sqrt(std::max(r, 1e-300) * sk_.shrink());
     grid_.reset(std::max(2 * g_ * r / (1 - g_), 1e-9 * sk_.scale()));
   }

@@ -186,6 +186,24 @@ TEST(SampleMesher, OuterScaffoldNearTheSkinIsNoticedAndTheRunRepeated) {
   check_mesh(sk, c, true);
 }
 
+// The scaffold rule is local: one sphere four times larger than the rest, far from them,
+// leaves the small spheres' centres in the scaffold (a rule of 3/4 of the largest radius
+// would take none, and the grid of the gamma-balls sized by that sphere made the run ten
+// times slower per triangle). The mesh is certified as always.
+TEST(SampleMesher, ScaffoldRuleIsLocalToEachSphere) {
+  test::Rng rng;
+  std::vector<WeightedPoint> in{WeightedPoint::from_radius({-30, 0, 0}, 5)};
+  for (int i = 0; i < 25; ++i)
+    in.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, 6), rng.uniform(0.8, 1.2)));
+  const Skin sk(in, {0.5});
+  ASSERT_TRUE(sk.singular_points().empty());
+  const auto r = mesh_of(sk);
+  EXPECT_GE(r.stats.scaffold - r.stats.scaffold_outer, 10u);  // radius >= 0.9: about 19
+  EXPECT_FALSE(r.stats.scaffold_rerun);
+  EXPECT_EQ(r.stats.scaffold_cuts, 0u);
+  check_mesh(sk, r, true);
+}
+
 TEST(SampleMesher, SmallMolecule) {
   const char* path = "/usr/share/pymol/data/demo/pept.pdb";
   std::error_code ec;

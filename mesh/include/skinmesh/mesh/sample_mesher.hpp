@@ -47,18 +47,18 @@ struct SampleOptions {
   double epsilon = 0.18;
   Cavities cavities = Cavities::kKeep;
   bool progress = false;  // a line on stderr every few seconds
-  // Insert the centres of the larger spheres (radius at least 3/4 of the largest) into the
-  // samples' Delaunay triangulation before the first sample: they lie deep inside the body
-  // (at least 3/4 of the largest shrunk radius from the skin), where their Voronoi cells
+  // Insert the centres of the larger spheres (radius at least 3/4 of the largest near them)
+  // into the samples' Delaunay triangulation before the first sample: they lie deep inside
+  // the body (at least 3/4 of the nearby shrunk radii from the skin), where their Voronoi cells
   // do not reach the parts of the samples' Voronoi edges that the tests look at, and they
   // cut the large tetrahedra spanning the body that each insertion would otherwise destroy
   // and rebuild. The output is the same restricted Delaunay triangulation of the
   // samples; the run takes 15-30% less time (sample_mesher.cpp, "Scaffold"). The result is
   // checked (sample_mesh()), and the run repeated without the scaffold if it fails.
   bool scaffold = true;
-  // The radius, as a fraction of the largest, from which a sphere's centre joins the
-  // scaffold (for experiments and tests: below about 3/4 the scaffold may come near the skin
-  // and trigger the repeat).
+  // The radius, as a fraction of the largest among the spheres near it (those k with
+  // |z_k - z| < 2 r_k + r), from which a sphere's centre joins the scaffold (for experiments
+  // and tests: below about 3/4 the scaffold may come near the skin and trigger the repeat).
   double scaffold_min_radius = 0.75;
   // With the scaffold, points outside the body too: around each sphere, in 14 directions, at
   // this distance (a fraction of the largest sphere radius) beyond its surface, kept when no
