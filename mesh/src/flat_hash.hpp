@@ -54,6 +54,14 @@ class FlatMap {
     return {&slots_[i].value, true};
   }
 
+  // Calls f(key, value) for every member, in slot order, until f returns false.
+  template <class F>
+  void for_each(F&& f) const {
+    for (const Slot& s : slots_) {
+      if (s.used && !f(s.key, s.value)) return;
+    }
+  }
+
   bool erase(const Key& k) {
     std::size_t i = slot(k);
     while (slots_[i].used && !(slots_[i].key == k)) i = (i + 1) & mask_;

@@ -81,10 +81,26 @@ class SampleGrid {
     next_.push_back(fresh ? kNone : *head);
     *head = id;
   }
-  // Calls f(id) for every sample in the buckets meeting the ball (x, r), until f is false.
+  // Calls f(id) for every sample in the buckets meeting the ball (x, r), and possibly for
+  // others (the callers test the distances), until f is false. A ball that meets more
+  // buckets than are occupied (a patch whose length scale is many times the cells', as on
+  // one sphere far larger than the rest) reads the occupied ones instead: a query costs at
+  // most the grid's size, never the volume of its box.
   template <class F>
   void visit(const Point3& x, double r, F&& f) const {
     const auto lo = coords({x.x - r, x.y - r, x.z - r}), hi = coords({x.x + r, x.y + r, x.z + r});
+    const double box = static_cast<double>(hi[0] - lo[0] + 1) *
+                       static_cast<double>(hi[1] - lo[1] + 1) *
+                       static_cast<double>(hi[2] - lo[2] + 1);
+    if (box > static_cast<double>(head_.size())) {
+      head_.for_each([&](std::uint64_t, std::uint32_t head) {
+        for (std::uint32_t id = head; id != kNone; id = next_[id]) {
+          if (!f(id)) return false;
+        }
+        return true;
+      });
+      return;
+    }
     for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
         for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
@@ -98,10 +114,13 @@ class SampleGrid {
 
  private:
   static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  // Bucket coordinates, clamped to +-2^40 (a cell far smaller than the coordinates must not
+  // overflow the conversion; pack() folds them to 21 bits anyway, and the callers filter).
   std::array<std::int64_t, 3> coords(const Point3& p) const {
-    return {static_cast<std::int64_t>(std::floor(p.x * inv_)),
-            static_cast<std::int64_t>(std::floor(p.y * inv_)),
-            static_cast<std::int64_t>(std::floor(p.z * inv_))};
+    auto c = [&](double v) {
+      return static_cast<std::int64_t>(std::clamp(std::floor(v * inv_), -0x1p40, 0x1p40));
+    };
+    return {c(p.x), c(p.y), c(p.z)};
   }
   static std::uint64_t pack(const std::array<std::int64_t, 3>& c) {
     auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
@@ -202,7 +221,7 @@ class Mesher {
   void progress();
   void release_front();
   void insert_scaffold();
-  std::vector<std::uint32_t> scaffold_centres(double f) const;
+  std::vector<std::uint32_t> scaffold_centres(double f, double w_max) const;
   std::vector<Point3> outer_scaffold(double r_max) const;
 
   const skin::Skin& sk_;
@@ -613,7 +632,7 @@ void Mesher::insert_scaffold() {
   double w_max = 0;
   for (const WeightedPoint& b : sk_.spheres()) w_max = std::max(w_max, b.w);
   std::vector<WeightedPoint> points;
-  for (const std::uint32_t j : scaffold_centres(opt_.scaffold_min_radius))
+  for (const std::uint32_t j : scaffold_centres(opt_.scaffold_min_radius, w_max))
     points.push_back({sk_.spheres()[j].p, 0});
   if (points.size() < 4) return;  // no gain; and keep the start of tiny inputs as it was
   const std::vector<Point3> outer = outer_scaffold(std::sqrt(w_max));
@@ -624,18 +643,21 @@ void Mesher::insert_scaffold() {
   stats_.scaffold_outer = outer.size();
 }
 
+// The scaffold's grids are sized by the spheres' radii; where they differ much, one bucket
+// can hold many spheres. Past this many distance tests per sphere the scaffold's searches
+// give up (the shared molecules make 300 to 570; the scaffold only saves time).
+constexpr std::size_t kScaffoldTestsPerSphere = 4096;
+
 // The spheres whose centres join the scaffold, in input order: radius r_j > 0 and at least
 // f times the radius of every sphere k with |z_k - z_j| < 2 r_k + r_j. Only a sphere with
 // r_k > r_j / f can exclude j, and it lies within 3 r_k of z_j; so each sphere is kept in
 // the grid of its level L (the least with 2^L >= 3 r_k, cells of side 2^L) and j queries
 // the 27 cells around it at the levels that can hold such spheres. Inputs with many large
-// spheres on one spot could make that quadratic: past 4096 distance tests per sphere the
-// global rule r_j >= f r_max, which implies the local one, decides instead.
-std::vector<std::uint32_t> Mesher::scaffold_centres(double f) const {
+// spheres on one spot could make that quadratic: past kScaffoldTestsPerSphere distance
+// tests per sphere the global rule r_j >= f r_max, which implies the local one, decides.
+std::vector<std::uint32_t> Mesher::scaffold_centres(double f, double w_max) const {
   const std::span<const WeightedPoint> spheres = sk_.spheres();
   std::vector<std::uint32_t> out;
-  double w_max = 0;
-  for (const WeightedPoint& b : spheres) w_max = std::max(w_max, b.w);
   auto global_rule = [&] {
     out.clear();
     for (std::uint32_t j = 0; j < spheres.size(); ++j) {
@@ -662,7 +684,7 @@ std::vector<std::uint32_t> Mesher::scaffold_centres(double f) const {
     it->second.grid.add(spheres[k].p, static_cast<std::uint32_t>(it->second.sphere.size()));
     it->second.sphere.push_back(k);
   }
-  std::size_t budget = 4096 * spheres.size();
+  std::size_t budget = kScaffoldTestsPerSphere * spheres.size();
   for (std::uint32_t j = 0; j < spheres.size(); ++j) {
     if (!(spheres[j].w > 0)) continue;
     const double rj = std::sqrt(spheres[j].w);
@@ -691,8 +713,7 @@ std::vector<std::uint32_t> Mesher::scaffold_centres(double f) const {
 // order when no sphere is nearer than D (|q - z_j| >= r_j + D) and no point taken is
 // within 0.6 r_max. The grid's buckets are sized by the largest sphere: where most spheres
 // are far smaller, a bucket holds many of them, so the distance tests are counted and the
-// points found so far are used once 4096 per sphere have been made (the scaffold only saves
-// time; the molecules of ../shared/data/pdb make 300 to 570 per sphere).
+// points found so far are used past kScaffoldTestsPerSphere per sphere.
 std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
   const double dist = opt_.outer_scaffold_distance * r_max;
   std::vector<Point3> out;
@@ -707,7 +728,7 @@ std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
   const Vec3 directions[14] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},  {0, 0, 1},
                                {0, 0, -1}, {a, a, a},  {a, a, -a},  {a, -a, a},  {a, -a, -a},
                                {-a, a, a}, {-a, a, -a}, {-a, -a, a}, {-a, -a, -a}};
-  std::size_t budget = 4096 * spheres.size();
+  std::size_t budget = kScaffoldTestsPerSphere * spheres.size();
   for (const WeightedPoint& b : spheres) {
     if (!(b.w > 0)) continue;
     const double r = std::sqrt(b.w);
@@ -715,10 +736,10 @@ std::vector<Point3> Mesher::outer_scaffold(double r_max) const {
       const Point3 q = b.p + (r + dist) * u;
       bool free = true;
       near_spheres.visit(q, r_max + dist, [&](std::uint32_t j) {
+        if (budget == 0) return free = false;
+        --budget;
         const double rj = std::sqrt(std::max(spheres[j].w, 0.0));
-        free = budget > 0 &&
-               squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - 1e-12);
-        if (budget > 0) --budget;
+        free = squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - 1e-12);
         return free;
       });
       if (budget == 0) return out;
