@@ -1,4 +1,6 @@
 # SPDX-License-Identifier: MIT
+add_subdirectory(base)
+
 # skinmesh_kernel: points, exact staged predicates with symbolic perturbation, constructions.
 add_library(skinmesh_kernel STATIC
   src/constructions.cpp
@@ -18,5 +20,5 @@ else()
   target_compile_definitions(skinmesh_kernel PUBLIC SKINMESH_PREDICATE_COUNTERS=0)
 endif()
 target_link_libraries(skinmesh_kernel
-  PUBLIC skinmesh::gmpxx skinmesh::mpfr
+  PUBLIC skinmesh::base skinmesh::gmpxx skinmesh::mpfr
   PRIVATE skinmesh::options)

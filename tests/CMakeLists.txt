@@ -22,6 +22,10 @@ function(skinmesh_add_test_suite name)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
+file(GLOB base_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/base/*.cpp)
+skinmesh_add_test_suite(test_base ${base_tests})
+target_link_libraries(test_base PRIVATE skinmesh::base)
+
 # Kernel: tests may include the kernel's private headers (expansion arithmetic, polynomials).
 file(GLOB kernel_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*.cpp)
 skinmesh_add_test_suite(test_kernel ${kernel_tests})

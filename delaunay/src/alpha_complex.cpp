@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "skinmesh/delaunay/union_find.hpp"
+#include "skinmesh/base/union_find.hpp"
 #include "skinmesh/kernel/constructions.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 
@@ -158,7 +158,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
     for (std::size_t r = 0; r < order.size(); ++r) sorted_globals[r] = global_of[order[r]];
     global_of = std::move(sorted_globals);
   }
-  LargeVector<std::uint32_t> local_of(n, kOutside);
+  base::LargeVector<std::uint32_t> local_of(n, kOutside);
   std::vector<WeightedPoint> ls(global_of.size());
   for (std::uint32_t r = 0; r < global_of.size(); ++r) {
     local_of[global_of[r]] = r;
@@ -166,7 +166,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
   }
   // Local cell ids: the live cells sorted by their smallest local vertex (a counting sort).
   const std::size_t nv = global_of.size();
-  LargeVector<std::uint32_t> new_of(slots, kOutside);
+  base::LargeVector<std::uint32_t> new_of(slots, kOutside);
   std::size_t live = 0;
   {
     std::vector<std::uint32_t> bucket(nv + 1, 0);
@@ -191,7 +191,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
   }
   if (live >= (std::size_t{1} << 30))  // neighbour references pack a cell id with 2 bits
     throw std::length_error("alpha complex: more than 2^30 cells");
-  LargeVector<LocalCell> cells(live);
+  base::LargeVector<LocalCell> cells(live);
   for (std::uint32_t k = 0; k < slots; ++k) {
     if (new_of[k] == kOutside) continue;
     const Tds3::Cell& tc = tds.cell(CellId{k});
@@ -284,7 +284,7 @@ void AlphaComplex::build_from_cells(const RegularTriangulation& rt) {
     for (const std::uint32_t v : cells[k].v) ++first[v + 1];
   }
   for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
-  LargeVector<std::uint32_t> star(first[nv]);
+  base::LargeVector<std::uint32_t> star(first[nv]);
   {
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
     for (std::uint32_t k = 0; k < cells.size(); ++k) {
@@ -530,7 +530,7 @@ Topology AlphaComplex::topology(const Subcomplex& k, bool list_voids) const {
   Topology t;
   t.euler = k.euler();
   // Components: union-find over the vertices and edges of K.
-  UnionFind uf(spheres_.size());
+  base::UnionFind uf(spheres_.size());
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     if (k.member[1][e]) uf.unite(edges_[e][0], edges_[e][1]);
   }
@@ -549,7 +549,7 @@ Topology AlphaComplex::topology(const Subcomplex& k, bool list_voids) const {
   long long bounded = 0;
   if (dimension_ == 3) {
     const auto outside = narrow(tetrahedra_.size());
-    UnionFind vf(tetrahedra_.size() + 1);
+    base::UnionFind vf(tetrahedra_.size() + 1);
     for (std::size_t f = 0; f < triangles_.size(); ++f) {
       if (k.member[2][f]) continue;
       const auto [c0, c1] = cofaces_[f];
@@ -625,7 +625,7 @@ std::vector<BettiStep> AlphaComplex::betti_curve() const {
   const std::vector<FiltrationEntry> f = filtration();
   // Per filter entry, which Betti number it changes and how: +1/-1 on b0, b1 or b2.
   std::vector<signed char> delta(f.size(), 0);  // encoded: (dim + 1) * sign
-  UnionFind uf(spheres_.size());
+  base::UnionFind uf(spheres_.size());
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (f[i].dimension == 0) {
       delta[i] = +1;
@@ -636,7 +636,7 @@ std::vector<BettiStep> AlphaComplex::betti_curve() const {
   }
   // Triangles and tetrahedra by the backward scan (Algorithm 4.1 along the whole filter).
   const auto outside = narrow(tetrahedra_.size());
-  UnionFind vf(tetrahedra_.size() + 1);
+  base::UnionFind vf(tetrahedra_.size() + 1);
   for (std::size_t i = f.size(); i-- > 0;) {
     if (f[i].dimension == 3) {
       delta[i] = -3;

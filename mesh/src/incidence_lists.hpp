@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "skinmesh/delaunay/pod_vector.hpp"
+#include "skinmesh/base/pod_vector.hpp"
 
 namespace skinmesh::mesh::detail {
 
@@ -118,7 +118,7 @@ class IncidenceLists {
   }
 
   std::vector<Head> heads_;
-  delaunay::PodVector<Entry> pool_;
+  base::PodVector<Entry> pool_;
   std::array<std::vector<std::uint32_t>, 26> free_;
 };
 

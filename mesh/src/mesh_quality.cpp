@@ -10,8 +10,9 @@
 #include <string>
 #include <utility>
 
-#include "skinmesh/delaunay/union_find.hpp"
+#include "skinmesh/base/union_find.hpp"
 #include "skinmesh/kernel/predicates.hpp"
+#include "skinmesh/mesh/half_edges.hpp"
 
 namespace skinmesh::mesh {
 namespace {
@@ -36,7 +37,7 @@ void check_geometry(const SurfaceMesh& mesh) {
 
 // Union-find with path halving and union by size.
 // Components of triangles across shared edges: the union-find of delaunay/ (32-bit ids).
-using delaunay::UnionFind;
+using base::UnionFind;
 
 std::string edge_name(std::uint32_t a, std::uint32_t b) {
   // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::to_string(a).
@@ -136,42 +137,7 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
   out.triangles = nt;
 
   // Half-edges a -> b of every triangle, grouped by the unordered pair {a, b}.
-  struct HalfEdge {
-    std::uint32_t lo, hi, tri;
-    bool forward;  // traversed lo -> hi
-  };
-  // Sorted by (lo, hi, tri): a counting sort on lo (the vertex ids are dense; written in
-  // triangle order, so each bucket is already by tri), then each bucket, a vertex's few
-  // edges, by (hi, tri). A comparison sort of all half-edges was 5% of a mesher run.
-  std::vector<std::size_t> start(nv + 1, 0);
-  for (const auto& tri : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      ++start[std::min(tri[static_cast<std::size_t>(k)],
-                       tri[static_cast<std::size_t>((k + 1) % 3)]) +
-              1];
-    }
-  }
-  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<HalfEdge> he(3 * nt);
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t) {
-      const auto& tri = mesh.triangles[t];
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = tri[static_cast<std::size_t>(k)];
-        const std::uint32_t b = tri[static_cast<std::size_t>((k + 1) % 3)];
-        he[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), static_cast<std::uint32_t>(t),
-                                      a < b};
-      }
-    }
-  }
-  for (std::size_t v = 0; v < nv; ++v) {
-    std::sort(he.begin() + static_cast<std::ptrdiff_t>(start[v]),
-              he.begin() + static_cast<std::ptrdiff_t>(start[v + 1]),
-              [](const HalfEdge& x, const HalfEdge& y) {
-                return x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri;
-              });
-  }
+  const std::vector<HalfEdge> he = sorted_half_edges(mesh.triangles, nv);
 
   std::string bad_edge, bad_vertex, bad_orientation, boundary, isolated;
   UnionFind uf(nt);
@@ -193,7 +159,7 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
       ++out.boundary_edges;
       if (boundary.empty()) {
         boundary = "edge " + edge_name(lo, hi) + " is on the boundary (only in triangle " +
-                   std::to_string(he[g0].tri) + "): the mesh is not closed";
+                   std::to_string(he[g0].triangle) + "): the mesh is not closed";
       }
     }
     for (const bool dir : {true, false}) {
@@ -210,14 +176,14 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
         out.oriented = false;
         if (bad_orientation.empty()) {
           const std::uint32_t from = dir ? lo : hi, to = dir ? hi : lo;
-          bad_orientation = "triangles " + std::to_string(he[first].tri) + " and " +
-                            std::to_string(he[second].tri) + " both run along edge " +
+          bad_orientation = "triangles " + std::to_string(he[first].triangle) + " and " +
+                            std::to_string(he[second].triangle) + " both run along edge " +
                             edge_name(lo, hi) + " from " + std::to_string(from) + " to " +
                             std::to_string(to) + ": inconsistent orientation";
         }
       }
     }
-    for (std::size_t g = g0 + 1; g < g1; ++g) uf.unite(he[g0].tri, he[g].tri);
+    for (std::size_t g = g0 + 1; g < g1; ++g) uf.unite(he[g0].triangle, he[g].triangle);
     g0 = g1;
   }
   out.edges = group_start.size();
@@ -233,7 +199,7 @@ MeshTopology analyse_topology(const SurfaceMesh& mesh) {
   }
   out.component_euler.assign(out.components, 0);
   for (std::size_t t = 0; t < nt; ++t) ++out.component_euler[out.triangle_component[t]];
-  for (const std::size_t g : group_start) --out.component_euler[out.triangle_component[he[g].tri]];
+  for (const std::size_t g : group_start) --out.component_euler[out.triangle_component[he[g].triangle]];
 
   // Per vertex: its components, and whether its triangles form one fan.
   const Incidence inc = incidence(mesh);

@@ -14,9 +14,10 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "flat_hash.hpp"
 #include "incidence_lists.hpp"
+#include "skinmesh/base/flat_map.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/mesh/half_edges.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 
 namespace skinmesh::mesh {
@@ -52,7 +53,7 @@ struct Tri : std::array<std::uint32_t, 3> {
 };
 
 struct U64Hash {
-  std::uint64_t operator()(std::uint64_t k) const { return detail::mix64(k); }
+  std::uint64_t operator()(std::uint64_t k) const { return base::mix64(k); }
 };
 
 // Three compare-exchanges (std::sort's call showed in the profile: 2% of a run).
@@ -128,7 +129,7 @@ class SampleGrid {
   }
   std::uint64_t key(const Point3& p) const { return pack(coords(p)); }
   double inv_ = 1;
-  detail::FlatMap<std::uint64_t, std::uint32_t, U64Hash> head_;
+  base::FlatMap<std::uint64_t, std::uint32_t, U64Hash> head_;
   std::vector<std::uint32_t> next_;
 };
 
@@ -1073,34 +1074,24 @@ SampleResult Mesher::run() {
   for (const Tri& f : faces) m.triangles.push_back({remap[f[0]], remap[f[1]], remap[f[2]]});
   faces = {};
   remap = {};
-  // Per-component summaries: vertices, triangles, and the distinct (component, edge) pairs,
-  // bucketed by the edge's lower vertex (a counting sort; sorting all the pairs was 1% of a
-  // run) and each bucket sorted by (upper vertex, component).
+  // Per-component summaries: vertices, triangles, and the distinct (component, edge) pairs
+  // (the half-edges of one edge are adjacent; a component is the one of a triangle's vertices).
   std::vector<ComponentSummary> summary(comps.size());
   std::vector<std::size_t> edge_count(comps.size(), 0);
+  for (const auto& f : m.triangles) ++summary[m.component[f[0]]].triangles;
   {
-    std::vector<std::uint32_t> start(used + 1, 0);
-    for (const auto& f : m.triangles) {
-      for (std::size_t j = 0; j < 3; ++j) ++start[std::min(f[j], f[(j + 1) % 3]) + 1];
-    }
-    for (std::size_t v = 0; v < used; ++v) start[v + 1] += start[v];
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> upper(3 * m.triangles.size());
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (const auto& f : m.triangles) {
-      const std::uint32_t k = m.component[f[0]];
-      ++summary[k].triangles;
-      for (std::size_t j = 0; j < 3; ++j) {
-        const std::uint32_t x = f[j], y = f[(j + 1) % 3];
-        upper[fill[std::min(x, y)]++] = {std::max(x, y), k};
+    const std::vector<HalfEdge> he = sorted_half_edges(m.triangles, used);
+    for (std::size_t g0 = 0; g0 < he.size();) {
+      std::size_t g1 = g0 + 1;
+      while (g1 < he.size() && he[g1].lo == he[g0].lo && he[g1].hi == he[g0].hi) ++g1;
+      for (std::size_t g = g0; g < g1; ++g) {
+        const std::uint32_t k = m.component[m.triangles[he[g].triangle][0]];
+        bool seen = false;
+        for (std::size_t h = g0; h < g && !seen; ++h)
+          seen = m.component[m.triangles[he[h].triangle][0]] == k;
+        if (!seen) ++edge_count[k];
       }
-    }
-    for (std::size_t v = 0; v < used; ++v) {
-      const auto b = upper.begin() + static_cast<std::ptrdiff_t>(start[v]);
-      const auto e = upper.begin() + static_cast<std::ptrdiff_t>(start[v + 1]);
-      std::sort(b, e);
-      for (auto it = b; it != e; ++it) {
-        if (it == b || *it != *(it - 1)) ++edge_count[it->second];
-      }
+      g0 = g1;
     }
   }
   for (const std::uint32_t c : m.component) ++summary[c].vertices;

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "skinmesh/delaunay/large_array.hpp"
+#include "skinmesh/base/large_array.hpp"
 #include "skinmesh/skin/skin.hpp"
 
 namespace skinmesh::skin {
@@ -32,7 +32,7 @@ struct Skin::Impl {
   // Arrays with an entry per simplex are in huge pages (large_array.hpp: first touch of fresh
   // 4 kB pages was a third of the alpha complex's time).
   template <class T>
-  using Array = delaunay::LargeVector<T>;
+  using Array = base::LargeVector<T>;
   struct Cofaces {
     Array<std::uint32_t> offset;
     Array<Link> entry;

@@ -16,7 +16,7 @@
 
 #include "skinmesh/delaunay/alpha_complex.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
-#include "skinmesh/delaunay/union_find.hpp"
+#include "skinmesh/base/union_find.hpp"
 #include "support/alpha_members.hpp"
 #include "support/gmp_oracle.hpp"
 #include "support/power_cell_oracle.hpp"
@@ -55,7 +55,7 @@ void add_shell(std::vector<WeightedPoint>& s, Point3 c, double big_r, int n, dou
 // Components of the union of the balls: union-find over the pairs of closed balls that meet
 // (decided exactly).
 long long overlap_components(const std::vector<WeightedPoint>& s) {
-  UnionFind uf(s.size());
+  base::UnionFind uf(s.size());
   for (std::uint32_t i = 0; i < s.size(); ++i) {
     for (std::uint32_t j = i + 1; j < s.size(); ++j) {
       if (test::oracle::closed_balls_meet(s[i], s[j])) uf.unite(i, j);

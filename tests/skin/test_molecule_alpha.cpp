@@ -17,7 +17,7 @@
 
 #include "skinmesh/delaunay/alpha_complex.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
-#include "skinmesh/delaunay/union_find.hpp"
+#include "skinmesh/base/union_find.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "support/alpha_members.hpp"
 #include "support/gmp_oracle.hpp"
@@ -41,7 +41,7 @@ long long overlap_components(const std::vector<WeightedPoint>& s) {
                       std::lround(std::floor(p.z / h))};
   };
   for (std::uint32_t i = 0; i < s.size(); ++i) grid[key(s[i].p)].push_back(i);
-  d::UnionFind uf(s.size());
+  skinmesh::base::UnionFind uf(s.size());
   for (std::uint32_t i = 0; i < s.size(); ++i) {
     const auto [x, y, z] = key(s[i].p);
     for (long dx = -1; dx <= 1; ++dx)

@@ -56,7 +56,7 @@
 #include <span>
 #include <vector>
 
-#include "skinmesh/delaunay/large_array.hpp"
+#include "skinmesh/base/large_array.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/kernel/types.hpp"
 
@@ -175,13 +175,13 @@ class AlphaComplex {
 
   int dimension_ = -1;
   std::vector<WeightedPoint> spheres_;
-  LargeVector<std::uint32_t> vertices_;
-  LargeVector<std::array<std::uint32_t, 2>> edges_;
-  LargeVector<std::array<std::uint32_t, 3>> triangles_;
-  LargeVector<std::array<std::uint32_t, 4>> tetrahedra_;
-  LargeVector<std::array<std::uint32_t, 2>> cofaces_;
-  std::array<LargeVector<double>, 4> birth_;
-  std::array<LargeVector<unsigned char>, 4> flags_;
+  base::LargeVector<std::uint32_t> vertices_;
+  base::LargeVector<std::array<std::uint32_t, 2>> edges_;
+  base::LargeVector<std::array<std::uint32_t, 3>> triangles_;
+  base::LargeVector<std::array<std::uint32_t, 4>> tetrahedra_;
+  base::LargeVector<std::array<std::uint32_t, 2>> cofaces_;
+  std::array<base::LargeVector<double>, 4> birth_;
+  std::array<base::LargeVector<unsigned char>, 4> flags_;
 };
 
 }  // namespace skinmesh::delaunay

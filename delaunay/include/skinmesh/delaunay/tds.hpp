@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-#include "skinmesh/delaunay/pod_vector.hpp"
+#include "skinmesh/base/pod_vector.hpp"
 
 namespace skinmesh::delaunay {
 
@@ -272,8 +272,8 @@ class Tds3 {
     cells_[c.value].n[static_cast<std::size_t>(i)] = (d.value << 2) | static_cast<std::uint32_t>(j);
   }
 
-  PodVector<Cell> cells_;          // grows by realloc: no copy peak (pod_vector.hpp)
-  PodVector<unsigned char> live_;  // bit 0: live; bits 1-2: traversal; bits 4-7: facet marks
+  base::PodVector<Cell> cells_;          // grows by realloc: no copy peak (pod_vector.hpp)
+  base::PodVector<unsigned char> live_;  // bit 0: live; bits 1-2: traversal; bits 4-7: facet marks
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
   std::size_t live_cells_ = 0;

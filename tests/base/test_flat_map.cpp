@@ -8,12 +8,12 @@
 #include <map>
 #include <random>
 
-#include "../../mesh/src/flat_hash.hpp"
+#include "skinmesh/base/flat_map.hpp"
 
 namespace {
 
-using skinmesh::mesh::detail::FlatMap;
-using skinmesh::mesh::detail::mix64;
+using skinmesh::base::FlatMap;
+using skinmesh::base::mix64;
 
 struct Hash {
   std::uint64_t operator()(std::uint64_t k) const { return mix64(k); }

@@ -14,7 +14,7 @@
 #include <type_traits>
 #include <utility>
 
-namespace skinmesh::delaunay {
+namespace skinmesh::base {
 
 template <class T>
 class PodVector {
@@ -98,4 +98,4 @@ class PodVector {
   std::size_t size_ = 0, capacity_ = 0;
 };
 
-}  // namespace skinmesh::delaunay
+}  // namespace skinmesh::base

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-namespace skinmesh::mesh::detail {
+namespace skinmesh::base {
 
 inline std::uint64_t mix64(std::uint64_t x) {
   x ^= x >> 30;
@@ -103,4 +103,4 @@ class FlatMap {
   std::size_t size_ = 0, mask_ = 0;
 };
 
-}  // namespace skinmesh::mesh::detail
+}  // namespace skinmesh::base

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace skinmesh::delaunay {
+namespace skinmesh::base {
 
 class UnionFind {
  public:
@@ -50,4 +50,4 @@ class UnionFind {
   std::vector<std::uint32_t> size_;
 };
 
-}  // namespace skinmesh::delaunay
+}  // namespace skinmesh::base

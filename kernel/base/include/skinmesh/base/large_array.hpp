@@ -18,7 +18,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace skinmesh::delaunay {
+namespace skinmesh::base {
 
 template <class T>
 struct LargeArrayAllocator {
@@ -59,4 +59,4 @@ struct LargeArrayAllocator {
 template <class T>
 using LargeVector = std::vector<T, LargeArrayAllocator<T>>;
 
-}  // namespace skinmesh::delaunay
+}  // namespace skinmesh::base
