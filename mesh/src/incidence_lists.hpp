@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Per-sample lists of the candidate triangles at a sample, all in one pool. Why: the mesher
-// kept a std::vector<Tri> per sample, and with its 24-byte header, the allocator's 16 bytes
-// and the doubling slack that was 156 bytes a sample on 1t7i (5.6 MB of its 37 MB peak) for
-// 75 bytes of triangles. Here a sample costs an 8-byte head and a block of 2^k entries of
-// 8 bytes (the triangle's two other samples); a block outgrown goes to a free list of its size.
+// Per-sample lists of the candidate triangles at a sample, all in one pool. Why: a
+// std::vector per sample, with its 24-byte header, the allocator's 16 bytes and the doubling
+// slack, costs about twice the bytes of its triangles. Here a sample costs an 8-byte head and
+// a block of 2^k entries of 8 bytes (the triangle's two other samples); a block outgrown goes
+// to a free list of its size.
 #pragma once
 
 #include <array>

@@ -20,8 +20,13 @@
 // oriented by the skin's outward normal at that crossing. The minimum angle is at least
 // arcsin(gamma (1-eps) / (2 eps)) (19.98 degrees for the defaults gamma = 0.15, eps = 0.18).
 //
-// DESIGN.md §4's slips are followed: an eps-sampling has a sample within eps rho(x) of every
-// skin point x (at most, not at least), and empty gamma-balls give |a - b| >= gamma rho_ab.
+// docs/design.md §4's slips are followed: an eps-sampling has a sample within eps rho(x) of
+// every skin point x (at most, not at least), and empty gamma-balls give |a - b| >= gamma rho_ab.
+//
+// The parts, reusable by the other meshers: the samples and their parameters (samples.hpp),
+// their triangulation (sample_triangulation.hpp), the gamma-ball grid (sample_grid.hpp), the
+// restricted Delaunay test and extraction (restricted_delaunay.hpp) and the output's assembly
+// (mesh_assembly.hpp); the scaffold, the front and the candidate triangles are private to it.
 #pragma once
 
 #include <cstddef>
@@ -29,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "skinmesh/mesh/mesh_assembly.hpp"  // ComponentSummary
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/surface_mesh.hpp"
 #include "skinmesh/skin/skin.hpp"
@@ -53,8 +59,8 @@ struct SampleOptions {
   // do not reach the parts of the samples' Voronoi edges that the tests look at, and they
   // cut the large tetrahedra spanning the body that each insertion would otherwise destroy
   // and rebuild. The output is the same restricted Delaunay triangulation of the
-  // samples; the run takes 15-30% less time (sample_mesher.cpp, "Scaffold"). The result is
-  // checked (sample_mesh()), and the run repeated without the scaffold if it fails.
+  // samples, in less time (scaffold.hpp). The result is checked (sample_mesh()), and the run
+  // repeated without the scaffold if it fails.
   bool scaffold = true;
   // The radius, as a fraction of the largest among the spheres near it (those k with
   // |z_k - z| < 2 r_k + r), from which a sphere's centre joins the scaffold (for experiments
@@ -64,8 +70,8 @@ struct SampleOptions {
   // this distance (a fraction of the largest sphere radius) beyond its surface, kept when no
   // sphere is nearer than that and no kept point within 0.6 of the largest radius. The body
   // lies in the union of the spheres, so they are at least this far from the skin; they cut
-  // the large tetrahedra outside it (on 1t7i 15% fewer cells made per sample and 30% fewer
-  // star triangles to test; sample_mesher.cpp, "Scaffold"). 0: none. The same check applies
+  // the large tetrahedra outside it (fewer cells made per sample and fewer star triangles to
+  // test; scaffold.hpp). 0: none. The same check applies
   // (for experiments and tests: at about 1/4 the points come near the skin's test windows
   // and trigger the repeat).
   double outer_scaffold_distance = 0.5;
@@ -76,13 +82,6 @@ double angle_bound_deg(double gamma, double epsilon);
 // Empty when (gamma, epsilon) satisfy the theory (0 < eps < 0.279, 0 < gamma <= eps/(1+eps)),
 // otherwise the reason.
 std::string check_parameters(double gamma, double epsilon);
-
-struct ComponentSummary {
-  std::uint32_t component = 0;  // index into Skin::components()
-  bool cavity = false;
-  std::size_t vertices = 0, triangles = 0;
-  long long euler = 0;
-};
 
 struct SampleStats {
   std::size_t samples = 0;      // points inserted
