@@ -9,24 +9,14 @@
 #include <tuple>
 
 #include "candidate_triangles.hpp"
+#include "skinmesh/kernel/constructions.hpp"
 
 namespace skinmesh::mesh {
 
 namespace d = skinmesh::delaunay;
 using skin::Crossing;
 
-namespace {
-
-// Circumcentre of a triangle in space.
-Point3 circumcentre(const Point3& a, const Point3& b, const Point3& c) {
-  const Vec3 ab = b - a, ac = c - a;
-  const Vec3 n = cross(ab, ac);
-  const double n2 = squared_norm(n);
-  const Vec3 off = (squared_norm(ab) * cross(ac, n) + squared_norm(ac) * cross(n, ab)) / (2 * n2);
-  return a + off;
-}
-
-}  // namespace
+using kernel::circumcentre;
 
 bool RestrictedDelaunay::restricted(d::CellId c, int i, const SampleTriangle& t,
                                     double radius_factor, bool near_o, Crossing* z,
