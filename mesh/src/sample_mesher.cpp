@@ -43,7 +43,52 @@ std::string check_parameters(double gamma, double epsilon) {
 
 namespace {
 
-// Algorithms 4.2 and 4.3, then the restricted Delaunay triangulation of the samples.
+// Gaps: the front can stop short (a placement discarded for a neighbouring ball on a curved or
+// graded patch). A restricted triangle with circumradius at least eps/(1-eps) rho_abc (Lemma
+// 4.2.1's bound) marks one; its witness z is a skin point with no sample nearer than
+// |z - a| > gamma rho, so inserting it keeps every gamma-ball empty (checked) and the front then
+// continues from it (Delaunay refinement on the restricted triangulation). Each round inserts
+// the gaps found, then re-extracts around the new samples. The last round that inserts nothing
+// has extracted the output: the restricted Delaunay triangulation of the samples. Returns the
+// rounds.
+std::size_t close_gaps(detail::SamplePlacement& placement, detail::CandidateTriangles& candidates,
+                       RestrictedDelaunay& rd, const SampleSet& samples,
+                       std::vector<RestrictedTriangle>& found, std::vector<GapWitness>& gaps,
+                       SampleStats& stats) {
+  std::size_t rounds = 0;
+  std::vector<SampleTriangle> destroyed;
+  for (; !gaps.empty() && rounds < 32; ++rounds) {
+    const auto first = static_cast<std::uint32_t>(samples.size());
+    destroyed.clear();
+    candidates.start_log(&destroyed, first);
+    const std::vector<GapWitness> pending = std::move(gaps);
+    gaps.clear();
+    std::size_t inserted = 0;
+    for (const auto& [z, a] : pending) {
+      if (placement.insert(z, samples.attributes[a].component, a, samples.attributes[a].cell))
+        ++inserted;
+      placement.drain_front();
+    }
+    candidates.stop_log();
+    stats.gap_points += inserted;
+    if (samples.size() == first) break;  // nothing changed
+    rd.update(first, destroyed, &candidates, found, gaps);
+  }
+  return rounds;
+}
+
+// The triangles in the orientation of the skin's normal at their witnesses.
+std::vector<std::array<std::uint32_t, 3>> oriented(const std::vector<RestrictedTriangle>& found) {
+  std::vector<std::array<std::uint32_t, 3>> faces;
+  faces.reserve(found.size());
+  for (const auto& [t, flip] : found) {
+    faces.push_back(flip ? std::array<std::uint32_t, 3>{t[0], t[2], t[1]}
+                         : std::array<std::uint32_t, 3>{t[0], t[1], t[2]});
+  }
+  return faces;
+}
+
+// Algorithms 4.2 and 4.3, then the samples' restricted Delaunay triangulation as a mesh.
 SampleResult run(const skin::Skin& sk, const SampleOptions& opt) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -75,49 +120,17 @@ SampleResult run(const skin::Skin& sk, const SampleOptions& opt) {
     }
     t1 = clock::now();
 
-    // The restricted Delaunay triangulation of the samples.
+    // The samples' restricted Delaunay triangulation, and the gaps it shows closed.
     std::vector<RestrictedTriangle> found;
     std::vector<GapWitness> gaps;
     found.reserve(candidates.size() + candidates.size() / 8);  // about the output's size
     rd.extract(&candidates, found, gaps);
     t1x = clock::now();
-
-    // Gaps: the front can stop short (a placement discarded for a neighbouring ball on a
-    // curved or graded patch). A restricted triangle with circumradius at least
-    // eps/(1-eps) rho_abc (Lemma 4.2.1's bound) marks one; its witness z is a skin point with
-    // no sample nearer than |z - a| > gamma rho, so inserting it keeps every gamma-ball empty
-    // (checked) and the front then continues from it (Delaunay refinement on the restricted
-    // triangulation). The last round that inserts nothing has extracted the output: the
-    // restricted Delaunay triangulation of the samples.
-    std::size_t rounds = 0;
-    std::vector<SampleTriangle> destroyed;
-    for (; !gaps.empty() && rounds < 32; ++rounds) {
-      const auto first = static_cast<std::uint32_t>(samples.size());
-      destroyed.clear();
-      candidates.start_log(&destroyed, first);
-      const std::vector<GapWitness> pending = std::move(gaps);
-      gaps.clear();
-      std::size_t inserted = 0;
-      for (const auto& [z, a] : pending) {
-        if (placement.insert(z, samples.attributes[a].component, a, samples.attributes[a].cell))
-          ++inserted;
-        placement.drain_front();
-      }
-      candidates.stop_log();
-      stats.gap_points += inserted;
-      if (samples.size() == first) break;  // nothing changed
-      rd.update(first, destroyed, &candidates, found, gaps);
-    }
+    stats.gap_rounds = close_gaps(placement, candidates, rd, samples, found, gaps, stats);
     RestrictedDelaunay::sort(found);
     t1b = clock::now();
 
-    // Oriented by the skin's normal at the witness. The triangulation and the front's
-    // structures go at the end of this block: the mesh is built in their memory.
-    faces.reserve(found.size());
-    for (const auto& [t, flip] : found) {
-      faces.push_back(flip ? std::array<std::uint32_t, 3>{t[0], t[2], t[1]}
-                           : std::array<std::uint32_t, 3>{t[0], t[1], t[2]});
-    }
+    faces = oriented(found);
     stats.samples = placement.inserted();
     stats.rejected = placement.rejected();
     stats.front_edges = placement.front_edges();
@@ -126,8 +139,7 @@ SampleResult run(const skin::Skin& sk, const SampleOptions& opt) {
     stats.restricted_tests = candidates.tests();
     stats.witnesses_reused = rd.witnesses_reused();
     stats.scaffold_cuts = rd.scaffold_cuts();
-    stats.gap_rounds = rounds;
-  }
+  }  // the triangulation and the front's structures go first: the mesh is built in their memory
   AssembledMesh assembled = assemble_mesh(sk, std::move(samples), std::move(faces));
   SampleResult out;
   out.mesh = std::move(assembled.mesh);
