@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // What every command-line tool shares (style habit 15): usage errors exit 2 with a message,
-// a minimal JSON object writer, and writing an output file atomically (temporary file, then
-// rename), so that no tool leaves a partial file behind.
+// a minimal JSON object writer. (Output files are written with base::write_file_atomically,
+// so that no tool leaves a partial file behind.)
 #pragma once
 
 #include <unistd.h>
@@ -133,30 +133,5 @@ class JsonObject {
  private:
   std::vector<std::pair<std::string, std::string>> items_;
 };
-
-// Writes `path` through a temporary file in the same folder and a rename; false on failure
-// (the temporary is removed, `path` untouched).
-inline bool write_atomically(const std::string& path,
-                             const std::function<void(std::ostream&)>& body) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return false;
-    body(out);
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
-}
 
 }  // namespace skinmesh::cli

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "skinmesh/base/atomic_file.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "sphere_input.hpp"
 
@@ -126,10 +127,13 @@ int main(int argc, char** argv) {
     edges = vertices - 1;
   }
   if (!cells_path.empty()) {
-    const bool ok = cli::write_atomically(cells_path, [&](std::ostream& out) {
-      for (const auto& c : cells) out << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << c[3] << '\n';
-    });
-    if (!ok) {
+    try {
+      base::write_file_atomically(cells_path, [&](std::ostream& out) {
+        for (const auto& c : cells) {
+          out << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << c[3] << '\n';
+        }
+      });
+    } catch (const base::AtomicWriteError&) {
       std::cerr << kTool << ": cannot write " << cells_path << "\n";
       return 2;
     }

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+// Atomic file writing (atomic_file.hpp): temporary beside the target, then rename.
+#include "skinmesh/base/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace skinmesh::base {
+namespace {
+
+// The pid separates processes writing beside the same target, the counter threads and
+// repeated writes of one process.
+std::atomic<unsigned long long> g_temporary_counter{0};
+
+std::string temporary_name(const std::string& path) {
+  return path + ".tmp-" + std::to_string(::getpid()) + "-" +
+         std::to_string(g_temporary_counter.fetch_add(1));
+}
+
+using Body = std::function<void(std::ostream&)>;
+
+// Writes every (path, body) to a temporary beside it, then renames them in order. On failure
+// removes the temporaries and the targets already renamed.
+void write_all(const std::vector<std::pair<const std::string*, const Body*>>& files) {
+  std::vector<std::string> temps;
+  const auto remove_all = [](const std::vector<std::string>& paths, std::size_t from) {
+    for (std::size_t k = from; k < paths.size(); ++k) std::remove(paths[k].c_str());
+  };
+  try {
+    for (const auto& [path, body] : files) {
+      const std::string tmp = temporary_name(*path);
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) {
+        const int err = errno;
+        throw AtomicWriteError(*path, "cannot create the temporary file " + tmp + ": " +
+                                          std::strerror(err));
+      }
+      temps.push_back(tmp);
+      (*body)(out);
+      out.flush();
+      out.close();
+      if (out.fail()) throw AtomicWriteError(*path, "writing the temporary file " + tmp + " failed");
+    }
+  } catch (...) {
+    remove_all(temps, 0);
+    throw;
+  }
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    std::error_code ec;
+    std::filesystem::rename(temps[k], *files[k].first, ec);
+    if (ec) {
+      remove_all(temps, k);
+      for (std::size_t j = 0; j < k; ++j) std::remove(files[j].first->c_str());
+      throw AtomicWriteError(*files[k].first, "cannot rename " + temps[k] + ": " + ec.message());
+    }
+  }
+}
+
+Body bytes_body(std::string_view bytes) {
+  return [bytes](std::ostream& out) {
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  };
+}
+
+}  // namespace
+
+AtomicWriteError::AtomicWriteError(std::string file, std::string reason)
+    : std::runtime_error(file + ": " + reason), file_(std::move(file)), reason_(std::move(reason)) {}
+
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<Body> bodies;
+  bodies.reserve(files.size());
+  for (const auto& [path, bytes] : files) bodies.push_back(bytes_body(bytes));
+  std::vector<std::pair<const std::string*, const Body*>> refs;
+  for (std::size_t k = 0; k < files.size(); ++k) refs.emplace_back(&files[k].first, &bodies[k]);
+  write_all(refs);
+}
+
+void write_file_atomically(const std::string& path, std::string_view bytes) {
+  const Body body = bytes_body(bytes);
+  write_all({{&path, &body}});
+}
+
+void write_file_atomically(const std::string& path, const Body& body) {
+  write_all({{&path, &body}});
+}
+
+}  // namespace skinmesh::base

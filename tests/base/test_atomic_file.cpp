@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+// Atomic file writing: the target gets all the bytes or stays as it was, and no temporary is
+// ever left beside it -- on success, on a directory that does not exist, on a rename refused
+// (the target is a directory), on a body that throws, and for a pair of files whose second
+// rename fails.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "skinmesh/base/atomic_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using skinmesh::base::AtomicWriteError;
+using skinmesh::base::write_file_atomically;
+using skinmesh::base::write_files_atomically;
+
+// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() / ("skinmesh_atomic_" + std::to_string(::getpid()) + "_" +
+                                         info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(path_)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(AtomicFile, WritesAndReplaces) {
+  TempDir dir;
+  const std::string bytes("a\0b\n", 4);
+  write_file_atomically(dir.file("x"), bytes);
+  EXPECT_EQ(contents(dir.file("x")), bytes);
+  write_file_atomically(dir.file("x"), std::string_view("shorter"));
+  EXPECT_EQ(contents(dir.file("x")), "shorter");
+  write_file_atomically(dir.file("y"), [](std::ostream& out) { out << 12 << ' ' << 3.5 << '\n'; });
+  EXPECT_EQ(contents(dir.file("y")), "12 3.5\n");
+  write_file_atomically(dir.file("empty"), std::string_view());
+  EXPECT_EQ(contents(dir.file("empty")), "");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"empty", "x", "y"}));
+}
+
+TEST(AtomicFile, MissingDirectoryLeavesNothing) {
+  TempDir dir;
+  try {
+    write_file_atomically(dir.file("missing/x"), std::string_view("data"));
+    FAIL() << "no exception";
+  } catch (const AtomicWriteError& e) {
+    EXPECT_EQ(e.file(), dir.file("missing/x"));
+    EXPECT_EQ(std::string(e.what()), e.file() + ": " + e.reason());
+    EXPECT_NE(e.reason().find("cannot create the temporary file"), std::string::npos);
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(AtomicFile, RefusedRenameKeepsTheTarget) {
+  TempDir dir;
+  fs::create_directory(dir.file("x"));
+  fs::create_directory(dir.file("x/inside"));  // not empty: no rename may replace it
+  EXPECT_THROW(write_file_atomically(dir.file("x"), std::string_view("data")), AtomicWriteError);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"x"}));
+  EXPECT_TRUE(fs::is_directory(dir.file("x/inside")));
+}
+
+TEST(AtomicFile, ThrowingBodyKeepsTheOldFile) {
+  TempDir dir;
+  write_file_atomically(dir.file("x"), std::string_view("old"));
+  const auto half_then_throw = [](std::ostream& out) {
+    out << "half";
+    throw std::runtime_error("body failed");
+  };
+  EXPECT_THROW(write_file_atomically(dir.file("x"), half_then_throw), std::runtime_error);
+  EXPECT_EQ(contents(dir.file("x")), "old");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"x"}));
+}
+
+TEST(AtomicFile, SeveralFilesAllOrNone) {
+  TempDir dir;
+  write_files_atomically({{dir.file("a"), "1"}, {dir.file("b"), "2"}});
+  EXPECT_EQ(contents(dir.file("a")), "1");
+  EXPECT_EQ(contents(dir.file("b")), "2");
+  // The second cannot be created: the first keeps its old bytes.
+  EXPECT_THROW(write_files_atomically({{dir.file("a"), "new"}, {dir.file("missing/b"), "x"}}),
+               AtomicWriteError);
+  EXPECT_EQ(contents(dir.file("a")), "1");
+  // The second rename fails: the first, already renamed, is removed again.
+  fs::create_directory(dir.file("d"));
+  fs::create_directory(dir.file("d/inside"));
+  EXPECT_THROW(write_files_atomically({{dir.file("c"), "3"}, {dir.file("d"), "4"}}),
+               AtomicWriteError);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a", "b", "d"}));
+}
+
+}  // namespace
