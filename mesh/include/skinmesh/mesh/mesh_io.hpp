@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Surface mesh files (DESIGN.md §5): writers chosen by the file's extension, readers for the
-// formats that can carry a whole mesh back.
+// Surface mesh files (docs/design.md §5): writers chosen by the file's extension, readers for
+// the formats that can carry a whole mesh back.
 //
 //   extension     write                                               read
 //   .off          ASCII OFF (positions, triangles)                    OFF, COFF, NOFF, CNOFF
@@ -25,12 +25,12 @@
 //   spheres = largest atom index + 1 (0 without atoms) and density = probe = 0;
 // and per face "v1 v2 v3 1 face" with 1-based vertex ids and face = component of v1 + 1.
 //
-// Atomic output: every file is first written to a temporary file in the target's directory
-// (name: the target's name + ".tmp-<pid>-<n>") and then renamed over the target, so a reader
-// never sees a partial file. On any failure the temporaries are removed and the exception is
-// propagated; no target is created or changed. (For MSMS the two renames are not one atomic
-// step: if the second fails, the .vert already renamed is removed again, so an older .vert of
-// that name would be lost.)
+// Atomic output (skinmesh/base/atomic_file.hpp): every file is first written to a temporary
+// file in the target's directory (name: the target's name + ".tmp-<pid>-<n>") and then renamed
+// over the target, so a reader never sees a partial file. When the file system refuses, the
+// temporaries are removed and MeshWriteError is thrown; no target is created or changed. (For
+// MSMS the two renames are not one atomic step: if the second fails, the .vert already renamed
+// is removed again, so an older .vert of that name would be lost.)
 //
 // Readers return a mesh that passes SurfaceMesh::validate(). Polygons with more than three
 // corners are split into a fan (v0, vi, vi+1). OFF is read line by line (one vertex or face per
