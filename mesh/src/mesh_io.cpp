@@ -93,7 +93,6 @@ MeshReadError::MeshReadError(std::string file, std::string location, const std::
 MeshWriteError::MeshWriteError(std::string file, const std::string& what)
     : std::runtime_error(file + ": " + what), file_(std::move(file)) {}
 
-
 // =============================================================================================
 // Writing
 // =============================================================================================

@@ -27,7 +27,9 @@ inline std::string shown(std::string_view field) {
   return out;
 }
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 inline void split(std::string_view line, std::vector<std::string_view>& out) {
   out.clear();
@@ -117,7 +119,8 @@ inline constexpr unsigned long long kMaxVertices = std::numeric_limits<std::uint
 
 // Appends the fan (v0, vi, vi+1) of a polygon; the caller has checked every id. Returns the
 // description of a repeated vertex (numbered from `base`, the file's convention), or empty.
-inline std::string add_polygon(SurfaceMesh& m, const std::vector<std::uint32_t>& ids, unsigned base) {
+inline std::string add_polygon(SurfaceMesh& m, const std::vector<std::uint32_t>& ids,
+                               unsigned base) {
   for (std::size_t i = 0; i < ids.size(); ++i) {
     for (std::size_t j = i + 1; j < ids.size(); ++j) {
       if (ids[i] == ids[j]) {

@@ -4,7 +4,6 @@
 // (the target is a directory), on a body that throws, and for a pair of files whose second
 // rename fails.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -30,8 +29,8 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("skinmesh_atomic_" + std::to_string(::getpid()) + "_" +
-                                         info->name());
+    path_ = fs::temp_directory_path() /
+            ("skinmesh_atomic_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }

@@ -38,14 +38,15 @@ void write_all(const std::vector<std::pair<const std::string*, const Body*>>& fi
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       if (!out) {
         const int err = errno;
-        throw AtomicWriteError(*path, "cannot create the temporary file " + tmp + ": " +
-                                          std::strerror(err));
+        throw AtomicWriteError(
+            *path, "cannot create the temporary file " + tmp + ": " + std::strerror(err));
       }
       temps.push_back(tmp);
       (*body)(out);
       out.flush();
       out.close();
-      if (out.fail()) throw AtomicWriteError(*path, "writing the temporary file " + tmp + " failed");
+      if (out.fail())
+        throw AtomicWriteError(*path, "writing the temporary file " + tmp + " failed");
     }
   } catch (...) {
     remove_all(temps, 0);
@@ -71,7 +72,9 @@ Body bytes_body(std::string_view bytes) {
 }  // namespace
 
 AtomicWriteError::AtomicWriteError(std::string file, std::string reason)
-    : std::runtime_error(file + ": " + reason), file_(std::move(file)), reason_(std::move(reason)) {}
+    : std::runtime_error(file + ": " + reason),
+      file_(std::move(file)),
+      reason_(std::move(reason)) {}
 
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
   std::vector<Body> bodies;

@@ -38,7 +38,6 @@ void write_file_atomically(const std::string& path, std::string_view bytes);
 
 // The bytes are what `body` writes to the stream; an exception from `body` removes the
 // temporary and propagates.
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& body);
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& body);
 
 }  // namespace skinmesh::base
