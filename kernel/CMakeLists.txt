@@ -9,7 +9,8 @@ add_library(skinmesh_kernel STATIC
   src/lifted_expansion.cpp
   src/predicate_stats.cpp
   src/predicates.cpp
-  src/stage_access.cpp)
+  src/stage_access.cpp
+  src/triangle_intersection.cpp)
 add_library(skinmesh::kernel ALIAS skinmesh_kernel)
 target_include_directories(skinmesh_kernel
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -4,11 +4,12 @@
 //   * angles: triangles whose angles are known by construction; the three angles sum to 180;
 //   * topology: Euler characteristics of solids, tori and disks, the flags of hand-made
 //     non-manifold and mis-oriented meshes;
-//   * intersections: an exact oracle of our own, written by a different route -- whether a
-//     linear program "x >= 0, A x = b" is feasible, decided by trying every set of independent
-//     columns in exact rational arithmetic (convex-hull membership for the triangles, cone
-//     intersections at a shared vertex, half-plane overlap at a shared edge) -- on small integer
-//     coordinates where degeneracies abound, plus near-touching cases 1e-15 apart;
+//   * intersections: an exact oracle of our own, written by a different route
+//     (tests/kernel/triangle_oracle.hpp: whether a linear program "x >= 0, A x = b" is
+//     feasible, in exact rational arithmetic) -- convex-hull membership for pairs sharing no
+//     vertex, cone intersections at a shared vertex, half-plane overlap at a shared edge -- on
+//     small integer coordinates where degeneracies abound, plus near-touching cases 1e-15 apart
+//     (the bare triangle predicate is tested in tests/kernel/test_triangle_intersection.cpp);
 //   * volume: the cube's exact volume, the sphere's and the torus's analytic ones.
 #include <gtest/gtest.h>
 
@@ -23,7 +24,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "kernel/triangle_oracle.hpp"
 #include "mesh/mesh_shapes.hpp"
+#include "skinmesh/kernel/triangle_intersection.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "support/test_random.hpp"
 
@@ -34,6 +37,9 @@ using mesh::AngleHistogram;
 using mesh::MeshTopology;
 using mesh::SelfIntersection;
 using mesh::SurfaceMesh;
+using test::oracle_cones_meet;
+using test::oracle_half_planes_meet;
+using test::oracle_meet;
 using test::Tri;
 
 SurfaceMesh single(const Point3& a, const Point3& b, const Point3& c) {
@@ -350,107 +356,8 @@ TEST(MeshTopology, EmptyMesh) {
 }
 
 // =============================================================================================
-// The exact oracle: feasibility of { x >= 0 : A x = b } over the rationals
+// The oracle for pairs of mesh triangles
 // =============================================================================================
-
-struct Q {
-  long long n = 0, d = 1;
-};
-Q make_q(long long n, long long d) {
-  if (d < 0) n = -n, d = -d;
-  const long long g = std::gcd(n < 0 ? -n : n, d);
-  return g > 1 ? Q{n / g, d / g} : Q{n, d};
-}
-Q operator-(Q a, Q b) { return make_q(a.n * b.d - b.n * a.d, a.d * b.d); }
-Q operator*(Q a, Q b) { return make_q(a.n * b.n, a.d * b.d); }
-Q operator/(Q a, Q b) { return make_q(a.n * b.d, a.d * b.n); }
-
-// A basic solution exists whenever any solution does (Caratheodory): try every set of columns,
-// keep those that are linearly independent and reach b, and look for one with x >= 0.
-bool feasible(const std::vector<std::vector<long long>>& A, const std::vector<long long>& b) {
-  const std::size_t m = A.size(), n = A[0].size();
-  if (std::all_of(b.begin(), b.end(), [](long long x) { return x == 0; })) return true;
-  for (unsigned mask = 1; mask < (1u << n); ++mask) {
-    std::vector<std::size_t> cols;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (mask & (1u << j)) cols.push_back(j);
-    }
-    const std::size_t k = cols.size();
-    if (k > m) continue;
-    std::vector<std::vector<Q>> M(m, std::vector<Q>(k + 1));
-    for (std::size_t i = 0; i < m; ++i) {
-      for (std::size_t j = 0; j < k; ++j) M[i][j] = {A[i][cols[j]], 1};
-      M[i][k] = {b[i], 1};
-    }
-    bool independent = true;
-    for (std::size_t c = 0; c < k && independent; ++c) {
-      std::size_t pivot = c;
-      while (pivot < m && M[pivot][c].n == 0) ++pivot;
-      if (pivot == m) {
-        independent = false;
-        break;
-      }
-      std::swap(M[c], M[pivot]);
-      for (std::size_t i = 0; i < m; ++i) {
-        if (i == c || M[i][c].n == 0) continue;
-        const Q f = M[i][c] / M[c][c];
-        for (std::size_t j = c; j <= k; ++j) M[i][j] = M[i][j] - f * M[c][j];
-      }
-    }
-    if (!independent) continue;
-    bool consistent = true;
-    for (std::size_t i = k; i < m; ++i) consistent = consistent && M[i][k].n == 0;
-    if (!consistent) continue;
-    bool nonnegative = true;
-    for (std::size_t c = 0; c < k; ++c) {
-      const Q x = M[c][k] / M[c][c];
-      nonnegative = nonnegative && x.n >= 0;
-    }
-    if (nonnegative) return true;
-  }
-  return false;
-}
-
-long long as_int(double x) { return static_cast<long long>(x); }
-
-// Closed convex hulls of p[0..2] and q[0..2] meet: sum l_i p_i = sum m_j q_j, sums 1, l, m >= 0.
-bool oracle_meet(const std::array<Point3, 3>& p, const std::array<Point3, 3>& q) {
-  std::vector<std::vector<long long>> A(5, std::vector<long long>(6, 0));
-  for (int ax = 0; ax < 3; ++ax) {
-    for (std::size_t i = 0; i < 3; ++i) {
-      A[static_cast<std::size_t>(ax)][i] = as_int(p[i][ax]);
-      A[static_cast<std::size_t>(ax)][3 + i] = -as_int(q[i][ax]);
-    }
-  }
-  for (std::size_t i = 0; i < 3; ++i) A[3][i] = A[4][3 + i] = 1;
-  return feasible(A, {0, 0, 0, 1, 1});
-}
-
-// Proper triangles (v, a, b) and (v, c, d): their cones at v meet beyond the apex.
-bool oracle_cones_meet(const Point3& v, const Point3& a, const Point3& b, const Point3& c,
-                       const Point3& d) {
-  std::vector<std::vector<long long>> A(4, std::vector<long long>(4, 0));
-  for (int ax = 0; ax < 3; ++ax) {
-    const auto r = static_cast<std::size_t>(ax);
-    A[r] = {as_int(a[ax] - v[ax]), as_int(b[ax] - v[ax]), -as_int(c[ax] - v[ax]),
-            -as_int(d[ax] - v[ax])};
-  }
-  A[3] = {1, 1, 0, 0};
-  return feasible(A, {0, 0, 0, 1});
-}
-
-// Proper triangles (u, v, a) and (u, v, b): a - u = r (v - u) + s (b - u), s >= 0, r free (the
-// half-planes of the edge overlap).
-bool oracle_half_planes_meet(const Point3& u, const Point3& v, const Point3& a, const Point3& b) {
-  std::vector<std::vector<long long>> A(3);
-  std::vector<long long> rhs(3);
-  for (int ax = 0; ax < 3; ++ax) {
-    const auto r = static_cast<std::size_t>(ax);
-    A[r] = {as_int(v[ax] - u[ax]), -as_int(v[ax] - u[ax]), as_int(b[ax] - u[ax])};
-    rhs[r] = as_int(a[ax] - u[ax]);
-  }
-  return feasible(A, rhs);
-}
 
 bool proper(const Point3& a, const Point3& b, const Point3& c) {
   const Vec3 n = cross(b - a, c - a);  // exact for small integers
@@ -493,39 +400,6 @@ bool oracle_improper(const SurfaceMesh& m, std::size_t i, std::size_t j) {
 
 std::vector<SelfIntersection> all_intersections(const SurfaceMesh& m) {
   return mesh::find_self_intersections(m, std::numeric_limits<std::size_t>::max());
-}
-
-TEST(SelfIntersection, OracleAgreesOnSmallIntegerTriangles) {
-  // Coordinates in {0, 1, 2}: coplanar, collinear, touching and degenerate pairs galore.
-  test::Rng rng;
-  int meeting = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
-    std::array<Point3, 3> p, q;
-    for (auto& x : p) x = test::int_point(rng, 1) + Vec3{1, 1, 1};
-    for (auto& x : q) x = test::int_point(rng, 1) + Vec3{1, 1, 1};
-    const bool expect = oracle_meet(p, q);
-    meeting += expect ? 1 : 0;
-    ASSERT_EQ(mesh::triangles_intersect(p, q), expect)
-        << "trial " << trial << ": " << test::hex(p[0]) << test::hex(p[1]) << test::hex(p[2])
-        << " / " << test::hex(q[0]) << test::hex(q[1]) << test::hex(q[2]);
-    // Symmetric, invariant under corner permutations, power-of-two scaling and translation.
-    EXPECT_EQ(mesh::triangles_intersect(q, p), expect);
-    EXPECT_EQ(mesh::triangles_intersect({p[2], p[0], p[1]}, {q[1], q[0], q[2]}), expect);
-    const double s = std::ldexp(1.0, -60);
-    const Vec3 shift{std::ldexp(1.0, 40), -std::ldexp(1.0, 41), 3};
-    std::array<Point3, 3> ps, qs, pt, qt;
-    for (std::size_t k = 0; k < 3; ++k) {
-      ps[k] = {p[k].x * s, p[k].y * s, p[k].z * s};
-      qs[k] = {q[k].x * s, q[k].y * s, q[k].z * s};
-      pt[k] = p[k] + shift;
-      qt[k] = q[k] + shift;
-    }
-    EXPECT_EQ(mesh::triangles_intersect(ps, qs), expect);
-    EXPECT_EQ(mesh::triangles_intersect(pt, qt), expect);
-  }
-  // Both answers occur often enough to mean something.
-  EXPECT_GT(meeting, 300);
-  EXPECT_LT(meeting, 2700);
 }
 
 TEST(SelfIntersection, OracleAgreesOnRandomIntegerMeshes) {
@@ -580,7 +454,7 @@ TEST(SelfIntersection, GridFindsEveryPairOfATriangleSoup) {
   };
   for (std::size_t i = 0; i < m.triangle_count(); ++i) {
     for (std::size_t j = i + 1; j < m.triangle_count(); ++j) {
-      if (mesh::triangles_intersect(tri(i), tri(j))) expect.push_back({i, j});
+      if (kernel::triangles_intersect(tri(i), tri(j))) expect.push_back({i, j});
     }
   }
   EXPECT_GT(expect.size(), 40u);
@@ -615,7 +489,7 @@ TEST(SelfIntersection, OverlappingSpheresAreReported) {
       const Tri& v = two.triangles[t];
       return std::array<Point3, 3>{two.positions[v[0]], two.positions[v[1]], two.positions[v[2]]};
     };
-    EXPECT_TRUE(mesh::triangles_intersect(tri(s.t1), tri(s.t2)));
+    EXPECT_TRUE(kernel::triangles_intersect(tri(s.t1), tri(s.t2)));
   }
   // Far apart: nothing.
   EXPECT_TRUE(all_intersections(test::merged(a, test::icosphere(2, 1, {2.5, 0, 0}))).empty());
@@ -689,31 +563,12 @@ TEST(SelfIntersection, DuplicatedTriangleIsReported) {
 
 TEST(SelfIntersection, NearlyTouchingDecidedExactly) {
   // The unit right triangle in z = 0, and a thin vertical triangle whose lowest corner sits at
-  // (0.25, 0.25, z).
+  // (0.25, 0.25, z) (the bare triangles: tests/kernel/test_triangle_intersection.cpp).
   const std::array<Point3, 3> floor = {Point3{0, 0, 0}, Point3{1, 0, 0}, Point3{0, 1, 0}};
   const auto post = [](Point3 base) {
     return std::array<Point3, 3>{base, base + Vec3{0.1, 0, 1}, base + Vec3{0, 0.1, 1}};
   };
-  EXPECT_FALSE(mesh::triangles_intersect(floor, post({0.25, 0.25, 1e-15})));  // a gap
-  EXPECT_TRUE(mesh::triangles_intersect(floor, post({0.25, 0.25, 0})));       // touching
-  EXPECT_TRUE(mesh::triangles_intersect(floor, post({0.25, 0.25, -1e-15})));  // piercing
-  // On the hypotenuse x + y = 1 exactly, and just outside it (x + y > 1 by one ulp of 0.5).
-  EXPECT_TRUE(mesh::triangles_intersect(floor, post({0.5, 0.5, 0})));
-  EXPECT_FALSE(mesh::triangles_intersect(floor, post({std::nextafter(0.5, 1.0), 0.5, 0})));
-  EXPECT_TRUE(mesh::triangles_intersect(floor, post({std::nextafter(0.5, 0.0), 0.5, 0})));
-  // A crossing edge 1e-15 above and below a triangle far from the origin.
-  const Vec3 far{1e6, -3e5, 7e4};
-  const std::array<Point3, 3> big = {Point3{0, 0, 0} + far, Point3{3, 0, 0} + far,
-                                     Point3{0, 3, 0} + far};
-  const auto bar = [&](double z) {
-    return std::array<Point3, 3>{Point3{1, -1, 0} + far + Vec3{0, 0, z},
-                                 Point3{1, 5, 0} + far + Vec3{0, 0, z},
-                                 Point3{1, 2, 1} + far + Vec3{0, 0, z}};
-  };
-  EXPECT_FALSE(mesh::triangles_intersect(big, bar(1e-9)));
-  EXPECT_TRUE(mesh::triangles_intersect(big, bar(0)));
-  EXPECT_TRUE(mesh::triangles_intersect(big, bar(-1e-9)));
-  // In a mesh: the same post 1e-15 above the floor, no shared vertices.
+  // The post 1e-15 above the floor, and 1e-15 into it; no shared vertices.
   SurfaceMesh m;
   const auto p = post({0.25, 0.25, 1e-15});
   m.positions = {floor[0], floor[1], floor[2], p[0], p[1], p[2]};
@@ -721,20 +576,6 @@ TEST(SelfIntersection, NearlyTouchingDecidedExactly) {
   EXPECT_TRUE(all_intersections(m).empty());
   m.positions[3].z = -1e-15;
   EXPECT_EQ(all_intersections(m).size(), 1u);
-}
-
-TEST(SelfIntersection, DegenerateTriangles) {
-  const std::array<Point3, 3> t = {Point3{0, 0, 0}, Point3{4, 0, 0}, Point3{0, 4, 0}};
-  // A segment-like triangle lying in t, one crossing it, one beside it, and a point.
-  EXPECT_TRUE(mesh::triangles_intersect(t, {Point3{1, 1, 0}, Point3{2, 1, 0}, Point3{3, 1, 0}}));
-  EXPECT_TRUE(mesh::triangles_intersect(t, {Point3{1, 1, -1}, Point3{1, 1, 0}, Point3{1, 1, 1}}));
-  EXPECT_FALSE(mesh::triangles_intersect(t, {Point3{3, 3, 0}, Point3{4, 4, 0}, Point3{5, 5, 0}}));
-  EXPECT_TRUE(mesh::triangles_intersect(t, {Point3{2, 2, 0}, Point3{2, 2, 0}, Point3{2, 2, 0}}));
-  EXPECT_FALSE(mesh::triangles_intersect(t, {Point3{2, 2, 1}, Point3{2, 2, 1}, Point3{2, 2, 1}}));
-  // Two collinear "triangles": overlapping and disjoint segments of one line.
-  const std::array<Point3, 3> s = {Point3{0, 0, 0}, Point3{1, 1, 1}, Point3{2, 2, 2}};
-  EXPECT_TRUE(mesh::triangles_intersect(s, {Point3{2, 2, 2}, Point3{3, 3, 3}, Point3{5, 5, 5}}));
-  EXPECT_FALSE(mesh::triangles_intersect(s, {Point3{3, 3, 3}, Point3{4, 4, 4}, Point3{5, 5, 5}}));
 }
 
 TEST(SelfIntersection, TwentyThousandTrianglesQuickly) {

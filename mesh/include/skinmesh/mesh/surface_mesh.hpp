@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Indexed surface meshes (DESIGN.md §3): a vertex array with optional per-vertex attributes and
+// Indexed surface meshes (docs/design.md §3): a vertex array with optional per-vertex attributes and
 // a triangle array of vertex ids.
 //
 // Conventions
 //   * Triangles are counter-clockwise seen from outside: for a closed mesh bounding a body,
-//     (b - a) x (c - a) points out of the body (orientation_volume() in mesh_quality.hpp is then
+//     (b - a) x (c - a) points out of the body (orientation_volume() in mesh_geometry.hpp is then
 //     positive).
 //   * Every attribute array is either empty (the attribute is absent) or has exactly one entry
 //     per vertex. `normals` are unit outward normals, `rho` the local length scale of the skin
@@ -12,7 +12,7 @@
 //   * Vertex ids are 32-bit; a triangle never repeats a vertex (validate()).
 //
 // The storage is plain vectors on purpose: meshers append to them directly, and the topology
-// queries (mesh_quality.hpp) build whatever adjacency they need on demand.
+// queries (mesh_topology.hpp) build whatever adjacency they need on demand.
 #pragma once
 
 #include <array>
