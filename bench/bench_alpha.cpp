@@ -74,7 +74,7 @@ BENCHMARK(BM_betti_curve_random)->Arg(100000)->Unit(benchmark::kMillisecond)->It
 }  // namespace
 
 // Molecules: the thesis's radius convention sqrt(2) (r_vdw + 1.4), Bondi radii, from
-// ../shared/data/pdb beside the checkout and from Debian's pymol-data, when present.
+// the data folder beside the checkout and from Debian's pymol-data, when present.
 int main(int argc, char** argv) {
   std::vector<std::filesystem::path> files;
   const std::filesystem::path shared =

@@ -11,7 +11,7 @@
 // destructor is not timed).
 //
 // Queries run on two skins, each built once on first use (outside any timed loop): "molecule"
-// (../shared/data/pdb/1t7i.pdb beside the checkout, else pymol-data's 1hpv.pdb, else 2000 random
+// (1t7i.pdb from the data folder beside the checkout, else pymol-data's 1hpv.pdb, else 2000 random
 // spheres; the label names it) and "random1e5" (random_spheres(100000)). Each has 1e5 query
 // points in two distributions, made beforehand:
 //   random  uniform in the skin's box [box_min, box_max];
@@ -327,7 +327,7 @@ void register_queries(const std::string& scene_name, const Scene& (*scene)()) {
 }  // namespace
 
 // Molecules for the build: the thesis's radius convention sqrt(2) (r_vdw + 1.4), Bondi radii,
-// from Debian's pymol-data and from ../shared/data/pdb beside the checkout, when present.
+// from Debian's pymol-data and from the data folder beside the checkout, when present.
 int main(int argc, char** argv) {
   const std::filesystem::path shared = source_dir() / ".." / "shared" / "data" / "pdb";
   std::vector<std::filesystem::path> files = {

@@ -8,8 +8,8 @@
 // Counters: items_per_second = points ordered per second; path_ratio = length of
 // the polygonal path through the points in the order, divided by its length in input order
 // (the input is i.i.d. uniform, so input order is a random order: kInput and kRandom give
-// about 1; the Hilbert curve on 1e6 points about 0.02). path_ratio is measured once, outside
-// the timed loop.
+// about 1; the Hilbert curve far less, see docs/performance.md). path_ratio is measured once,
+// outside the timed loop.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The sphere input every tool shares (DESIGN.md §5): a file (.xyzr, .pqr, .pdb/.ent) with the
-// molecular options, or --random N spheres; one parser and one help text for all tools.
+// The sphere input every tool shares (docs/design.md §5): a file (.xyzr, .pqr, .pdb/.ent, mmCIF
+// .cif/.mmcif) with the molecular options, or --random N spheres; one parser and one help text
+// for all tools.
 #pragma once
 
 #include <algorithm>

@@ -50,8 +50,7 @@
 // Cost. O(n) for the keys (a few hundred integer operations per point, no branches that depend
 // on the data) and an in-place radix sort of 16-byte records: O(n log n) at worst, a few linear
 // passes in practice; 16 bytes of scratch per point besides the result, no allocation per
-// point. Measured (bench/bench_spatial_sort, Release, GCC 12, one core of a shared 2.1 GHz VM):
-// 1e6 uniform points in about 0.06 s for kHilbert and 0.07 s for kBrioHilbert.
+// point (timings: bench/bench_spatial_sort, recorded in docs/performance.md).
 #include "skinmesh/delaunay/spatial_sort.hpp"
 
 #include <algorithm>
@@ -331,11 +330,10 @@ bool key_then_index(const Keyed& a, const Keyed& b) {
 // index and any correct sort gives the same result.
 //
 // Why not std::sort throughout: on 1e6 uniform keys two radix levels leave buckets of about
-// 15 records, against 20 levels of comparisons; measured twice as fast. Why not the simpler
-// stable LSD radix sort (Knuth, TAOCP vol. 3, 5.2.5), whose passes are faster still: it needs
-// a second buffer of n records, and where we measured, the first touch of that fresh memory
-// (page faults) cost more than the whole sort (kHilbert on 1e6 points took twice as long with
-// LSD passes as with this).
+// 15 records, against 20 levels of comparisons. Why not the simpler stable LSD radix sort
+// (Knuth, TAOCP vol. 3, 5.2.5), whose passes are faster still: it needs a second buffer of n
+// records, and the first touch of that fresh memory (page faults) costs more than the whole
+// sort. Both measured: docs/performance.md, "Insertion orders".
 constexpr std::size_t kSmallBucket = 64;
 
 void sort_by_key(Keyed* rec, std::size_t n, int shift = 56) {

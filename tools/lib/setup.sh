@@ -3,7 +3,7 @@
 # missing (as root, with apt-get), configure and build the release preset. Sourced, not run.
 
 # The Debian packages the build needs, with a file each installs (to check without dpkg).
-# pymol-data: real structures for the tests (DESIGN.md §6), architecture-independent.
+# pymol-data: real structures for the tests (docs/design.md §6), architecture-independent.
 SKINMESH_PACKAGES=(cmake ninja-build g++ pkg-config libgmp-dev libmpfr-dev libgtest-dev libbenchmark-dev
                    pymol-data)
 

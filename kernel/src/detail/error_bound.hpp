@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Forward error analysis as a number type, evaluated at compile time to derive the constants of
-// the semi-static filters from the very expressions the filters evaluate (style habit 6: each
+// the semi-static filters from the very expressions the filters evaluate (docs/design.md §7: each
 // polynomial is written once, in polynomials.hpp, and the filter's bound comes from it).
 //
 // An ErrorTrack value stands for a double computed by some sequence of operations from inputs

@@ -8,7 +8,7 @@
 // Convention: alpha is added to every weight (squared radius). The balls at alpha are
 // B_i(alpha) = {x : pi(x, b_i) <= alpha}, so alpha = 0 is the union of the input balls and
 // alpha is a squared length (the thesis grows by alpha^2 in §2.1.4 and by alpha in §2.2.3;
-// DESIGN.md §4 fixes the squared radius). A simplex X of the triangulation D_B belongs to the
+// docs/design.md §4 fixes the squared radius). A simplex X of the triangulation D_B belongs to the
 // alpha complex K_alpha when its power cell nu_X meets the union of the balls B(alpha).
 //
 // Birth values. On the flat orthogonal to X the power distance to X's spheres is

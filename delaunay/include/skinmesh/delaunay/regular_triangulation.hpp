@@ -42,7 +42,8 @@
 // restores the triangulation exactly (the same cells, neighbours and states; cell ids may
 // differ). Lowering a weight is done by undoing, in reverse order.
 //
-// Not in this version: the explicit flip sequence.
+// Not in this version: flips at the hull or across a zero orientation (Insertion::kFlips
+// leaves those facets to one re-coning, counted as a fallback).
 //
 // Locators: a remembering stochastic walk (Devillers, Pion and Teillaud, "Walking in a
 // triangulation", 2002) from a hint cell, or the history DAG (every cell destroyed by an

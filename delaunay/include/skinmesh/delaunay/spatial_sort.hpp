@@ -47,8 +47,8 @@ enum class InsertionOrder { kInput, kRandom, kHilbert, kBrioHilbert };
 // -inf sort as the low end of their axis, +inf as the high end. Coordinates may span the whole
 // double range (1e-300 .. 1e300, up to +-DBL_MAX, subnormal).
 //
-// Cost: O(n log n) time at worst, a few linear passes in practice (about 0.06 s for 1e6
-// points, bench/bench_spatial_sort); scratch of 16 bytes per point (21 for kBrioHilbert)
+// Cost: O(n log n) time at worst, a few linear passes in practice (bench/bench_spatial_sort;
+// figures in docs/performance.md); scratch of 16 bytes per point (21 for kBrioHilbert)
 // besides the result, in a few allocations (none per point).
 std::vector<std::uint32_t> insertion_order(std::span<const Point3> points, InsertionOrder order,
                                            std::uint64_t seed = 0);

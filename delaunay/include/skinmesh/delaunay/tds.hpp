@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The triangulation data structure: the combinatorics of a triangulated 3-sphere, with no
-// coordinates (style habit 1: combinatorics apart from geometry). The regular triangulation,
+// coordinates (docs/design.md §7: combinatorics apart from geometry). The regular triangulation,
 // the mixed complex and the tetrahedral refinement all sit on it; it can be tested with no
 // floating point at all.
 //
-// Storage (DESIGN.md §3): index arrays. A cell stores four vertex ids and four neighbour
+// Storage (docs/design.md §3): index arrays. A cell stores four vertex ids and four neighbour
 // references; neighbour i is the cell across the facet opposite vertex i, packed with the index
 // of that facet in the neighbour (its "mirror"), so that crossing a facet never searches
 // (as in HXT). One infinite vertex (id 0) closes the hull, so every facet has two cells. Dead
@@ -38,7 +38,7 @@
 
 namespace skinmesh::delaunay {
 
-// Distinct index types (style habit 4): a vertex id is not a cell id.
+// Distinct index types (docs/design.md §7): a vertex id is not a cell id.
 struct VertexId {
   std::uint32_t value = 0;
   friend constexpr bool operator==(VertexId, VertexId) = default;
@@ -279,8 +279,8 @@ class Tds3 {
   std::size_t live_cells_ = 0;
 
   bool keep_history_ = false;
-  // children of dead cell c: history_children_[history_begin_[c] .. history_begin_[c+1])
-  // when history_begin_ has an entry for c; kept sparse by recording per dead cell.
+  // children of dead cell c: history_count_[c] entries of history_children_ from
+  // history_first_[c]; the two per-slot arrays exist only while history is kept.
   std::vector<std::uint32_t> history_first_;  // per cell slot: first child index, or ~0u
   std::vector<std::uint32_t> history_count_;  // per cell slot: number of children
   std::vector<CellId> history_children_;

@@ -3,9 +3,9 @@
 //
 // The smallest orthosphere of k affinely independent spheres X (k = 1..4) is the sphere
 // (z_X, w_X) orthogonal to all of them, pi(z_X, b) = w_X for b in X, whose centre lies in the
-// affine hull of their centres (thesis §2.1.3-2.1.4; DESIGN.md §4). Its weight is the squared
-// radius; it is negative when the balls of X have a common interior point. The circumcentre is
-// the orthosphere centre of zero-weight points.
+// affine hull of their centres (thesis §2.1.3-2.1.4; docs/design.md §4). Its weight is the
+// squared radius; it is negative when the balls of X have a common interior point. The
+// circumcentre is the orthosphere centre of zero-weight points.
 //
 // Formulas, with a the first sphere, b' = z_b - z_a, ... and beta_j = |j'|^2 - w_j + w_a:
 //   two:   z = z_a + beta_b / (2 |b'|^2) b'

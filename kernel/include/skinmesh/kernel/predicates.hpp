@@ -26,9 +26,9 @@
 //   4. perturbed  when the exact value is zero and the predicate is one the triangulation
 //                 perturbs (below), the sign of the symbolically perturbed polynomial.
 //
-// Weighted predicates lift inside the exact evaluation: the lifted coordinate
-// ||z||^2 - w is formed from the raw x, y, z, w in each stage's own arithmetic (style habit 7),
-// so the answers are exact for the doubles given, not for a rounded lift.
+// Weighted predicates lift inside the exact evaluation (docs/design.md §7): the lifted
+// coordinate ||z||^2 - w is formed from the raw x, y, z, w in each stage's own arithmetic, so
+// the answers are exact for the doubles given, not for a rounded lift.
 //
 // ---------------------------------------------------------------------------------------------
 // Conventions (all signs below are exact unless a "_sos" suffix says perturbed)
