@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The benchmarks' random input (the same as skin-delaunay --random, seed 42): centres uniform
+// The benchmarks' random input (skin-delaunay --random N --seed 42): centres uniform
 // in the unit cube; weighted: radii uniform in [0, 0.5 n^(-1/3)] (about half the mean
 // spacing), so that some spheres are redundant, as in molecules.
 #pragma once
