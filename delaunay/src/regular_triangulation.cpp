@@ -29,16 +29,7 @@ std::uint64_t next_random(std::uint64_t& s) {
 RegularTriangulation::RegularTriangulation(TriangulationOptions options)
     : options_(options), rng_state_(options.seed ^ 0x5eed5eed5eed5eedULL) {
   if (options_.locator == Locator::kDag) tds_.keep_history(true);
-  set_cavity_record(options_.record_cavity);
   for (std::uint32_t v = 1; v < kFirstSphereVertex; ++v) tds_.add_vertex();
-}
-
-void RegularTriangulation::set_cavity_record(CavityRecord r) {
-  if (r != CavityRecord::kNone && options_.insertion != Insertion::kCavity) {
-    throw std::invalid_argument("RegularTriangulation: record_cavity needs Insertion::kCavity");
-  }
-  options_.record_cavity = r;
-  destroyed_.clear();
 }
 
 void RegularTriangulation::insert_all(std::span<const WeightedPoint> spheres) {
@@ -66,7 +57,6 @@ void RegularTriangulation::release_scratch() {
   boundary_ = {};
   created_ = {};
   touched_ = {};
-  destroyed_ = {};
   tds_.shrink_to_fit();
 }
 
@@ -77,8 +67,6 @@ std::uint32_t RegularTriangulation::insert(const WeightedPoint& sphere,
   spheres_.push_back(sphere);
   state_.push_back(State::kPending);
   tds_.add_vertex();
-  destroyed_.clear();
-  created_.clear();
   insert_index(index, hint);
   return index;
 }
@@ -118,6 +106,7 @@ void RegularTriangulation::start(std::uint32_t q) {
       tds_.link(cells[m], tds_.index_of(cells[m], here), cells[n], tds_.index_of(cells[n], there));
     }
   }
+  if (CellObserver* o = tds_.observer()) o->cells_born(tds_, cells);
   flat_[0] = q;
   dimension_ = 0;
   state_[q] = State::kVertex;
@@ -443,7 +432,6 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
   // (in the cells' live byte: an epoch array indexed by cell was 4 bytes a cell and a cache
   // miss a test); the out marks are cleared before the cone, which kills the region.
   constexpr unsigned char in = Tds3::kTraversalIn, out = Tds3::kTraversalOut;
-  destroyed_.clear();
   boundary_.clear();
   touched_.clear();
   region_ = seed;
@@ -460,8 +448,8 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
       if (v.value >= kFirstSphereVertex && spheres_[index_of(v)].p == x) may_hide = true;
     }
   }
-  // One pass grows the region and sorts its facets: a neighbour outside it makes a boundary
-  // facet, one inside an interior facet (destroyed).
+  // One pass grows the region and finds its boundary: a neighbour outside it makes a
+  // boundary facet.
   for (std::size_t k = 0; k < region_.size(); ++k) {
     const CellId r = region_[k];
     if (record) record->removed.push_back(tds_.cell(r).v);
@@ -475,15 +463,7 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
         tds_.set_traversal_mark(d, mark);
         (take ? region_ : left_).push_back(d);
       }
-      if (mark != in) {
-        boundary_.push_back({r, i});
-      } else if (options_.record_cavity != CavityRecord::kNone && r.value < d.value) {
-        const bool marked = tds_.facet_marked(r, i);
-        if (!marked && options_.record_cavity == CavityRecord::kMarked) continue;
-        const auto& f = kFacetVertex[at(i)];
-        destroyed_.push_back(
-            {{tds_.vertex(r, f[0]), tds_.vertex(r, f[1]), tds_.vertex(r, f[2])}, marked});
-      }
+      if (mark != in) boundary_.push_back({r, i});
     }
   }
   for (const CellId c : left_) tds_.set_traversal_mark(c, 0);

@@ -178,6 +178,7 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
   }
 
   // Commit.
+  if (observer_.p) observer_.p->cells_dying(*this, old_cells);
   thread_local std::vector<VertexId> old_vertices;
   old_vertices.clear();
   for (const CellId c : old_cells) {
@@ -195,7 +196,6 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
     } else {
       const auto [d, j] = outside[l.b];
       link(ids[l.a], l.i, d, j);
-      if (facet_marked(d, j)) set_mark(ids[l.a], l.i, true);
     }
   }
   for (const VertexId v : old_vertices) vertex_cell_[v.value] = kNoCell;
@@ -210,12 +210,14 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
       history_count_[c.value] = static_cast<std::uint32_t>(ids.size());
     }
   }
+  if (observer_.p) observer_.p->cells_born(*this, ids);
   return ids;
 }
 
 void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, VertexId p,
                 std::vector<CellId>& created) {
   created.clear();
+  if (observer_.p) observer_.p->cells_dying(*this, region);
   for (const CellId c : region) live_[c.value] |= kInRegion;
   // A new cell per boundary facet, linked to the cell outside. The region cell's reference
   // across that facet then names the new cell instead: the rotations below find it there. The
@@ -229,11 +231,9 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
     nc.v[i] = p;
     nc.n = {~0u, ~0u, ~0u, ~0u};
     const std::uint32_t outside = rc.n[i];
-    const bool marked = facet_marked(f.cell, f.index);
     nc.n[i] = outside;
     cells_[outside >> 2].n[outside & 3u] = (c.value << 2) | static_cast<std::uint32_t>(f.index);
     rc.n[i] = c.value << 2;
-    if (marked) set_mark(c, f.index, true);
     created.push_back(c);
   }
   // The new cells' facets through p. Facet j of the cell made on facet i of region cell r
@@ -288,6 +288,7 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
       history_count_[c.value] = static_cast<std::uint32_t>(created.size());
     }
   }
+  if (observer_.p) observer_.p->cells_born(*this, created);
 }
 
 void Tds3::raise_dimension(VertexId top, VertexId bottom, VertexId p) {
@@ -320,11 +321,11 @@ void Tds3::raise_dimension(VertexId top, VertexId bottom, VertexId p) {
   vertex_cell_[bottom.value] = kNoCell;
   for (std::uint32_t k = 0; k < cells_.size(); ++k) {
     if (!live_[k]) continue;
-    live_[k] = 1;  // no marks survive the renaming
     const int ib = index_of(CellId{k}, bottom);
     if (ib >= 0) cells_[k].v[at(ib)] = kInfiniteVertex;
     for (const VertexId v : cells_[k].v) vertex_cell_[v.value] = CellId{k};
   }
+  if (observer_.p) observer_.p->cells_renamed(*this);
 }
 
 std::array<CellId, 4> Tds3::flip14(CellId c, VertexId p) {
@@ -572,8 +573,6 @@ bool Tds3::is_valid(std::string* why) const {
       if (a.v != b.v) return bad(c, "facet " + std::to_string(i) + " differs from its mirror");
       if (a.odd == b.odd)
         return bad(c, "facet " + std::to_string(i) + " has the same orientation on both sides");
-      if (facet_marked(CellId{c}, i) != facet_marked(d, j))
-        return bad(c, "facet " + std::to_string(i) + " is marked on one side only");
     }
   }
   if (live != live_cells_) return bad(0, "live cell count is off");

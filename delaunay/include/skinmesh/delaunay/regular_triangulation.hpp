@@ -77,19 +77,11 @@ enum class Locator { kWalk, kDag };
 //            conflict are re-coned exactly as in kCavity (counted as a fallback).
 enum class Insertion { kCavity, kFlips };
 
-// Which destroyed triangles insert() reports (destroyed_facets()): none, only those whose
-// facet was marked (Tds3 facet marks, mark_facet()), or all.
-enum class CavityRecord { kNone, kMarked, kAll };
-
 struct TriangulationOptions {
   Locator locator = Locator::kWalk;
   InsertionOrder order = InsertionOrder::kBrioHilbert;
   std::uint64_t seed = 0;  // for the random orders and the stochastic walk
   Insertion insertion = Insertion::kCavity;
-  // Keep the triangles that each insert() destroyed (destroyed_facets()); only with
-  // Insertion::kCavity, where they are the inner facets of one conflict region (the
-  // constructor refuses kFlips). set_cavity_record() changes it later.
-  CavityRecord record_cavity = CavityRecord::kNone;
 };
 
 struct TriangulationStats {
@@ -123,28 +115,11 @@ class RegularTriangulation {
   void insert_all(std::span<const WeightedPoint> spheres);
   // Appends one sphere and inserts it; a hint cell (live) starts the walk there.
   std::uint32_t insert(const WeightedPoint& sphere, std::optional<CellId> hint = std::nullopt);
-  // With options.record_cavity: the triangles the last insert() (or raise_weight()) destroyed,
-  // the facets shared by two cells of its conflict region, each once with its vertices in
-  // kFacetVertex order and whether it was marked (empty when it removed no cell: a redundant
-  // sphere, a dimension raise); with CavityRecord::kMarked only the marked ones. Every other
-  // triangle of the triangulation before the insertion is still one.
-  struct DestroyedFacet {
-    std::array<VertexId, 3> v;
-    bool marked;
-  };
-  const std::vector<DestroyedFacet>& destroyed_facets() const { return destroyed_; }
-  // The cells the last insert() made by re-coning a conflict region: then every cell that
-  // holds the new vertex, its star (always with Insertion::kCavity once the triangulation is
-  // three-dimensional). Empty when it made its cells otherwise (flips, a raise of the
-  // dimension) or none (a redundant sphere).
-  std::span<const CellId> created_cells() const { return created_; }
-  void set_cavity_record(CavityRecord r);
-
-  // Facet marks (Tds3::facet_marked): a bit per triangle for the caller, on both sides of the
-  // facet. A triangle that an operation (insertion, flip, weight change, undo) keeps keeps
-  // its mark; one that it makes, or makes again, is unmarked; a dimension raise clears all.
-  bool facet_marked(CellId c, int i) const { return tds_.facet_marked(c, i); }
-  void mark_facet(CellId c, int i, bool on) { tds_.mark_facet(c, i, on); }
+  // The client told of every cell that insertions, flips, weight changes, undos and dimension
+  // raises destroy and make (cell_observer.hpp; FacetMarks keeps a mark per triangle), or
+  // none. With Insertion::kCavity in three dimensions an insertion is one cone: one report of
+  // its conflict region dying, then one of the new vertex's star being born.
+  void set_observer(CellObserver* observer) { tds_.set_observer(observer); }
 
   // ---- access -------------------------------------------------------------------------------
   const Tds3& tds() const { return tds_; }
@@ -268,7 +243,6 @@ class RegularTriangulation {
   std::vector<CellId> left_;  // cells the region's search tested and left
   std::vector<Tds3::Facet> boundary_;
   std::vector<VertexId> touched_;
-  std::vector<DestroyedFacet> destroyed_;  // options_.record_cavity
 };
 
 }  // namespace skinmesh::delaunay

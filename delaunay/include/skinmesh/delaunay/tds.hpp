@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "skinmesh/base/pod_vector.hpp"
+#include "skinmesh/delaunay/cell_observer.hpp"
 
 namespace skinmesh::delaunay {
 
@@ -129,7 +130,8 @@ class Tds3 {
   bool is_infinite(CellId c) const { return has_vertex(c, kInfiniteVertex); }
 
   // Builds a cell and links nothing (for the first cells of a triangulation; the local
-  // operations below keep everything linked).
+  // operations below keep everything linked). Not reported to the observer: the caller
+  // reports the cells it built (cells_born) once they are linked.
   CellId create_cell(std::array<VertexId, 4> v);
   // Makes c's facet i and d's facet j neighbours of each other.
   void link(CellId c, int i, CellId d, int j);
@@ -202,25 +204,19 @@ class Tds3 {
   // The cells that replaced dead cell c (empty for a live cell).
   std::span<const CellId> children(CellId c) const;
 
-  // ---- facet marks --------------------------------------------------------------------------
-  // One bit per facet for the caller (the surface mesher marks its candidate triangles: one
-  // look at a cell it already holds instead of a hash probe per destroyed triangle). A mark
-  // is set and cleared on both sides of the facet, and lives in the cell's live byte, so it
-  // costs no memory. cone() and replace() carry the marks of the boundary facets they keep
-  // over to the new cells; every facet they make is unmarked, as are all facets after
-  // raise_dimension(). A dead cell has no marks.
-  bool facet_marked(CellId c, int i) const { return ((live_[c.value] >> (4 + i)) & 1) != 0; }
-  void mark_facet(CellId c, int i, bool on) {
-    set_mark(c, i, on);
-    set_mark(neighbour(c, i), mirror_index(c, i), on);
-  }
+  // ---- observer -----------------------------------------------------------------------------
+  // The client told of every cell that dies and is born (cell_observer.hpp), or none. Copies
+  // of the structure have none.
+  void set_observer(CellObserver* o) { observer_.p = o; }
+  CellObserver* observer() const { return observer_.p; }
 
   // ---- traversal marks ----------------------------------------------------------------------
-  // Two bits per cell for a caller's traversal (the conflict region's search marks the cells
-  // it took and the ones it tested and left), kept in the live byte: no array indexed by cell
-  // id, and the byte is read anyway. The caller clears what it set; cone() accepts region
-  // cells marked kTraversalIn (its own mark) and kills them, which clears them. is_valid()
-  // requires every mark clear.
+  // Two bits per cell for the geometric layer's own traversals (the regular triangulation's
+  // conflict search marks the cells it took and the ones it tested and left, and cone() reads
+  // the first), kept in the live byte: no array indexed by cell id, and the byte is read
+  // anyway. Clients keep their per-cell data through the observer instead. The caller clears
+  // what it set; cone() accepts region cells marked kTraversalIn (its own mark) and kills
+  // them, which clears them. is_valid() requires every mark clear.
   static constexpr unsigned char kTraversalIn = 2, kTraversalOut = 4;
   unsigned char traversal_mark(CellId c) const {
     return static_cast<unsigned char>(live_[c.value] & (kTraversalIn | kTraversalOut));
@@ -231,8 +227,7 @@ class Tds3 {
   }
 
   // ---- checking -----------------------------------------------------------------------------
-  // The combinatorial validity above (facet marks the same on both sides included); on
-  // failure `why` (if given) says what and where.
+  // The combinatorial validity above; on failure `why` (if given) says what and where.
   bool is_valid(std::string* why = nullptr) const;
   // Numbers of live vertices (with a cell), edges, triangles and cells (including infinite).
   std::array<std::size_t, 4> face_counts() const;
@@ -261,19 +256,14 @@ class Tds3 {
   }
   CellId allocate_new_cell();
   void kill_cell(CellId c);
-  // live_[c]: bit 0 live, bits 1-2 the traversal marks (bit 1 is also cone()'s region
-  // mark), bit 4 + i the mark of facet i.
+  // live_[c]: bit 0 live, bits 1-2 the traversal marks (bit 1 is also cone()'s region mark).
   static constexpr unsigned char kInRegion = kTraversalIn;
-  void set_mark(CellId c, int i, bool on) {
-    const auto bit = static_cast<unsigned char>(1u << (4 + i));
-    live_[c.value] = static_cast<unsigned char>(on ? live_[c.value] | bit : live_[c.value] & ~bit);
-  }
   void set_neighbour(CellId c, int i, CellId d, int j) {
     cells_[c.value].n[static_cast<std::size_t>(i)] = (d.value << 2) | static_cast<std::uint32_t>(j);
   }
 
   base::PodVector<Cell> cells_;          // grows by realloc: no copy peak (pod_vector.hpp)
-  base::PodVector<unsigned char> live_;  // bit 0: live; bits 1-2: traversal; bits 4-7: facet marks
+  base::PodVector<unsigned char> live_;  // bit 0: live; bits 1-2: traversal marks
   std::vector<CellId> free_;
   std::vector<CellId> vertex_cell_;
   std::size_t live_cells_ = 0;
@@ -284,6 +274,18 @@ class Tds3 {
   std::vector<std::uint32_t> history_first_;  // per cell slot: first child index, or ~0u
   std::vector<std::uint32_t> history_count_;  // per cell slot: number of children
   std::vector<CellId> history_children_;
+
+  // The observer pointer, not carried by copies (a copy is another triangulation).
+  struct ObserverSlot {
+    CellObserver* p = nullptr;
+    ObserverSlot() = default;
+    ObserverSlot(const ObserverSlot&) {}
+    ObserverSlot& operator=(const ObserverSlot&) {
+      p = nullptr;
+      return *this;
+    }
+  };
+  ObserverSlot observer_;
 };
 
 }  // namespace skinmesh::delaunay
