@@ -12,7 +12,6 @@ namespace d = skinmesh::delaunay;
 d::TriangulationOptions CandidateTriangles::triangulation_options() {
   d::TriangulationOptions o;
   o.insertion = d::Insertion::kCavity;
-  o.record_cavity = d::CavityRecord::kMarked;
   return o;
 }
 

@@ -6,10 +6,9 @@
 // tested and the candidates the insertion destroyed are dropped; either way the triangle's
 // edges go to the front.
 //
-// A candidate is a marked facet of the triangulation, which reports the marked triangles each
-// insertion destroyed and the cells it made; this type is the only user of those hooks
-// (is_candidate(), mark(), destroyed_by_last_insertion(), made_by_last_insertion(),
-// log_all_destroyed()). Per sample, the candidates at it are kept in incidence lists (the
+// A candidate is a marked facet of the triangulation (delaunay::FacetMarks, which follows the
+// triangulation through its observer door and reports the marked triangles each insertion
+// destroyed and the cells it made). Per sample, the candidates at it are kept in incidence lists (the
 // front reads them, at()), the first sample's entry in its witness's orientation.
 #pragma once
 
@@ -20,6 +19,7 @@
 
 #include "front_edges.hpp"
 #include "incidence_lists.hpp"
+#include "skinmesh/delaunay/facet_marks.hpp"
 #include "skinmesh/mesh/restricted_delaunay.hpp"
 #include "skinmesh/mesh/sample_triangulation.hpp"
 #include "skinmesh/mesh/samples.hpp"
@@ -30,14 +30,20 @@ class CandidateTriangles {
  public:
   using Entry = IncidenceLists::Entry;
 
-  // The options the samples' triangulation must be made with (it records the marked
-  // triangles each insertion destroys).
+  // The options the samples' triangulation must be made with (cavity insertion: each
+  // insertion is one conflict region replaced by the new sample's star).
   static delaunay::TriangulationOptions triangulation_options();
 
+  // Attaches itself to the triangulation as its observer, until destroyed.
   CandidateTriangles(const SamplingParameters& parameters, const SampleSet& samples,
                      SampleTriangulation& triangulation, const RestrictedDelaunay& test,
                      FrontEdges& front)
-      : par_(parameters), samples_(samples), tri_(triangulation), test_(test), front_(front) {}
+      : par_(parameters), samples_(samples), tri_(triangulation), test_(test), front_(front) {
+    tri_.dt.set_observer(&marks_);
+  }
+  ~CandidateTriangles() { tri_.dt.set_observer(nullptr); }
+  CandidateTriangles(const CandidateTriangles&) = delete;
+  CandidateTriangles& operator=(const CandidateTriangles&) = delete;
 
   // A new sample, with no candidate yet (before mark_star() on it).
   void add_sample() { incident_.add_list(); }
@@ -64,17 +70,15 @@ class CandidateTriangles {
   std::size_t tests() const { return tests_; }    // restricted tests of star triangles
 
  private:
-  // The triangulation's hooks for this client.
-  bool is_candidate(delaunay::CellId c, int i) const { return tri_.dt.facet_marked(c, i); }
-  void mark(delaunay::CellId c, int i) { tri_.dt.mark_facet(c, i, true); }
-  const std::vector<delaunay::RegularTriangulation::DestroyedFacet>&
-  destroyed_by_last_insertion() const {
-    return tri_.dt.destroyed_facets();
+  bool is_candidate(delaunay::CellId c, int i) const { return marks_.marked(c, i); }
+  void mark(delaunay::CellId c, int i) { marks_.mark(tri_.dt.tds(), c, i, true); }
+  // What the last insertion did (mark_star() looks only after an insertion that made v a
+  // vertex of the three-dimensional triangulation: one cone).
+  const std::vector<delaunay::FacetMarks::Destroyed>& destroyed_by_last_insertion() const {
+    return marks_.destroyed();
   }
-  std::span<const delaunay::CellId> made_by_last_insertion() const {
-    return tri_.dt.created_cells();
-  }
-  void log_all_destroyed() { tri_.dt.set_cavity_record(delaunay::CavityRecord::kAll); }
+  std::span<const delaunay::CellId> made_by_last_insertion() const { return marks_.born(); }
+  void log_all_destroyed() { marks_.set_report(delaunay::FacetMarks::Report::kAll); }
 
   void add(delaunay::CellId c, int i, const SampleTriangle& t, bool flip);
   void remove(const SampleTriangle& t);
@@ -84,6 +88,7 @@ class CandidateTriangles {
   SampleTriangulation& tri_;
   const RestrictedDelaunay& test_;
   FrontEdges& front_;
+  delaunay::FacetMarks marks_{delaunay::FacetMarks::Report::kMarked};
   IncidenceLists incident_;  // candidate triangles at each sample
   std::size_t count_ = 0;
   std::size_t marked_ = 0, stale_ = 0, tests_ = 0;
