@@ -56,24 +56,32 @@ float to_float(double x, const char* what, std::size_t index) {
 }
 void put_float(std::string& s, float f) { put_le32(s, std::bit_cast<std::uint32_t>(f)); }
 
-std::string encode_off(const SurfaceMesh& m) {
-  std::string s = "OFF\n";
-  put_uint(s, m.vertex_count());
-  s += ' ';
-  put_uint(s, m.triangle_count());
-  s += " 0\n";
+// "x y z" per vertex and "3 a b c" per triangle, a line each (OFF and legacy VTK).
+void put_point_lines(std::string& s, const SurfaceMesh& m) {
   for (const Point3& p : m.positions) {
     put_point(s, p.x, p.y, p.z);
     s += '\n';
   }
+}
+void put_triangle_lines(std::string& s, const SurfaceMesh& m) {
   for (const auto& t : m.triangles) {
-    s += "3";
+    s += '3';
     for (const std::uint32_t v : t) {
       s += ' ';
       put_uint(s, v);
     }
     s += '\n';
   }
+}
+
+std::string encode_off(const SurfaceMesh& m) {
+  std::string s = "OFF\n";
+  put_uint(s, m.vertex_count());
+  s += ' ';
+  put_uint(s, m.triangle_count());
+  s += " 0\n";
+  put_point_lines(s, m);
+  put_triangle_lines(s, m);
   return s;
 }
 
@@ -175,23 +183,13 @@ std::string encode_vtk(const SurfaceMesh& m) {
   s += "POINTS ";
   put_uint(s, m.vertex_count());
   s += " double\n";
-  for (const Point3& p : m.positions) {
-    put_point(s, p.x, p.y, p.z);
-    s += '\n';
-  }
+  put_point_lines(s, m);
   s += "POLYGONS ";
   put_uint(s, m.triangle_count());
   s += ' ';
   put_uint(s, 4 * m.triangle_count());
   s += '\n';
-  for (const auto& t : m.triangles) {
-    s += '3';
-    for (const std::uint32_t v : t) {
-      s += ' ';
-      put_uint(s, v);
-    }
-    s += '\n';
-  }
+  put_triangle_lines(s, m);
   if (!(m.has_normals() || m.has_rho() || m.has_component() || m.has_atom())) return s;
   s += "POINT_DATA ";
   put_uint(s, m.vertex_count());
