@@ -19,6 +19,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "skinmesh/base/text_fields.hpp"
+
 namespace skinmesh::cli {
 
 [[noreturn]] inline void usage_error(const std::string& tool, const std::string& what) {
@@ -29,10 +31,8 @@ namespace skinmesh::cli {
 // Parses an unsigned integer option value, or exits 2.
 inline unsigned long long parse_count(const std::string& tool, const std::string& option,
                                       const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || text[0] == '-') {
+  unsigned long long v = 0;
+  if (base::parse_c_unsigned(text, v) != base::ParseStatus::kOk) {
     usage_error(tool, option + " needs a non-negative integer, got '" + text + "'");
   }
   return v;
@@ -61,9 +61,8 @@ void parse_options(int argc, char** argv, const std::string& tool, const std::st
 // Parses a finite floating-point option value, or exits 2.
 inline double parse_finite(const std::string& tool, const std::string& option,
                            const std::string& text) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(x)) {
+  double x = 0;
+  if (base::parse_c_finite(text, x) != base::ParseStatus::kOk) {
     usage_error(tool, option + " needs a finite number, got '" + text + "'");
   }
   return x;

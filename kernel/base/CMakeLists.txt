@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: MIT
 # skinmesh_base: general containers and helpers below every module (no geometry): a realloc
-# array, a huge-page allocator, an open-addressing hash map, union-find.
-add_library(skinmesh_base INTERFACE)
+# array, a huge-page allocator, an open-addressing hash map, union-find, and the text-field
+# parsers the readers and the tools share.
+add_library(skinmesh_base STATIC
+  src/text_fields.cpp)
 add_library(skinmesh::base ALIAS skinmesh_base)
-target_include_directories(skinmesh_base INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(skinmesh_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skinmesh_base PRIVATE skinmesh::options)

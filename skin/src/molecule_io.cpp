@@ -3,13 +3,13 @@
 #include "skinmesh/skin/molecule_io.hpp"
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
 #include <string_view>
 #include <tuple>
+
+#include "skinmesh/base/text_fields.hpp"
 
 namespace skinmesh::skin {
 namespace {
@@ -41,11 +41,10 @@ std::string upper(std::string_view s) {
 
 bool is_letter(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
 
-std::string shown(std::string_view field) {
-  std::string out;
-  for (const char ch : field.substr(0, 40)) out += (ch >= 32 && ch < 127) ? ch : '?';
-  return out;
-}
+using base::ParseStatus;
+
+// These messages cut a long field without a mark (sphere_io's add "...").
+std::string shown(std::string_view field) { return base::shown(field, base::Cut::kSilent); }
 
 double parse_coordinate(std::string_view field, const std::string& file, std::size_t line,
                         const char* what) {
@@ -56,19 +55,21 @@ double parse_coordinate(std::string_view field, const std::string& file, std::si
   }
   const std::string_view t = field.substr(b, e - b + 1);
   double v = 0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec == std::errc::result_out_of_range) {
-    throw InputError(file, line,
-                     std::string("field ") + what + " is out of range: '" + shown(t) + "'");
+  const char* wrong = nullptr;
+  switch (base::parse_finite(t, v)) {
+    case ParseStatus::kOk:
+      break;
+    case ParseStatus::kOutOfRange:
+      wrong = " is out of range: '";
+      break;
+    case ParseStatus::kMalformed:
+      wrong = " is not a number: '";
+      break;
+    case ParseStatus::kNotFinite:
+      wrong = " is not finite: '";
+      break;
   }
-  if (ec != std::errc() || ptr != t.data() + t.size()) {
-    throw InputError(file, line,
-                     std::string("field ") + what + " is not a number: '" + shown(t) + "'");
-  }
-  if (!std::isfinite(v)) {
-    throw InputError(file, line,
-                     std::string("field ") + what + " is not finite: '" + shown(t) + "'");
-  }
+  if (wrong) throw InputError(file, line, std::string("field ") + what + wrong + shown(t) + "'");
   return v;
 }
 
@@ -371,8 +372,7 @@ std::string_view cif_number(std::string_view v, bool uncertainty) {
           std::string_view::npos) {
     v = v.substr(0, open);
   }
-  if (v.size() > 1 && v[0] == '+' && v[1] != '+' && v[1] != '-') v.remove_prefix(1);
-  return v;
+  return base::strip_plus(v);
 }
 
 // The _atom_site items the reader uses: lower case (CIF names ignore case), and as written in
@@ -497,8 +497,7 @@ class AtomSiteRows {
   int model_number(const CifToken& t) const {
     const std::string_view v = cif_number(t.text, false);
     int m = 0;
-    const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), m);
-    if (ec != std::errc() || ptr != v.data() + v.size()) {
+    if (base::parse_integer(v, m) != ParseStatus::kOk) {
       throw InputError(name_, t.line,
                        std::string("field ") + kColumnName[kModel][1] + " is not an integer: '" +
                            shown(t.text) + "'");

@@ -2,26 +2,20 @@
 #include "skinmesh/skin/sphere_io.hpp"
 
 #include <cfloat>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <string_view>
 
+#include "skinmesh/base/text_fields.hpp"
+
 namespace skinmesh::skin {
 namespace {
 
+using base::ParseStatus;
+using base::shown;
+
 std::string where(const std::string& file, std::size_t line) {
   return line == 0 ? file : file + ":" + std::to_string(line);
-}
-
-// The field shown in a message: printable, and short enough to read.
-std::string shown(std::string_view field) {
-  std::string out;
-  for (const char ch : field.substr(0, 40)) {
-    out += (ch >= 32 && ch < 127) ? ch : '?';
-  }
-  if (field.size() > 40) out += "...";
-  return out;
 }
 
 }  // namespace
@@ -53,21 +47,23 @@ std::vector<WeightedPoint> read_xyzr(std::istream& in, const std::string& name) 
                          "expected 4 fields (x y z r), found more: '" + shown(field) + "'");
       }
       double x = 0;
-      const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), x);
-      if (ec == std::errc::result_out_of_range) {
-        throw InputError(
-            name, line,
-            std::string("field ") + kField[fields] + " is out of range: '" + shown(field) + "'");
+      const char* wrong = nullptr;
+      switch (base::parse_finite(field, x)) {
+        case ParseStatus::kOk:
+          break;
+        case ParseStatus::kOutOfRange:
+          wrong = " is out of range: '";
+          break;
+        case ParseStatus::kMalformed:
+          wrong = " is not a number: '";
+          break;
+        case ParseStatus::kNotFinite:
+          wrong = " is not finite: '";
+          break;
       }
-      if (ec != std::errc() || ptr != field.data() + field.size()) {
-        throw InputError(
-            name, line,
-            std::string("field ") + kField[fields] + " is not a number: '" + shown(field) + "'");
-      }
-      if (!std::isfinite(x)) {
-        throw InputError(
-            name, line,
-            std::string("field ") + kField[fields] + " is not finite: '" + shown(field) + "'");
+      if (wrong) {
+        throw InputError(name, line,
+                         std::string("field ") + kField[fields] + wrong + shown(field) + "'");
       }
       v[fields++] = x;
     }

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// One field of a text input: how a message shows it, and the number parsers that the readers
+// (skin's .xyzr, PDB, mmCIF and PQR; mesh's OFF, PLY and OBJ) and the tools' options share.
+// The parsers say what is wrong and leave the wording to the caller, since each reader's
+// messages name its own fields.
+//
+// Two syntaxes, because the callers accept different things and must keep doing so:
+// - the readers': std::from_chars on the whole field (decimal, optional exponent, "inf" and
+//   "nan" read but refused as not finite; no blanks, no '+', no hexadecimal, no locale). A
+//   format that allows a leading '+' strips it first with strip_plus.
+// - the tools' options: the C library's (std::strtod, std::strtoull base 10), which also takes
+//   leading blanks, '+', hexadecimal floats ("0x10" is 16) and a value that underflows to zero.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace skinmesh::base {
+
+enum class ParseStatus {
+  kOk,
+  kOutOfRange,  // a number, but not representable (1e309, an integer beyond the type)
+  kMalformed,   // not a number of the syntax, or something after it
+  kNotFinite,   // read, but infinite or NaN
+};
+
+enum class Cut {
+  kMarked,  // a cut field ends in "..."
+  kSilent,  // no mark (the molecule readers' messages)
+};
+
+// The field as a message shows it: bytes outside printable ASCII as '?', and at most 40
+// characters, so that a binary or endless field still gives a readable line.
+std::string shown(std::string_view field, Cut cut = Cut::kMarked);
+
+// The field without a leading '+', unless nothing or another sign follows it ("+-1" stays as it
+// is, and fails as malformed).
+std::string_view strip_plus(std::string_view field);
+
+// The readers' syntax (the whole field, from_chars). x is set only on kOk and kNotFinite.
+ParseStatus parse_finite(std::string_view field, double& x);
+ParseStatus parse_integer(std::string_view field, int& x);
+ParseStatus parse_integer(std::string_view field, long long& x);
+ParseStatus parse_integer(std::string_view field, unsigned long long& x);
+
+// The tools' syntax (the C library's, see above): a finite double; an unsigned integer that
+// does not start with '-' (kMalformed) and fits (kOutOfRange).
+ParseStatus parse_c_finite(const std::string& text, double& x);
+ParseStatus parse_c_unsigned(const std::string& text, unsigned long long& x);
+
+}  // namespace skinmesh::base
