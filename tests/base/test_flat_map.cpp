@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-// The mesher's open-addressing map against std::map: the same members after random
+// The open-addressing map against std::map: the same members after random
 // emplaces and erases (backward-shift erase keeps every probe run reachable), and for_each
 // visits each member once and stops when asked.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <map>
-#include <random>
 
 #include "skinmesh/base/flat_map.hpp"
+#include "support/test_random.hpp"
 
 namespace {
 
@@ -27,10 +27,10 @@ template <class H>
 void check_against_map(std::uint64_t key_range, int steps) {
   FlatMap<std::uint64_t, std::uint32_t, H> m;
   std::map<std::uint64_t, std::uint32_t> model;
-  std::mt19937_64 rng(7);
+  skinmesh::test::Rng rng;
   for (int s = 0; s < steps; ++s) {
-    const std::uint64_t k = rng() % key_range;
-    if (rng() % 3 == 0) {
+    const std::uint64_t k = rng.index(key_range);
+    if (rng.index(3) == 0) {
       EXPECT_EQ(m.erase(k), model.erase(k) == 1) << "step " << s;
     } else {
       auto [v, fresh] = m.emplace(k);
@@ -57,12 +57,8 @@ void check_against_map(std::uint64_t key_range, int steps) {
   EXPECT_EQ(calls, std::min<std::size_t>(3, model.size()));
 }
 
-TEST(FlatMap, MatchesStdMapUnderRandomEmplaceAndErase) {
-  check_against_map<Hash>(5000, 40000);
-}
+TEST(FlatMap, MatchesStdMapUnderRandomEmplaceAndErase) { check_against_map<Hash>(5000, 40000); }
 
-TEST(FlatMap, MatchesStdMapWhenEveryKeyCollides) {
-  check_against_map<Collide>(300, 3000);
-}
+TEST(FlatMap, MatchesStdMapWhenEveryKeyCollides) { check_against_map<Collide>(300, 3000); }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A small open-addressing hash map (linear probing, power-of-two capacity, backward-shift
 // erase) for the mesher's hot lookups: std::unordered_map's prime bucket counts cost a
-// division per lookup, which was a third of the sampling time (perf, 1hpv).
+// division per lookup (docs/performance.md has the profile).
 #pragma once
 
 #include <cstddef>

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MIT
 // An allocator for the arrays that grow to hundreds of megabytes (one entry per simplex or
 // per cell): blocks of 8 MB and more are aligned to 2 MB and marked MADV_HUGEPAGE, so that the
-// kernel can back them with transparent huge pages. Why: on the machines we measure on, the
-// first touch of fresh memory costs about 2 ms per MB in 4 kB pages (page faults), which was
-// a third of the alpha complex's time for 10^6 spheres; huge pages cut the number of faults
-// by 512. The advice is only advice: where it is refused (THP off, not Linux) the memory is
+// kernel can back them with transparent huge pages. Why: the first touch of fresh memory is a
+// page fault per 4 kB page, a large part of the alpha complex's time on big inputs
+// (docs/performance.md); huge pages cut the number of faults by 512. The advice is only advice: where it is refused (THP off, not Linux) the memory is
 // ordinary memory. Smaller blocks come from std::allocator.
 #pragma once
 

@@ -2,9 +2,9 @@
 // A growable array of trivially copyable values that grows by std::realloc. Why: the cell array
 // of a triangulation is its largest allocation, and std::vector's growth allocates the new
 // buffer, copies and only then frees the old one, so the peak at each doubling is three times
-// the old size. glibc serves a large realloc by mremap, which moves the pages without a copy:
-// the surface mesher's peak memory fell by 8 MB of 51 MB on 1t7i (the cells crossed 2^18
-// during its last phase). Elsewhere realloc is at worst the vector's copy.
+// the old size. glibc serves a large realloc by mremap, which moves the pages without a copy,
+// and so lowers the surface mesher's peak memory (docs/performance.md). Elsewhere realloc is
+// at worst the vector's copy.
 #pragma once
 
 #include <cstddef>
