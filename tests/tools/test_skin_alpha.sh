@@ -5,22 +5,7 @@
 # topology follows from elementary geometry, --alpha, --voids, --betti-curve, the three input
 # formats, and exit codes with error messages naming file and line.
 # Usage: test_skin_alpha.sh PATH/TO/skin-alpha
-set -u
-tool=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-pass=0 fail=0
-check() {  # check NAME EXPECTED_STATUS EXPECTED_STDERR_SUBSTRING -- ARGS...
-  local name=$1 want=$2 msg=$3; shift 4
-  local err="$dir/err" out="$dir/out" got
-  "$tool" "$@" >"$out" 2>"$err"; got=$?
-  if [ "$got" -ne "$want" ] || ! grep -qF -- "$msg" "$err"; then
-    echo "FAIL $name: status $got (want $want), stderr should contain '$msg', output:"
-    cat "$out" "$err"; fail=$((fail + 1))
-  else
-    pass=$((pass + 1))
-  fi
-}
+source "$(dirname "$0")/harness.sh"
 
 # The JSON checker: argv = FILE NAME EXPR...; checks the contract of every skin-alpha object,
 # then each Python expression over the parsed object j; one line "FAIL ..." per failed check
@@ -91,20 +76,14 @@ EOF
 # stays in $dir/NAME.json.
 jrun() {
   local name=$1; shift
-  local exprs=() got line
+  local exprs=() got
   while [ "$1" != "--" ]; do exprs+=("$1"); shift; done; shift
   "$tool" "$@" --json >"$dir/$name.json" 2>"$dir/$name.err"; got=$?
   if [ "$got" -ne 0 ]; then
     echo "FAIL $name: status $got (want 0), output:"; cat "$dir/$name.json" "$dir/$name.err"
     fail=$((fail + 1 + ${#exprs[@]})); return 1
   fi
-  while IFS= read -r line; do
-    case $line in
-      "PASSED "*) pass=$((pass + ${line#PASSED })) ;;
-      "FAIL "*) echo "$line"; fail=$((fail + 1)) ;;
-      *) echo "$line" ;;
-    esac
-  done < <(python3 "$dir/check.py" "$dir/$name.json" "$name" "${exprs[@]}" 2>&1 || echo "FAIL $name: checker crashed")
+  tally < <(python3 "$dir/check.py" "$dir/$name.json" "$name" "${exprs[@]}" 2>&1 || echo "FAIL $name: checker crashed")
 }
 # betti NAME B0 B1 B2 [EXPR...] -- ARGS...: jrun, and the Betti numbers.
 betti() {
@@ -197,14 +176,13 @@ curve curve_shell shell "j['dimension'] == 3" -- "$dir/shell.xyzr"
 betti ring_pqr 1 1 0 "j['spheres'] == 12" "j['betti'] == json.load(open('$dir/ring.json'))['betti']" \
   -- "$dir/ring.pqr" --probe 0 --radius-scale 1
 # A .pdb with fixed columns: x 31-38, y 39-46, z 47-54, element 77-78.
-pdbline() { printf '%-6s%5d %-4s %-3s A%4d    %8.3f%8.3f%8.3f  1.00  0.00          %2s\n' "$@"; }
 { pdbline ATOM 1 " N" ALA 1 0 0 0 N; pdbline ATOM 2 " CA" ALA 1 1.5 0 0 C
   pdbline ATOM 3 " C" ALA 1 1.5 1.5 0 C; pdbline ATOM 4 " O" ALA 1 0 1.5 1.5 O; } >"$dir/mol.pdb"
 if awk 'length($0) != 78 || substr($0, 31, 8) !~ /^ *[0-9.]+$/ || substr($0, 77, 2) !~ /^ [NCO]$/ { bad = 1 }
         END { exit bad }' "$dir/mol.pdb"; then
-  pass=$((pass + 1))
+  ok
 else
-  echo "FAIL the test's own PDB lines are mis-columned"; cat "$dir/mol.pdb"; fail=$((fail + 1))
+  bad "the test's own PDB lines are mis-columned"; cat "$dir/mol.pdb"
 fi
 # Van der Waals radii above 1.5 / 2 with neighbours 1.5 apart: one component.
 jrun pdb "j['spheres'] == 4" "j['betti'][0] == 1" -- "$dir/mol.pdb" --probe 0 --radius-scale 1
@@ -214,8 +192,8 @@ jrun random "j['spheres'] == 1000 and j['dimension'] == 3" -- --random 1000 --se
 
 # Text mode.
 "$tool" "$dir/ring.xyzr" >"$dir/out" 2>"$dir/err"; got=$?
-if [ "$got" -eq 0 ] && grep -q 'betti' "$dir/out"; then pass=$((pass + 1)); else
-  echo "FAIL text mode: status $got, no betti line"; cat "$dir/out" "$dir/err"; fail=$((fail + 1)); fi
+if [ "$got" -eq 0 ] && grep -q 'betti' "$dir/out"; then ok; else
+  bad "text mode: status $got, no betti line"; cat "$dir/out" "$dir/err"; fi
 
 # Errors: exit 2, a message naming the file (and line).
 printf '0 0 0 1\n1 0 x 1\n' >"$dir/nan1.xyzr"
@@ -233,11 +211,10 @@ check alpha_no_value 2 "--alpha needs a value" -- "$dir/one.xyzr" --alpha
 check no_input 2 "give either an INPUT file or --random N" --
 check no_spheres 2 "--random needs at least one sphere" -- --random 0
 "$tool" --help >"$dir/out" 2>"$dir/err"; got=$?
-if [ "$got" -eq 0 ] && grep -qF "usage: skin-alpha" "$dir/out"; then pass=$((pass + 1)); else
-  echo "FAIL help: status $got"; cat "$dir/out" "$dir/err"; fail=$((fail + 1)); fi
+if [ "$got" -eq 0 ] && grep -qF "usage: skin-alpha" "$dir/out"; then ok; else
+  bad "help: status $got"; cat "$dir/out" "$dir/err"; fi
 # An error writes nothing on stdout.
 "$tool" "$dir/neg.xyzr" --json >"$dir/out" 2>"$dir/err"
-if [ ! -s "$dir/out" ]; then pass=$((pass + 1)); else echo "FAIL an error wrote on stdout"; cat "$dir/out"; fail=$((fail + 1)); fi
+if [ ! -s "$dir/out" ]; then ok; else bad "an error wrote on stdout"; cat "$dir/out"; fi
 
-echo "skin-alpha: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish skin-alpha

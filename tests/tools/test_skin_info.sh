@@ -7,22 +7,7 @@
 # sphere's skin (a sphere of radius sqrt(s) r), --shrink, --direction, the text mode, and
 # exit codes with error messages.
 # Usage: test_skin_info.sh PATH/TO/skin-info
-set -u
-tool=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-pass=0 fail=0
-check() {  # check NAME EXPECTED_STATUS EXPECTED_STDERR_SUBSTRING -- ARGS...
-  local name=$1 want=$2 msg=$3; shift 4
-  local err="$dir/err" out="$dir/out" got
-  "$tool" "$@" >"$out" 2>"$err"; got=$?
-  if [ "$got" -ne "$want" ] || ! grep -qF -- "$msg" "$err"; then
-    echo "FAIL $name: status $got (want $want), stderr should contain '$msg', output:"
-    cat "$out" "$err"; fail=$((fail + 1))
-  else
-    pass=$((pass + 1))
-  fi
-}
+source "$(dirname "$0")/harness.sh"
 
 # The JSON checker, run once for all objects (one Python start-up, as it can take a second on a
 # loaded machine): argv = DIR NAME...; for each NAME reads DIR/NAME.json and the NUL-separated
@@ -303,9 +288,8 @@ missing=""
 for head in "spheres" "mixed cells" "skin" "critical points"; do
   grep -q "^$head" "$dir/out" || missing="$missing '$head'"
 done
-if [ "$got" -eq 0 ] && [ -z "$missing" ]; then pass=$((pass + 1)); else
-  echo "FAIL text mode: status $got, missing lines:$missing"; cat "$dir/out" "$dir/err"
-  fail=$((fail + 1)); fi
+if [ "$got" -eq 0 ] && [ -z "$missing" ]; then ok; else
+  bad "text mode: status $got, missing lines:$missing"; cat "$dir/out" "$dir/err"; fi
 
 # Errors: exit 2 and a message.
 printf '0 0 0 1\n1 0 x 1\n' >"$dir/bad.xyzr"
@@ -323,21 +307,14 @@ check bad_line_field 2 "not a number" -- "$dir/bad.xyzr"
 check unknown_option 2 "unknown option --frobnicate" -- "$dir/one.xyzr" --frobnicate
 # An error writes nothing on stdout, even with --json.
 "$tool" "$dir/bad.xyzr" --json >"$dir/out" 2>"$dir/err"
-if [ ! -s "$dir/out" ]; then pass=$((pass + 1)); else
-  echo "FAIL an error wrote on stdout"; cat "$dir/out"; fail=$((fail + 1)); fi
+if [ ! -s "$dir/out" ]; then ok; else
+  bad "an error wrote on stdout"; cat "$dir/out"; fi
 "$tool" --help >"$dir/out" 2>"$dir/err"; got=$?
 if [ "$got" -eq 0 ] && grep -qF -- "--shrink" "$dir/out" && grep -qF -- "--direction" "$dir/out"; then
-  pass=$((pass + 1)); else
-  echo "FAIL help: status $got"; cat "$dir/out" "$dir/err"; fail=$((fail + 1)); fi
+  ok; else
+  bad "help: status $got"; cat "$dir/out" "$dir/err"; fi
 
 # Now check the JSON objects.
-while IFS= read -r line; do
-  case $line in
-    "PASSED "*) pass=$((pass + ${line#PASSED })) ;;
-    "FAIL "*) echo "$line"; fail=$((fail + 1)) ;;
-    *) echo "$line" ;;
-  esac
-done < <(python3 "$dir/check.py" "$dir" "${jobs[@]}" 2>&1 || echo "FAIL the JSON checker crashed")
+tally < <(python3 "$dir/check.py" "$dir" "${jobs[@]}" 2>&1 || echo "FAIL the JSON checker crashed")
 
-echo "skin-info: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish skin-info

@@ -1,25 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# skin-mesh as a user runs it: the JSON keys of DESIGN.md §5, every output format written
+# skin-mesh as a user runs it: the JSON keys of docs/design.md §5, every output format written
 # whole (and only whole), the topology a sphere's and a cavity's mesh must have, the angle
 # bound, parameter checks against the theory, and exit codes with messages.
 # Usage: test_skin_mesh.sh PATH/TO/skin-mesh
-set -u
-tool=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL $*"; fail=$((fail + 1)); }
-check() {  # check NAME EXPECTED_STATUS EXPECTED_STDERR_SUBSTRING -- ARGS...
-  local name=$1 want=$2 msg=$3; shift 4
-  "$tool" "$@" >"$dir/out" 2>"$dir/err"; local got=$?
-  if [ "$got" -ne "$want" ] || ! grep -qF -- "$msg" "$dir/err"; then
-    bad "$name: status $got (want $want), stderr should contain '$msg':"; cat "$dir/out" "$dir/err"
-  else
-    ok
-  fi
-}
+source "$(dirname "$0")/harness.sh"
 # json NAME EXPR... -- ARGS: runs the tool with --json and evaluates Python expressions over j.
 json() {
   local name=$1; shift
@@ -125,5 +110,4 @@ fi
 "$table" --skin-mesh "$tool" "$dir/nope.xyzr" >/dev/null 2>"$dir/err"
 [ $? -eq 2 ] && grep -q 'nope.xyzr' "$dir/err" && ok || bad "mesh-table on a missing file: exit 2 naming it"
 
-echo "skin-mesh: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish skin-mesh
