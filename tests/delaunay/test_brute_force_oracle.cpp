@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
-#include <random>
 #include <set>
 
 #include "skinmesh/kernel/predicates.hpp"
@@ -104,15 +103,14 @@ mpq_class det3(const Point3& a, const Point3& b, const Point3& c, const Point3& 
 }
 
 TEST(BruteForceRegular, RandomWeightedAndUnweightedSetsTriangulateTheirHull) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
-  std::uniform_real_distribution<double> unit(0, 1), radius(0.0, 0.6);
+  skinmesh::test::Rng rng;
   int redundant_seen = 0;
   for (int set = 0; set < 24; ++set) {
     const bool weighted = set % 2 == 0;
-    std::vector<WeightedPoint> s(8 + rng() % 15);
+    std::vector<WeightedPoint> s(8 + rng.index(15));
     for (auto& b : s) {
-      b.p = {unit(rng), unit(rng), unit(rng)};
-      b.w = weighted ? radius(rng) * radius(rng) : 0.0;
+      b.p = {rng.unit(), rng.unit(), rng.unit()};
+      b.w = weighted ? rng.uniform(0.0, 0.6) * rng.uniform(0.0, 0.6) : 0.0;
     }
     const auto cells = brute_force_regular_cells(s);
     EXPECT_TRUE(triangulates_the_hull(s, cells)) << "set " << set;

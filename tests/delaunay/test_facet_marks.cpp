@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -44,18 +43,17 @@ void snapshot(const RegularTriangulation& t, std::set<Triple>* all, std::set<Tri
   }
 }
 
-std::vector<WeightedPoint> test_points(std::mt19937_64& rng, int family, std::size_t n) {
-  std::uniform_real_distribution<double> u(0, 1);
+std::vector<WeightedPoint> test_points(test::Rng& rng, int family, std::size_t n) {
   std::vector<WeightedPoint> s;
   for (std::size_t k = 0; k < n; ++k) {
     if (family == 0) {
-      s.push_back({{u(rng), u(rng), u(rng)}, 0});
+      s.push_back({{rng.unit(), rng.unit(), rng.unit()}, 0});
     } else if (family == 1) {
       // A grid: co-spherical and coplanar quintuples everywhere (symbolic perturbation).
-      s.push_back({{double(rng() % 6), double(rng() % 6), double(rng() % 6)}, 0});
+      s.push_back({{double(rng.index(6)), double(rng.index(6)), double(rng.index(6))}, 0});
     } else {
       // Points on a sphere, as the surface mesher's samples are on a surface.
-      const double z = 2 * u(rng) - 1, a = 6.283185307179586 * u(rng);
+      const double z = 2 * rng.unit() - 1, a = 6.283185307179586 * rng.unit();
       const double r = std::sqrt(1 - z * z);
       s.push_back({{r * std::cos(a), r * std::sin(a), z}, 0});
     }
@@ -64,7 +62,7 @@ std::vector<WeightedPoint> test_points(std::mt19937_64& rng, int family, std::si
 }
 
 void run(CavityRecord record, int family, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  test::Rng rng(seed);
   TriangulationOptions o;
   o.insertion = Insertion::kCavity;
   o.record_cavity = record;
@@ -79,7 +77,7 @@ void run(CavityRecord record, int family, std::uint64_t seed) {
       for (std::uint32_t c = 0; c < tds.cell_slots(); ++c) {
         if (!tds.is_live(CellId{c})) continue;
         for (int i = 0; i < 4; ++i) {
-          if (rng() % 6 == 0) t.mark_facet(CellId{c}, i, rng() % 2 == 0);
+          if (rng.index(6) == 0) t.mark_facet(CellId{c}, i, rng.index(2) == 0);
         }
       }
     }
@@ -145,7 +143,7 @@ TEST(FacetMarks, DestroyedTrianglesAndMarksMatchSnapshots) {
 // Flip-based insertion goes through Tds3::replace, which keeps the marks of the triangles it
 // does not destroy too.
 TEST(FacetMarks, FlipInsertionKeepsTheMarksOfSurvivingTriangles) {
-  std::mt19937_64 rng(test::test_seed());
+  test::Rng rng;
   TriangulationOptions o;
   o.insertion = Insertion::kFlips;
   RegularTriangulation t(o);
@@ -157,7 +155,7 @@ TEST(FacetMarks, FlipInsertionKeepsTheMarksOfSurvivingTriangles) {
       for (std::uint32_t c = 0; c < t.tds().cell_slots(); ++c) {
         if (!t.tds().is_live(CellId{c})) continue;
         for (int i = 0; i < 4; ++i) {
-          if (rng() % 5 == 0) t.mark_facet(CellId{c}, i, true);
+          if (rng.index(5) == 0) t.mark_facet(CellId{c}, i, true);
         }
       }
     }
@@ -180,7 +178,7 @@ TEST(FacetMarks, FlipInsertionKeepsTheMarksOfSurvivingTriangles) {
 
 // created_cells() after a cavity insertion is the new vertex's star, as the walk finds it.
 TEST(FacetMarks, CreatedCellsAreTheNewVertexsStar) {
-  std::mt19937_64 rng(test::test_seed());
+  test::Rng rng;
   for (int family = 0; family < 3; ++family) {
     RegularTriangulation t;
     std::size_t checked = 0;

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <random>
 
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/kernel/constructions_exact.hpp"
@@ -23,12 +22,12 @@ namespace {
 using test::brute_force_regular_cells;
 using test::CellQuad;
 
-std::vector<WeightedPoint> random_spheres(std::mt19937_64& rng, std::size_t n, double max_radius) {
-  std::uniform_real_distribution<double> unit(0, 1), radius(0, max_radius);
+std::vector<WeightedPoint> random_spheres(skinmesh::test::Rng& rng, std::size_t n,
+                                          double max_radius) {
   std::vector<WeightedPoint> s(n);
   for (auto& b : s) {
-    b.p = {unit(rng), unit(rng), unit(rng)};
-    const double r = radius(rng);
+    b.p = {rng.unit(), rng.unit(), rng.unit()};
+    const double r = rng.uniform(0, max_radius);
     b.w = r * r;
   }
   return s;
@@ -89,11 +88,11 @@ long long finite_euler(const RegularTriangulation& t) {
 }
 
 TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   int with_redundant = 0;
   for (int set = 0; set < 60; ++set) {
     const bool weighted = set % 3 != 0;
-    const auto s = random_spheres(rng, 5 + rng() % 26, weighted ? 0.6 : 0.0);
+    const auto s = random_spheres(rng, 5 + rng.index(26), weighted ? 0.6 : 0.0);
     RegularTriangulation t(
         {Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
     t.insert_all(s);
@@ -107,10 +106,10 @@ TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
 }
 
 TEST(RegularTriangulation, ValidAfterEveryInsertion) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   for (int set = 0; set < 50; ++set) {
     const bool weighted = set % 2 == 0;
-    const auto s = random_spheres(rng, 20 + rng() % 181, weighted ? 0.3 : 0.0);
+    const auto s = random_spheres(rng, 20 + rng.index(181), weighted ? 0.3 : 0.0);
     RegularTriangulation t({set % 4 == 0 ? Locator::kDag : Locator::kWalk, InsertionOrder::kInput,
                             static_cast<std::uint64_t>(set)});
     for (const auto& b : s) {
@@ -176,7 +175,7 @@ TEST(RegularTriangulation, DegenerateFamilies) {
   }
   // Duplicate centres with different weights: the smaller is redundant, whichever comes first.
   {
-    auto rng = std::mt19937_64(skinmesh::test::test_seed());
+    skinmesh::test::Rng rng;
     auto s = random_spheres(rng, 20, 0.2);
     std::vector<WeightedPoint> d = s;
     for (std::size_t i = 0; i < 10; ++i) d.push_back({s[i].p, s[i].w + 0.01});
@@ -198,7 +197,7 @@ TEST(RegularTriangulation, DegenerateFamilies) {
   }
   // A large ball containing 100 small ones.
   {
-    auto rng = std::mt19937_64(skinmesh::test::test_seed());
+    skinmesh::test::Rng rng;
     auto s = random_spheres(rng, 100, 0.05);
     s.push_back({{0.5, 0.5, 0.5}, 4.0});
     RegularTriangulation t;
@@ -212,11 +211,12 @@ TEST(RegularTriangulation, DegenerateFamilies) {
 // for hidden vertices otherwise): exact duplicates of unweighted points, inserted after and
 // among the others, leave one vertex per centre, the cells of the brute-force construction.
 TEST(RegularTriangulation, UnweightedDuplicatesHideOneOfEachPair) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const auto s = random_spheres(rng, 40, 0.0);
   std::vector<WeightedPoint> d = s;
   for (std::size_t i = 0; i < 40; i += 3) d.push_back(s[i]);
-  for (const auto order : {InsertionOrder::kInput, InsertionOrder::kRandom, InsertionOrder::kHilbert}) {
+  for (const auto order :
+       {InsertionOrder::kInput, InsertionOrder::kRandom, InsertionOrder::kHilbert}) {
     for (const auto insertion : {Insertion::kCavity, Insertion::kFlips}) {
       TriangulationOptions o{Locator::kWalk, order, 11};
       o.insertion = insertion;
@@ -236,7 +236,7 @@ TEST(RegularTriangulation, UnweightedDuplicatesHideOneOfEachPair) {
 }
 
 TEST(RegularTriangulation, EveryLocatorAndOrderGivesTheSameCells) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   for (int set = 0; set < 6; ++set) {
     const auto s = random_spheres(rng, 500, set % 2 ? 0.08 : 0.0);
     std::vector<CellQuad> reference;
@@ -258,7 +258,7 @@ TEST(RegularTriangulation, EveryLocatorAndOrderGivesTheSameCells) {
 }
 
 TEST(RegularTriangulation, HundredThousandRandomPoints) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const auto s = random_spheres(rng, 100000, 0.0);
   RegularTriangulation t;
   t.insert_all(s);
@@ -348,15 +348,13 @@ TEST(RegularTriangulation, OneTwoAndThreeBalls) {
 }
 
 TEST(RegularTriangulation, CollinearThenOffTheLineThenOffThePlane) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
-  std::uniform_int_distribution<int> grid(-64, 64);
-  std::uniform_real_distribution<double> radius(0, 3);
+  skinmesh::test::Rng rng;
   for (int set = 0; set < 20; ++set) {
     // Exactly collinear: multiples of the direction (1, 2, -1) at integer steps.
     std::vector<WeightedPoint> s;
     for (int i = 0; i < 25; ++i) {
-      const double t = grid(rng);
-      const double r = set % 2 ? radius(rng) : 0.0;
+      const double t = rng.uniform_int(-64, 64);
+      const double r = set % 2 ? rng.uniform(0, 3) : 0.0;
       s.push_back({{3 + t, 1 + 2 * t, -t}, r * r});
     }
     RegularTriangulation t({set % 3 == 0 ? Locator::kDag : Locator::kWalk, InsertionOrder::kRandom,
@@ -381,15 +379,14 @@ TEST(RegularTriangulation, CollinearThenOffTheLineThenOffThePlane) {
 }
 
 TEST(RegularTriangulation, CoplanarPoints) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
-  std::uniform_int_distribution<int> grid(-1000, 1000);
-  std::uniform_real_distribution<double> radius(0, 40);
+  skinmesh::test::Rng rng;
   for (const std::size_t n : {std::size_t{40}, std::size_t{500}}) {
     for (const bool weighted : {false, true}) {
       // Exactly coplanar: the plane z = x - 2y, integer coordinates.
       std::vector<WeightedPoint> s;
       for (std::size_t i = 0; i < n; ++i) {
-        const double x = grid(rng), y = grid(rng), r = weighted ? radius(rng) : 0.0;
+        const double x = rng.uniform_int(-1000, 1000), y = rng.uniform_int(-1000, 1000),
+                     r = weighted ? rng.uniform(0, 40) : 0.0;
         s.push_back({{x, y, x - 2 * y}, r * r});
       }
       RegularTriangulation t;
@@ -415,8 +412,7 @@ TEST(RegularTriangulation, CoplanarPoints) {
 // Raising a weight gives the triangulation of the raised weights (unique: compared with one
 // built from scratch), and undoing restores the same cells and states, in reverse order too.
 TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
-  std::uniform_real_distribution<double> factor(1.0, 3.0), extra(0.0, 0.01);
+  skinmesh::test::Rng rng;
   for (int set = 0; set < 6; ++set) {
     auto s = random_spheres(rng, 300, 0.1);
     RegularTriangulation t(
@@ -427,8 +423,8 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
     std::vector<RegularTriangulation::WeightChange> changes;
     int hid = 0, revived = 0;
     for (int k = 0; k < 40; ++k) {
-      const auto i = static_cast<std::uint32_t>(rng() % s.size());
-      const double w = s[i].w * factor(rng) + extra(rng);
+      const auto i = static_cast<std::uint32_t>(rng.index(s.size()));
+      const double w = s[i].w * rng.uniform(1.0, 3.0) + rng.uniform(0.0, 0.01);
       changes.push_back(t.raise_weight(i, w));
       s[i].w = w;
       ASSERT_TRUE(valid(t)) << "set " << set << " change " << k;
@@ -445,7 +441,7 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
     // One change undone at once restores the state just before it.
     {
       const auto cells_before = sorted_cells(t);
-      const auto i = static_cast<std::uint32_t>(rng() % s.size());
+      const auto i = static_cast<std::uint32_t>(rng.index(s.size()));
       const auto ch = t.raise_weight(i, s[i].w * 4 + 0.02);
       t.undo(ch);
       EXPECT_TRUE(valid(t));
@@ -467,7 +463,7 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
 // leaves the regular triangulation unchanged; at 2^-300 and 2^+300 the filters cannot decide
 // (their scale windows) and the exact stages carry the whole construction.
 TEST(RegularTriangulation, InvariantUnderExactScalingToHugeAndTinyCoordinates) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const auto s = random_spheres(rng, 300, 0.1);
   RegularTriangulation reference;
   reference.insert_all(s);
@@ -488,7 +484,7 @@ TEST(RegularTriangulation, InvariantUnderExactScalingToHugeAndTinyCoordinates) {
 // Insertion with a hint cell (the epsilon-sampling mesher inserts next to a known edge): the
 // same triangulation, and a walk that starts next to the point is short.
 TEST(RegularTriangulation, InsertionWithAHintCell) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const auto s = random_spheres(rng, 2000, 0.02);
   RegularTriangulation base({Locator::kWalk, InsertionOrder::kInput, 1});
   base.insert_all(std::span(s).first(1500));
@@ -522,7 +518,7 @@ TEST(RegularTriangulation, InsertionWithAHintCell) {
 // hull ray points away from the finite apex; a bounded power cell is a closed polytope
 // (V - E + F = 2), a hull vertex's is unbounded.
 TEST(RegularTriangulation, PowerDiagramQueries) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const auto s = random_spheres(rng, 80, 0.3);
   RegularTriangulation t;
   t.insert_all(s);
@@ -620,7 +616,7 @@ TEST(RegularTriangulation, PowerDiagramQueries) {
 // is unique), on random, weighted, grid and cube-corner input, and is valid after every
 // insertion; every kind of flip occurs, and the fallback is rare on input in general position.
 TEST(RegularTriangulation, FlipsAndCavitiesAgree) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   TriangulationStats total;
   auto add = [&](const TriangulationStats& st) {
     total.flip14 += st.flip14;

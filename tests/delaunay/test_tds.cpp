@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
-#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -105,17 +104,17 @@ TEST(Tds3, ValidityCheckCatchesBrokenStructures) {
 }
 
 TEST(Tds3, RandomLocalOperationsKeepASphere) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   int counts[6] = {};  // over all runs: every operation must be exercised somewhere
   for (int run = 0; run < 10; ++run) {
     Tds3 t = simplex_boundary();
     for (int step = 0; step < 600; ++step) {
       const auto cells = live_cells(t);
-      const CellId c = cells[rng() % cells.size()];
-      const int i = static_cast<int>(rng() % 4);
-      int j = static_cast<int>(rng() % 3);
+      const CellId c = cells[rng.index(cells.size())];
+      const int i = static_cast<int>(rng.index(4));
+      int j = static_cast<int>(rng.index(3));
       if (j >= i) ++j;
-      const int op = static_cast<int>(rng() % 6);
+      const int op = static_cast<int>(rng.index(6));
       bool done = false;
       switch (op) {
         case 0: {
@@ -200,17 +199,17 @@ TEST(Tds3, RandomLocalOperationsKeepASphere) {
 }
 
 TEST(Tds3, Flip23ThenFlip32RestoresTheCells) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   Tds3 t = simplex_boundary();
   for (int k = 0; k < 50; ++k) {
     const auto cells = live_cells(t);
-    t.flip14(cells[rng() % cells.size()], t.add_vertex());
+    t.flip14(cells[rng.index(cells.size())], t.add_vertex());
   }
   int tried = 0;
   for (int k = 0; k < 200; ++k) {
     const auto cells = live_cells(t);
-    const CellId c = cells[rng() % cells.size()];
-    const int i = static_cast<int>(rng() % 4);
+    const CellId c = cells[rng.index(cells.size())];
+    const int i = static_cast<int>(rng.index(4));
     const VertexId p = t.vertex(c, i), q = t.vertex(t.neighbour(c, i), t.mirror_index(c, i));
     if (has_edge(t, p, q)) continue;
     const auto before = cell_sets(t);
@@ -238,16 +237,16 @@ TEST(Tds3, SplitAndRemoveADegreeFourVertexRestoresTheCells) {
 }
 
 TEST(Tds3, QueriesMatchBruteForce) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   Tds3 t = simplex_boundary();
   for (int k = 0; k < 80; ++k) {
     const auto cells = live_cells(t);
-    t.flip14(cells[rng() % cells.size()], t.add_vertex());
+    t.flip14(cells[rng.index(cells.size())], t.add_vertex());
   }
   for (int k = 0; k < 60; ++k) {
     const auto cells = live_cells(t);
-    const CellId c = cells[rng() % cells.size()];
-    const int i = static_cast<int>(rng() % 4);
+    const CellId c = cells[rng.index(cells.size())];
+    const int i = static_cast<int>(rng.index(4));
     const VertexId p = t.vertex(c, i), q = t.vertex(t.neighbour(c, i), t.mirror_index(c, i));
     if (!has_edge(t, p, q)) t.flip23(c, i);
   }

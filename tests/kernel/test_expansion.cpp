@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <random>
 
 #include "detail/expansion.hpp"
 #include "support/test_random.hpp"
@@ -53,15 +52,14 @@ mpq_class exact_value(const Expansion& e) {
 }
 
 // A random double with a random exponent in [lo, hi] and random sign.
-double random_double(std::mt19937_64& rng, int lo, int hi) {
-  std::uniform_int_distribution<int> ex(lo, hi);
-  std::uniform_real_distribution<double> frac(0.5, 1.0);
-  const double v = std::ldexp(frac(rng), ex(rng));
-  return (rng() & 1) ? v : -v;
+double random_double(skinmesh::test::Rng& rng, int lo, int hi) {
+  const double frac = rng.uniform(0.5, 1.0);
+  const double v = std::ldexp(frac, rng.uniform_int(lo, hi));
+  return (rng.bits() & 1) ? v : -v;
 }
 
 TEST(Expansion, TwoSumTwoDiffTwoProductAreExact) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   for (int i = 0; i < 20000; ++i) {
     const double a = random_double(rng, -60, 60), b = random_double(rng, -60, 60);
     double x, y;
@@ -76,14 +74,14 @@ TEST(Expansion, TwoSumTwoDiffTwoProductAreExact) {
 }
 
 TEST(Expansion, RandomExpressionsAreExactAndWellFormed) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   for (int trial = 0; trial < 3000; ++trial) {
     // Build expansions from exact differences, as the predicates do, then combine them.
     Expansion e[4];
     mpq_class q[4];
     for (int i = 0; i < 4; ++i) {
       const double a = random_double(rng, -30, 30);
-      const double b = (rng() % 3 == 0) ? std::nextafter(a, 0.0) : random_double(rng, -30, 30);
+      const double b = (rng.index(3) == 0) ? std::nextafter(a, 0.0) : random_double(rng, -30, 30);
       e[i] = Expansion::difference(a, b);
       q[i] = mpq_class(a) - mpq_class(b);
       ASSERT_TRUE(well_formed(e[i]));
@@ -119,7 +117,7 @@ TEST(Expansion, SignSurvivesCatastrophicCancellation) {
 // Long expansions (components spread over the exponent range) spill from the inline buffer to
 // the heap; sums, products, copies and moves keep the exact value.
 TEST(Expansion, LongExpansionsStayExact) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   Expansion acc;
   mpq_class q = 0;
   for (int i = 0; i < 30; ++i) {

@@ -6,13 +6,14 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "../../mesh/src/incidence_lists.hpp"
+#include "support/test_random.hpp"
 
 namespace {
 
+namespace test = skinmesh::test;
 using skinmesh::mesh::detail::IncidenceLists;
 using Entry = IncidenceLists::Entry;
 
@@ -28,19 +29,20 @@ void expect_same(const IncidenceLists& lists, const std::vector<std::vector<Entr
 }
 
 TEST(IncidenceLists, MatchesVectorModelUnderRandomPushAndErase) {
-  std::mt19937 rng(7);
+  test::Rng rng;
   IncidenceLists lists;
   std::vector<std::vector<Entry>> model;
   for (int step = 0; step < 200000; ++step) {
-    const auto op = rng() % 10;
+    const auto op = rng.index(10);
     if (model.empty() || op == 0) {
       lists.add_list();
       model.emplace_back();
       continue;
     }
-    const auto v = static_cast<std::uint32_t>(rng() % model.size());
+    const auto v = static_cast<std::uint32_t>(rng.index(model.size()));
     // Few distinct values, so that erases hit and lists reach the larger block classes.
-    const Entry e{static_cast<std::uint32_t>(rng() % 40), static_cast<std::uint32_t>(rng() % 3)};
+    const Entry e{static_cast<std::uint32_t>(rng.index(40)),
+                  static_cast<std::uint32_t>(rng.index(3))};
     if (op < 6) {
       lists.push(v, e);
       model[v].push_back(e);

@@ -14,7 +14,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -734,7 +733,7 @@ void fuzz_one(const std::string& bytes, MeshFormat format, int& errors, int& acc
 }
 
 TEST(MeshIo, FuzzedInputNeverCrashes) {
-  std::mt19937_64 rng(test::test_seed());
+  test::Rng rng;
   const SurfaceMesh m = test::octahedron();
   SurfaceMesh with_normals = m;
   for (const Point3& p : m.positions) with_normals.normals.push_back(p - Point3{});
@@ -768,9 +767,9 @@ TEST(MeshIo, FuzzedInputNeverCrashes) {
   int errors = 0, accepted = 0;
   for (int i = 0; i < 3000; ++i) {
     std::string b = ply;
-    const int flips = 1 + static_cast<int>(rng() % 3);
+    const int flips = 1 + static_cast<int>(rng.index(3));
     for (int k = 0; k < flips; ++k) {
-      b[rng() % b.size()] = static_cast<char>(static_cast<unsigned char>(rng() & 0xff));
+      b[rng.index(b.size())] = static_cast<char>(static_cast<unsigned char>(rng.bits() & 0xff));
     }
     fuzz_one(b, MeshFormat::kPly, errors, accepted);
   }

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -470,14 +469,15 @@ TEST(Cif, HostileInputIsAnInputErrorWithFileAndLine) {
 }
 
 TEST(Cif, FuzzRandomAndMutatedBytes) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const std::string alphabet = "0123456789.?eE+-_ \t\n\r#;'\"()loop_data_ATOMHETAnaif\x01\xff";
   int read = 0, refused = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     std::string s;
     if (trial % 4 == 0) {
       s = skinmesh::test::random_bytes(rng, 400);
-      if (rng() & 1) s = "loop_\n_atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n" + s;
+      if (rng.bits() & 1)
+        s = "loop_\n_atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n" + s;
     } else {
       s = skinmesh::test::mutated(rng, kHandCif, alphabet, 10);
     }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "skinmesh/skin/molecule_io.hpp"
@@ -185,7 +184,7 @@ TEST(RealMolecules, ReadWhereverPresent) {
 }
 
 TEST(MoleculeReaders, FuzzRandomAndMutatedBytes) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   std::string pdb_text;
   for (int i = 0; i < 6; ++i)
     pdb_text += pdb("ATOM", i, " CA ", ' ', "GLY", i, 2 * i, 3, " C") + "\n";
@@ -195,7 +194,7 @@ TEST(MoleculeReaders, FuzzRandomAndMutatedBytes) {
     std::string s;
     if (trial % 3 == 0) {
       s = skinmesh::test::random_bytes(rng, 300);
-      if (rng() & 1) s = "ATOM  " + s;
+      if (rng.bits() & 1) s = "ATOM  " + s;
     } else {
       s = skinmesh::test::mutated(rng, trial % 3 == 1 ? pdb_text : pqr_text, alphabet, 8);
     }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include "skinmesh/skin/sphere_io.hpp"
@@ -31,14 +30,14 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Xyzr, DoublesRoundTripExactly) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
-  std::uniform_real_distribution<double> exponent(-300, 300), unit(-1, 1);
+  skinmesh::test::Rng rng;
   std::vector<WeightedPoint> s(500);
   std::ostringstream text;
   text.precision(17);
   for (auto& b : s) {
-    b.p = {unit(rng) * std::pow(10.0, exponent(rng)), unit(rng), unit(rng) * 1e5};
-    const double r = std::fabs(unit(rng)) * 1e3;
+    b.p = {rng.uniform(-1, 1) * std::pow(10.0, rng.uniform(-300, 300)), rng.uniform(-1, 1),
+           rng.uniform(-1, 1) * 1e5};
+    const double r = std::fabs(rng.uniform(-1, 1)) * 1e3;
     b.w = r * r;
     text << b.p.x << ' ' << b.p.y << '\t' << b.p.z << "  " << r << "\n";
   }
@@ -88,7 +87,7 @@ void must_not_crash(const std::string& bytes) {
 }
 
 TEST(Xyzr, FuzzRandomAndMutatedBytes) {
-  auto rng = std::mt19937_64(skinmesh::test::test_seed());
+  skinmesh::test::Rng rng;
   const std::string valid = "0.5 1.25 -3 1.7\n# c\n2 2 2 0\n1e-3 -1e3 4 2.5 # x\n";
   const std::string alphabet = "0123456789.eE+- \t\n#naifNAIF\r\x01\xff";
   for (int trial = 0; trial < 20000; ++trial) {

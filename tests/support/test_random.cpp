@@ -659,18 +659,18 @@ Input make_input(PredicateId p, Family f, Rng& rng) {
   return {};
 }
 
-std::string random_bytes(std::mt19937_64& rng, std::size_t max_len) {
-  std::string s(rng() % (max_len + 1), '\0');
-  for (char& c : s) c = static_cast<char>(rng() & 0xff);
+std::string random_bytes(Rng& rng, std::size_t max_len) {
+  std::string s(rng.bits() % (max_len + 1), '\0');
+  for (char& c : s) c = static_cast<char>(rng.bits() & 0xff);
   return s;
 }
 
-std::string mutated(std::mt19937_64& rng, std::string s, std::string_view alphabet, int max_edits) {
-  const int edits = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(max_edits));
+std::string mutated(Rng& rng, std::string s, std::string_view alphabet, int max_edits) {
+  const int edits = 1 + static_cast<int>(rng.bits() % static_cast<std::uint64_t>(max_edits));
   for (int e = 0; e < edits; ++e) {
-    const std::size_t at = rng() % (s.size() + 1);
-    const char c = alphabet[rng() % alphabet.size()];
-    switch (rng() % 3) {
+    const std::size_t at = rng.bits() % (s.size() + 1);
+    const char c = alphabet[rng.bits() % alphabet.size()];
+    switch (rng.bits() % 3) {
       case 0:
         s.insert(s.begin() + static_cast<std::ptrdiff_t>(at), c);
         break;
@@ -678,7 +678,7 @@ std::string mutated(std::mt19937_64& rng, std::string s, std::string_view alphab
         if (at < s.size()) s[at] = c;
         break;
       default:
-        if (at < s.size()) s.erase(at, 1 + rng() % 4);
+        if (at < s.size()) s.erase(at, 1 + rng.bits() % 4);
         break;
     }
   }

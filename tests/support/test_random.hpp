@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Seeded random inputs for the kernel tests, in the families that are known to break
-// geometric code (STYLE.md habit 12): uniform boxes, coarse grids nudged by a few ulps, nearly
+// geometric code (docs/design.md §7): uniform boxes, coarse grids nudged by a few ulps, nearly
 // co-spherical and nearly co-orthogonal sets, nearly coplanar and collinear sets, and
 // coordinates whose exponents span 1e-30 .. 1e+30 within one call.
 //
@@ -190,8 +190,7 @@ void scale_input(Input& in, double s);
 
 // Fuzzing input for the readers: up to max_len random bytes, and a text mutated by up to
 // max_edits random insertions, replacements and deletions drawn from `alphabet`.
-std::string random_bytes(std::mt19937_64& rng, std::size_t max_len);
-std::string mutated(std::mt19937_64& rng, std::string text, std::string_view alphabet,
-                    int max_edits);
+std::string random_bytes(Rng& rng, std::size_t max_len);
+std::string mutated(Rng& rng, std::string text, std::string_view alphabet, int max_edits);
 
 }  // namespace skinmesh::test
