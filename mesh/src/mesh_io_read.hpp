@@ -5,27 +5,21 @@
 #pragma once
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <vector>
 
+#include "skinmesh/base/text_fields.hpp"
 #include "skinmesh/mesh/surface_mesh.hpp"
 
 namespace skinmesh::mesh::detail {
 
-// The value shown in a message: printable, and short enough to read.
-inline std::string shown(std::string_view field) {
-  std::string out;
-  for (const char ch : field.substr(0, 40)) out += (ch >= 32 && ch < 127) ? ch : '?';
-  if (field.size() > 40) out += "...";
-  return out;
-}
+using base::ParseStatus;
+using base::shown;
 
 inline bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
@@ -81,22 +75,28 @@ inline std::string at_byte(std::size_t byte) { return "byte " + std::to_string(b
 
 // A finite double, or a description of what is wrong (empty on success).
 inline std::string parse_double(std::string_view t, double& x) {
-  std::string_view u = t;
-  if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
-  const auto [ptr, ec] = std::from_chars(u.data(), u.data() + u.size(), x);
-  if (ec == std::errc::result_out_of_range) return "number out of range: '" + shown(t) + "'";
-  if (ec != std::errc() || ptr != u.data() + u.size()) return "not a number: '" + shown(t) + "'";
-  if (!std::isfinite(x)) return "not a finite number: '" + shown(t) + "'";
+  switch (base::parse_finite(base::strip_plus(t), x)) {
+    case ParseStatus::kOk:
+      return {};
+    case ParseStatus::kOutOfRange:
+      return "number out of range: '" + shown(t) + "'";
+    case ParseStatus::kMalformed:
+      return "not a number: '" + shown(t) + "'";
+    case ParseStatus::kNotFinite:
+      return "not a finite number: '" + shown(t) + "'";
+  }
   return {};
 }
 
 inline std::string parse_signed(std::string_view t, long long& x) {
-  std::string_view u = t;
-  if (u.size() > 1 && u[0] == '+' && u[1] != '-' && u[1] != '+') u.remove_prefix(1);
-  const auto [ptr, ec] = std::from_chars(u.data(), u.data() + u.size(), x);
-  if (ec == std::errc::result_out_of_range) return "integer out of range: '" + shown(t) + "'";
-  if (ec != std::errc() || ptr != u.data() + u.size()) return "not an integer: '" + shown(t) + "'";
-  return {};
+  switch (base::parse_integer(base::strip_plus(t), x)) {
+    case ParseStatus::kOk:
+      return {};
+    case ParseStatus::kOutOfRange:
+      return "integer out of range: '" + shown(t) + "'";
+    default:
+      return "not an integer: '" + shown(t) + "'";
+  }
 }
 
 inline std::string parse_count(std::string_view t, unsigned long long& x) {
@@ -105,14 +105,14 @@ inline std::string parse_count(std::string_view t, unsigned long long& x) {
     if (parse_signed(t, v).empty()) return "negative count " + shown(t);
     return "not a non-negative integer: '" + shown(t) + "'";
   }
-  std::string_view u = t;
-  if (u.size() > 1 && u[0] == '+') u.remove_prefix(1);
-  const auto [ptr, ec] = std::from_chars(u.data(), u.data() + u.size(), x);
-  if (ec == std::errc::result_out_of_range) return "integer out of range: '" + shown(t) + "'";
-  if (ec != std::errc() || ptr != u.data() + u.size()) {
-    return "not a non-negative integer: '" + shown(t) + "'";
+  switch (base::parse_integer(base::strip_plus(t), x)) {
+    case ParseStatus::kOk:
+      return {};
+    case ParseStatus::kOutOfRange:
+      return "integer out of range: '" + shown(t) + "'";
+    default:
+      return "not a non-negative integer: '" + shown(t) + "'";
   }
-  return {};
 }
 
 inline constexpr unsigned long long kMaxVertices = std::numeric_limits<std::uint32_t>::max();
