@@ -1,19 +1,14 @@
 // SPDX-License-Identifier: MIT
-// What every command-line tool shares (style habit 15): usage errors exit 2 with a message,
+// What every command-line tool shares (docs/design.md §7, thin tools over typed options): usage
+// errors exit 2 with a message,
 // a minimal JSON object writer. (Output files are written with base::write_file_atomically,
 // so that no tool leaves a partial file behind.)
 #pragma once
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <functional>
 #include <iostream>
 #include <string>
 #include <type_traits>

@@ -56,9 +56,8 @@ struct SphereInput {
       seed = parse_count(tool, a, value());
     } else if (a == "--probe" || a == "--radius-scale") {
       const std::string v = value();
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0) {
+      double x = 0;
+      if (base::parse_c_finite(v, x) != base::ParseStatus::kOk || x < 0) {
         usage_error(tool, a + " needs a non-negative number, got '" + v + "'");
       }
       (a == "--probe" ? molecule.probe : molecule.radius_scale) = x;

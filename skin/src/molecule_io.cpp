@@ -55,21 +55,11 @@ double parse_coordinate(std::string_view field, const std::string& file, std::si
   }
   const std::string_view t = field.substr(b, e - b + 1);
   double v = 0;
-  const char* wrong = nullptr;
-  switch (base::parse_finite(t, v)) {
-    case ParseStatus::kOk:
-      break;
-    case ParseStatus::kOutOfRange:
-      wrong = " is out of range: '";
-      break;
-    case ParseStatus::kMalformed:
-      wrong = " is not a number: '";
-      break;
-    case ParseStatus::kNotFinite:
-      wrong = " is not finite: '";
-      break;
+  const ParseStatus status = base::parse_finite(t, v);
+  if (status != ParseStatus::kOk) {
+    throw InputError(file, line, std::string("field ") + what + " " + base::status_phrase(status) +
+                                     ": '" + shown(t) + "'");
   }
-  if (wrong) throw InputError(file, line, std::string("field ") + what + wrong + shown(t) + "'");
   return v;
 }
 

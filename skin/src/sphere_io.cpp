@@ -47,23 +47,10 @@ std::vector<WeightedPoint> read_xyzr(std::istream& in, const std::string& name) 
                          "expected 4 fields (x y z r), found more: '" + shown(field) + "'");
       }
       double x = 0;
-      const char* wrong = nullptr;
-      switch (base::parse_finite(field, x)) {
-        case ParseStatus::kOk:
-          break;
-        case ParseStatus::kOutOfRange:
-          wrong = " is out of range: '";
-          break;
-        case ParseStatus::kMalformed:
-          wrong = " is not a number: '";
-          break;
-        case ParseStatus::kNotFinite:
-          wrong = " is not finite: '";
-          break;
-      }
-      if (wrong) {
-        throw InputError(name, line,
-                         std::string("field ") + kField[fields] + wrong + shown(field) + "'");
+      const ParseStatus status = base::parse_finite(field, x);
+      if (status != ParseStatus::kOk) {
+        throw InputError(name, line, std::string("field ") + kField[fields] + " " +
+                                         base::status_phrase(status) + ": '" + shown(field) + "'");
       }
       v[fields++] = x;
     }

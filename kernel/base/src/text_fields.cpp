@@ -31,6 +31,20 @@ std::string shown(std::string_view field, Cut cut) {
   return out;
 }
 
+const char* status_phrase(ParseStatus status) {
+  switch (status) {
+    case ParseStatus::kOk:
+      break;
+    case ParseStatus::kOutOfRange:
+      return "is out of range";
+    case ParseStatus::kMalformed:
+      return "is not a number";
+    case ParseStatus::kNotFinite:
+      return "is not finite";
+  }
+  return "";
+}
+
 std::string_view strip_plus(std::string_view field) {
   if (field.size() > 1 && field[0] == '+' && field[1] != '+' && field[1] != '-') {
     field.remove_prefix(1);

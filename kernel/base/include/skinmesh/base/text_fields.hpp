@@ -33,6 +33,10 @@ enum class Cut {
 // characters, so that a binary or endless field still gives a readable line.
 std::string shown(std::string_view field, Cut cut = Cut::kMarked);
 
+// What is wrong with a field, as a message says it after the field's name: "is out of range",
+// "is not a number", "is not finite" (empty for kOk).
+const char* status_phrase(ParseStatus status);
+
 // The field without a leading '+', unless nothing or another sign follows it ("+-1" stays as it
 // is, and fails as malformed).
 std::string_view strip_plus(std::string_view field);
