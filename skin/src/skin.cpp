@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "skin_impl.hpp"
+#include "tolerances.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 
 namespace skinmesh::skin {
@@ -54,10 +55,10 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
     box_max_ = {std::max(box_max_.x, b.p.x + r), std::max(box_max_.y, b.p.y + r),
                 std::max(box_max_.z, b.p.z + r)};
   }
-  scale_ = spheres_.empty() ? 1 : std::max(norm(box_max_ - box_min_), 1e-300);
+  scale_ = spheres_.empty() ? 1 : std::max(norm(box_max_ - box_min_), tolerance::kMinLength);
 
   impl_ = std::make_unique<Impl>();
-  impl_->tol = 1e-12 * scale_;
+  impl_->tol = tolerance::kLocate * scale_;
   const auto t2 = clock::now();
   build_complex();
   build_grid();
@@ -80,9 +81,9 @@ void Skin::find_singular_points() {
       const auto x = cell_spheres(c);
       const auto& b = spheres_;
       const double terms = std::max(squared_distance(centre(c), b[x[0]].p) + std::abs(b[x[0]].w),
-                                    1e-26 * scale_ * scale_);
-      if (!(std::abs(weight(c)) <= 1e-9 * terms)) continue;  // a cheap filter first
-      bool singular = std::abs(weight(c)) <= 1e-13 * terms;
+                                    tolerance::kSingularTermsFloor * scale_ * scale_);
+      if (!(std::abs(weight(c)) <= tolerance::kSingularFilter * terms)) continue;  // a cheap filter first
+      bool singular = std::abs(weight(c)) <= tolerance::kSingularRounding * terms;
       if (!singular) {
         const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
                           : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
@@ -218,8 +219,8 @@ void Skin::build_grid() {
       std::clamp(static_cast<int>(std::cbrt(static_cast<double>(verts.size()) / 2.0)), 1, 256);
   m.grid_n = g;
   m.grid_lo = lo;
-  const double ext = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-300});
-  m.grid_inv_h = g / (ext * (1 + 1e-9));
+  const double ext = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, tolerance::kMinLength});
+  m.grid_inv_h = g / (ext * (1 + tolerance::kGridWiden));
   const std::size_t cells =
       static_cast<std::size_t>(g) * static_cast<std::size_t>(g) * static_cast<std::size_t>(g);
   m.grid.assign(cells, kNone);
@@ -471,13 +472,11 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
   const bool usable = hint.valid() && hint.dim < 4 && hint.index < alpha_->counts()[hint.dim];
   MixedCell cur = usable ? hint : MixedCell{0, m.grid[m.bucket(x)]};
   std::uint64_t rng = 0x9e3779b97f4a7c15ull;
-  constexpr int kGreedySteps = 256;
-  constexpr int kMaxSteps = 20000;
-  for (int step = 0; step < kMaxSteps; ++step) {
+  for (int step = 0; step < tolerance::kMaxSteps; ++step) {
     double worst = -m.tol;
     MixedCell pick;
     std::size_t violated = 0;
-    const bool greedy = step < kGreedySteps;
+    const bool greedy = step < tolerance::kGreedySteps;
     for_each_plane(cur, [&](const CellPlane& p) {
       const double v = dot(p.n, x - Point3{}) + p.c;
       if (v < -m.tol) {
@@ -501,7 +500,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
       m.n_steps.fetch_add(static_cast<std::size_t>(step), std::memory_order_relaxed);
       return cur;
     }
-    if (step == kGreedySteps) m.n_stochastic.fetch_add(1, std::memory_order_relaxed);
+    if (step == tolerance::kGreedySteps) m.n_stochastic.fetch_add(1, std::memory_order_relaxed);
     cur = pick;
   }
   // Fall back to every cell: the one x violates least.

@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "skin_impl.hpp"
+#include "tolerances.hpp"
 
 namespace skinmesh::skin {
 
@@ -61,7 +62,7 @@ struct Skin::LineWalk {
   // estimate (value and slope evaluated afresh, the leading coefficient A is exact) the root
   // nearest to it is accurate. The polished root stays within the piece [lo, hi].
   void add(double t, MixedCell c, bool entering, double lo, double hi, double A) {
-    for (int it = 0; it < 4; ++it) {
+    for (int it = 0; it < tolerance::kPolishSteps; ++it) {
       const Point3 p = at(t);
       Vec3 grad;
       const double f = skin.value_gradient_in(c, p, &grad);
@@ -83,7 +84,7 @@ struct Skin::LineWalk {
   // meet at a corner the line passes, or a tangency) cancel: the parity is kept.
   void push(double t, MixedCell c, bool entering) {
     if (!out.empty() && out.back().entering != entering &&
-        std::abs(out.back().t - t) <= 1e-15 * std::max(1.0, std::abs(t))) {
+        std::abs(out.back().t - t) <= tolerance::kCoincident * std::max(1.0, std::abs(t))) {
       out.pop_back();
       return;
     }
@@ -117,7 +118,7 @@ struct Skin::LineWalk {
     } else if (n == 2 && r[0] < r[1]) {
       // Two roots, or none: both must lie in the piece, up to rounding at its ends (a start
       // point on the skin, a root on a cell face), and one strictly inside.
-      const double eps = 1e-12 * std::max(1.0, std::abs(t0));
+      const double eps = tolerance::kPieceEnds * std::max(1.0, std::abs(t0));
       const double hi = std::isfinite(len) ? len : kInf;
       const bool in0 = r[0] >= -eps && r[0] <= hi + eps, in1 = r[1] >= -eps && r[1] <= hi + eps;
       const bool strict = (r[0] > eps && r[0] < hi - eps) || (r[1] > eps && r[1] < hi - eps);
@@ -131,14 +132,14 @@ struct Skin::LineWalk {
   }
 
   void run() {
-    const double tol = 1e-12 * skin.scale();
+    const double tol = tolerance::kLocate * skin.scale();
     MixedCell cell = skin.locate(a, start);
     if (!cell.valid()) return;
     double t = 0;
     bool out_t = outside(skin.value_in(cell, a));
     int stalls = 0;
-    double nudge = tol / std::max(norm(u), 1e-300);
-    for (std::size_t guard = 0; guard < 100000000 && out.size() < max_crossings; ++guard) {
+    double nudge = tol / std::max(norm(u), tolerance::kMinLength);
+    for (std::size_t guard = 0; guard < tolerance::kMaxPieces && out.size() < max_crossings; ++guard) {
       // The cell's half-spaces come from the skin's per-thread cache (the location has just
       // asked for the first cell's): read in place, not copied.
       const Point3 xt = at(t);
@@ -176,10 +177,10 @@ struct Skin::LineWalk {
       if (out.size() > max_crossings) out.resize(max_crossings);
       if (t_end >= t_max) break;
       if (t_end <= t) {
-        if (++stalls > 64) {
+        if (++stalls > tolerance::kStalls) {
           // A corner of the mixed complex the walk does not get past: step over it.
           const double t_new = std::min(t + nudge, t_max);
-          nudge *= 4;
+          nudge *= tolerance::kNudgeGrowth;
           const MixedCell c2 = skin.locate(at(t_new), next.valid() ? next : cell);
           const bool out_new = outside(skin.value_in(c2, at(t_new)));
           if (out_new != out_t) add(0.5 * (t + t_new), c2, out_t);
@@ -248,9 +249,10 @@ std::optional<Crossing> Skin::project(const Point3& x, const Vec3& direction,
   const MixedCell c0 = locate(x, hint);
   if (!c0.valid()) return std::nullopt;
   const double far = norm(x - box_min_) + norm(x - box_max_) + scale_;
-  double len = std::max(0.1 * local_length_scale_in(c0, x), 1e-6 * scale_);
+  double len = std::max(tolerance::kProjectStart * local_length_scale_in(c0, x),
+                        tolerance::kProjectMin * scale_);
   thread_local std::vector<Crossing> xs;  // reused: a projection per candidate point
-  for (; len < far; len *= 4) {
+  for (; len < far; len *= tolerance::kProjectGrowth) {
     intersect_segment(x - len * d, x + len * d, c0, xs);
     const Crossing* best = nullptr;
     double best_dist = kInf;
@@ -285,10 +287,10 @@ std::optional<Crossing> Skin::closest_point(const Point3& x) const {
   Vec3 dir = gradient(x);
   if (!(norm(dir) > 0)) dir = {0, 1, 0};
   std::optional<Crossing> best;
-  for (int it = 0; it < 100; ++it) {
+  for (int it = 0; it < tolerance::kClosestIterations; ++it) {
     const auto c = project(x, dir);
     if (!c) return best;
-    const bool done = best && squared_distance(best->point, c->point) <= 1e-28 * scale() * scale();
+    const bool done = best && squared_distance(best->point, c->point) <= tolerance::kClosestStep2 * scale() * scale();
     best = c;
     if (done) break;
     const Vec3 g = gradient_in(c->cell, c->point);

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+// Every tolerance and loop bound of the skin's queries, in one place. Each says what it
+// compares, relative to what, and why that value. Lengths are relative to Skin::scale() (the
+// diagonal of the box of the balls) and line parameters relative to max(1, |t|), so no test
+// depends on the units of the input (docs/design.md §7). The decisions that must be exact are
+// not here: the triangulation and the alpha complex use the kernel's exact predicates, and a
+// singular point is decided by the exact sign of w_X (skin.cpp, find_singular_points).
+#pragma once
+
+#include <cstddef>
+
+namespace skinmesh::skin::tolerance {
+
+// --- scale -------------------------------------------------------------------------------
+// The floor of Skin::scale() and of the grid's extent: a positive length even for one
+// zero-radius sphere, so that every relative tolerance below is a length and no division by
+// the extent is by zero. Far below any input's size (the doubles reach 1e-308).
+inline constexpr double kMinLength = 1e-300;
+
+// --- point location (skin.cpp, Skin::locate) ---------------------------------------------
+// A point belongs to a cell when it violates none of the cell's half-spaces by more than
+// kLocate * scale() (signed distances, the planes' normals being unit vectors). The
+// half-spaces are formed in double from the sphere data, so their offsets carry rounding of
+// a few ulps of the coordinates (1e-16 * scale and a few orders more for thin simplices);
+// 1e-12 is far above that and far below any feature of the skin. A point in the slack is
+// given the neighbouring cell's quadric, which is right to the same order since F is C^1
+// across cell faces (skin.hpp). Also the start of the line walk's nudge over a corner.
+inline constexpr double kLocate = 1e-12;
+// The walk chooses the most violated half-space for kGreedySteps steps, then violated ones
+// at random (a stochastic walk, which ends with probability 1), and after kMaxSteps steps
+// examines every cell (Skin::stats() counts the walks that reach either bound). Bounds on
+// the cost of a walk, not tolerances: any values give the same cell up to kLocate.
+inline constexpr int kGreedySteps = 256;
+inline constexpr int kMaxSteps = 20000;
+
+// --- the grid of start cells (skin.cpp, Skin::build_grid) --------------------------------
+// The bucket width is the centres' extent over g, widened by this relative margin so that
+// the largest centre falls inside bucket g - 1 rather than on the grid's far boundary.
+// bucket() clamps as well, so the margin is no longer needed for safety; it stays because
+// the buckets, hence the walks' start cells, depend on it.
+inline constexpr double kGridWiden = 1e-9;
+
+// --- singular points (skin.cpp, Skin::find_singular_points) ------------------------------
+// w_X = pi_i(z_X) is the difference of |z_X - z_i|^2 and w_i, the "terms". A w_X of at most
+// kSingularRounding * terms is treated as zero as well as an exactly zero one: the weights
+// of a file are the doubles r*r, so balls tangent in intent are tangent only to rounding in
+// double (the unit cube's corners at r = sqrt(1/2): the face cells' w_X = 1.1e-16 of terms
+// 0.5; at r = sqrt(3/4) the centre's -1.1e-16 of 0.75; tests/morse/test_critical_points.cpp
+// requires both to be singular). 1e-13 is some 900 ulps of the terms, above the rounding of
+// z_X and w_X for well-shaped simplices; a genuinely thin neck or small gap is orders larger
+// (tests/skin/test_skin_components.cpp: unit balls 2.001 apart have no singular point).
+inline constexpr double kSingularRounding = 1e-13;
+// The floor of the terms, relative to scale()^2: a zero-radius sphere whose cell centre is
+// its own centre has terms 0, and the band must not shrink to nothing there. The square of
+// 1e-13, so that the floor is below every band a real cell has.
+inline constexpr double kSingularTermsFloor = 1e-26;
+// Cells with |w_X| above kSingularFilter * terms are skipped before the exact sign is asked.
+inline constexpr double kSingularFilter = 1e-9;
+
+// --- line walks (skin_lines.cpp) ---------------------------------------------------------
+// Two opposite crossings whose parameters differ by at most kCoincident * max(1, |t|) are one
+// point counted twice (a sign of F ~ 0 flipping between the cells meeting at a corner the
+// line passes, or a tangency), and cancel: ten ulps of the parameter.
+inline constexpr double kCoincident = 1e-15;
+// The two roots of a piece with equal end signs count when they lie in the piece to within
+// kPieceEnds * max(1, |t0|) of its ends (a start point on the skin, a root on a cell face),
+// one of them strictly inside: the parameter's counterpart of kLocate.
+inline constexpr double kPieceEnds = 1e-12;
+// Polishing steps of a root on its cell's quadric (LineWalk::add), each re-expanding the
+// quadric at the estimate; a step that does not move the root ends the polishing early.
+inline constexpr int kPolishSteps = 4;
+// A walk that does not advance for kStalls consecutive pieces is at a corner of the mixed
+// complex it cannot get past in exact arithmetic's sense; it is nudged forward by
+// kLocate * scale() / |u|, the nudge growing by kNudgeGrowth each time.
+inline constexpr int kStalls = 64;
+inline constexpr double kNudgeGrowth = 4;
+// The most pieces one walk visits: 10^8, more than the mixed cells of any input that fits in
+// memory, so that only a walk that fails to advance could reach it, and then it ends instead
+// of looping.
+inline constexpr std::size_t kMaxPieces = 100000000;
+
+// --- projection (skin_lines.cpp, Skin::project and Skin::closest_point) ------------------
+// project() tries segments [x - L d, x + L d] from L = kProjectStart * rho(x) (at least
+// kProjectMin * scale(), for x at a cell centre where rho is 0), L growing by kProjectGrowth,
+// so that the cost is that of the cells near the answer.
+inline constexpr double kProjectStart = 0.1;
+inline constexpr double kProjectMin = 1e-6;
+inline constexpr double kProjectGrowth = 4;
+// closest_point() stops when two successive feet are within sqrt(kClosestStep2) * scale():
+// 1e-14, the rounding of a point of the skin. At most kClosestIterations projections.
+inline constexpr double kClosestStep2 = 1e-28;
+inline constexpr int kClosestIterations = 100;
+
+}  // namespace skinmesh::skin::tolerance
