@@ -276,9 +276,8 @@ MixedCell Skin::vertex_cell(std::uint32_t sphere) const {
   return v == kNone ? MixedCell{} : MixedCell{0, v};
 }
 
-// A reference into the per-thread cache: valid until the next frame() of another cell (a
-// copy cost as much as the patch's value).
-const Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
+// A reference into the per-thread cache, not a copy (a copy cost as much as the patch's value).
+const Skin::Impl::Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
   struct Cached {
     std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
     MixedCell cell;
@@ -293,7 +292,7 @@ const Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
   return last.frame;
 }
 
-Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
+Skin::Impl::Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
   Frame f;
   f.dim = c.dim;
   const auto ids = skin.cell_spheres(c);
@@ -327,7 +326,7 @@ Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
   return f;
 }
 
-Vec3 Frame::delta_part(Vec3 v) const {
+Vec3 Skin::Impl::Frame::delta_part(Vec3 v) const {
   if (dim == 0) return {};
   if (dim == 3) return v;
   Vec3 r{};
@@ -336,7 +335,7 @@ Vec3 Frame::delta_part(Vec3 v) const {
 }
 
 PatchQuadric Skin::quadric(MixedCell c) const {
-  const Frame& f = impl_->frame(*this, c);
+  const Impl::Frame& f = impl_->frame(*this, c);
   PatchQuadric q;
   q.centre = f.z;
   q.weight = f.w;
@@ -352,11 +351,9 @@ PatchQuadric Skin::quadric(MixedCell c) const {
 
 Vec3 Skin::delta_part(MixedCell c, Vec3 v) const { return impl_->frame(*this, c).delta_part(v); }
 
-// The half-spaces of mu_X, facets first. Those of the last cells asked for are kept per
-// thread (a small direct-mapped cache): the walks of the mesher start again and again in the
-// few cells around a new sample, and computing them was a sixth of its run. The span is valid
-// until the next call on this thread.
-std::span<const CellPlane> Skin::cached_planes(MixedCell c) const {
+// The half-spaces of the last cells asked for are kept per thread (a small direct-mapped
+// cache): the walks of the mesher start again and again in the few cells around a new sample.
+std::span<const CellPlane> Skin::Impl::planes(const Skin& skin, MixedCell c) const {
   struct Slot {
     std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
     MixedCell cell;
@@ -365,35 +362,36 @@ std::span<const CellPlane> Skin::cached_planes(MixedCell c) const {
   static constexpr std::size_t kSlots = 256;
   thread_local std::array<Slot, kSlots> cache;
   Slot& slot = cache[(c.index * 4u + c.dim) % kSlots];
-  if (slot.skin != impl_->id || !(slot.cell == c)) {
+  if (slot.skin != id || !(slot.cell == c)) {
     slot.planes.clear();
-    compute_planes(c, slot.planes);
+    compute_planes(skin, c, slot.planes);
     slot.cell = c;
-    slot.skin = impl_->id;
+    slot.skin = id;
   }
   return slot.planes;
 }
 
-// Calls f(plane) for each half-space of mu_X, facets first, until f returns false.
 template <class F>
-void Skin::for_each_plane(MixedCell c, F&& fn) const {
-  for (const CellPlane& p : cached_planes(c)) {
+void Skin::Impl::for_each_plane(const Skin& skin, MixedCell c, F&& fn) const {
+  for (const CellPlane& p : planes(skin, c)) {
     if (!fn(p)) return;
   }
 }
 
-void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
-  const Impl& m = *impl_;
-  const Frame& f = m.frame(*this, c);
-  const auto ids = cell_spheres(c);
-  const double s = s_;
+void Skin::Impl::compute_planes(const Skin& skin, MixedCell c,
+                               std::vector<CellPlane>& out) const {
+  const Impl& m = *this;
+  const Frame& f = m.frame(skin, c);
+  const auto ids = skin.cell_spheres(c);
+  const auto& sp = skin.spheres_;
+  const double s = skin.s_;
   // Facets of delta_X: lambda_k(p) >= 0 with p = z + P_delta(x - z)/(1-s).
   if (c.dim >= 1) {
     Vec3 grads[4];
     if (c.dim == 3) {
       // Barycentric gradients of a tetrahedron from its facet normals.
-      const Point3 p[4] = {spheres_[ids[0]].p, spheres_[ids[1]].p, spheres_[ids[2]].p,
-                           spheres_[ids[3]].p};
+      const Point3 p[4] = {sp[ids[0]].p, sp[ids[1]].p, sp[ids[2]].p,
+                           sp[ids[3]].p};
       const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0], e3 = p[3] - p[0];
       const double det = dot(e1, cross(e2, e3));
       grads[1] = cross(e2, e3) / det;
@@ -419,9 +417,9 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
   // Link vertices: pi_j(q) - pi_i(q) >= 0 with q = z + P_nu(x - z)/s.
   if (c.dim <= 2) {
     const Impl::Cofaces& cf = m.cofaces[c.dim];
-    const WeightedPoint& bi = spheres_[ids[0]];
+    const WeightedPoint& bi = sp[ids[0]];
     for (std::uint32_t k = cf.offset[c.index]; k < cf.offset[c.index + 1]; ++k) {
-      const WeightedPoint& bj = spheres_[cf.entry[k].link];
+      const WeightedPoint& bj = sp[cf.entry[k].link];
       const Vec3 dij = bi.p - bj.p;
       const Vec3 u = dij - f.delta_part(dij);
       const double len = norm(u);
@@ -435,7 +433,7 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
 
 void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
   out.clear();
-  for_each_plane(c, [&](const CellPlane& p) {
+  impl_->for_each_plane(*this, c, [&](const CellPlane& p) {
     out.push_back(p);
     return true;
   });
@@ -443,7 +441,7 @@ void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
 
 double Skin::margin(MixedCell c, const Point3& x, double floor) const {
   double best = kInf;
-  for_each_plane(c, [&](const CellPlane& p) {
+  impl_->for_each_plane(*this, c, [&](const CellPlane& p) {
     best = std::min(best, dot(p.n, x - Point3{}) + p.c);
     return best >= floor;
   });
@@ -477,7 +475,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
     MixedCell pick;
     std::size_t violated = 0;
     const bool greedy = step < tolerance::kGreedySteps;
-    for_each_plane(cur, [&](const CellPlane& p) {
+    m.for_each_plane(*this, cur, [&](const CellPlane& p) {
       const double v = dot(p.n, x - Point3{}) + p.c;
       if (v < -m.tol) {
         ++violated;
@@ -526,7 +524,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
 // The quadric of c at x and its gradient: with r = x - z_X split into its delta and nu parts,
 // Q = |r_nu|^2 - s/(1-s) |r_delta|^2 + s w_X and grad Q = 2 r_nu - 2s/(1-s) r_delta.
 double Skin::value_gradient_in(MixedCell c, const Point3& x, Vec3* gradient) const {
-  const Frame& f = impl_->frame(*this, c);
+  const Impl::Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   const Vec3 rd = f.delta_part(r);
   const Vec3 rn = r - rd;
@@ -563,7 +561,7 @@ Vec3 Skin::normal(const Point3& x) const {
 }
 
 double Skin::local_length_scale_in(MixedCell c, const Point3& x) const {
-  const Frame& f = impl_->frame(*this, c);
+  const Impl::Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   if (s_ == 0.5 || c.dim == 0 || c.dim == 3) return norm(r);
   // The level set of Q through x: its shape operator is the Hessian 2A restricted to the

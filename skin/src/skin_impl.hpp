@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Private representation of the mixed complex (skin.hpp): per simplex its orthosphere, its
-// facets and its cofaces with their link spheres, and a grid of start cells for the walk.
+// facets and its cofaces with their link spheres, a grid of start cells for the walk, and the
+// per-thread caches of the queries (the contract in skin.hpp's opening comment).
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "skinmesh/base/large_array.hpp"
@@ -13,18 +15,19 @@
 
 namespace skinmesh::skin {
 
-// The affine frame of a Delaunay simplex: its first centre v0, edge vectors e_k = v_k - v0
-// and their dual basis (the gradients of the barycentric coordinates 1..d within the flat),
-// so that P_delta v = sum_k (e_k . v) dual_k.
-struct Frame {
-  int dim = 0;
-  Point3 v0, z;
-  double w = 0;
-  Vec3 edge[3], dual[3];
-  Vec3 delta_part(Vec3 v) const;
-};
-
 struct Skin::Impl {
+  // The affine frame of a Delaunay simplex: its first centre v0, edge vectors e_k = v_k - v0
+  // and their dual basis (the gradients of the barycentric coordinates 1..d within the flat),
+  // so that P_delta v = sum_k (e_k . v) dual_k.
+  struct Frame {
+    int dim = 0;
+    Point3 v0, z;
+    double w = 0;
+    Vec3 edge[3], dual[3];
+    Vec3 delta_part(Vec3 v) const;
+  };
+  struct LineWalk;  // a segment or ray through the mixed cells (skin_lines.cpp)
+
   struct Link {
     std::uint32_t cell;  // coface index (dimension + 1)
     std::uint32_t link;  // the sphere it adds
@@ -62,11 +65,22 @@ struct Skin::Impl {
     return ++counter;
   }
 
-  // The frame of cell c. The last one built on this thread is kept: a line walk asks for the
-  // same cell's frame for its faces, its quadric and the polishing of each root (3 to 5
-  // times), and building one reads the simplex's spheres (cache misses: 7% of the mesher).
+  // The frame of cell c. The last one built on this thread is kept, and the reference is
+  // into that cache: valid until this thread asks for another cell's frame. A line walk asks
+  // for the same cell's frame for its faces, its quadric and the polishing of each root (3 to
+  // 5 times), and building one reads the simplex's spheres (cache misses).
   const Frame& frame(const Skin& skin, MixedCell c) const;
   Frame build_frame(const Skin& skin, MixedCell c) const;
+
+  // The half-spaces of mu_X, facets first: computed, and from the per-thread cache of the
+  // last cells asked for. The span is into that cache: valid until this thread's next call
+  // of planes() (of any Skin), so nothing that asks for planes may run while it is read.
+  void compute_planes(const Skin& skin, MixedCell c, std::vector<CellPlane>& out) const;
+  std::span<const CellPlane> planes(const Skin& skin, MixedCell c) const;
+  // Calls fn(plane) for each half-space of mu_X, facets first, until fn returns false
+  // (defined in skin.cpp, its only user).
+  template <class F>
+  void for_each_plane(const Skin& skin, MixedCell c, F&& fn) const;
 };
 
 }  // namespace skinmesh::skin

@@ -45,7 +45,7 @@ int solve_quadratic(double a, double b, double c, double r[2]) {
 
 }  // namespace
 
-struct Skin::LineWalk {
+struct Skin::Impl::LineWalk {
   const Skin& skin;
   Point3 a;
   Vec3 u;
@@ -145,7 +145,7 @@ struct Skin::LineWalk {
       const Point3 xt = at(t);
       double t_exit = kInf;
       MixedCell next;
-      for (const CellPlane& p : skin.cached_planes(cell)) {
+      for (const CellPlane& p : skin.impl_->planes(skin, cell)) {
         const double slope = dot(p.n, u);
         if (slope >= 0) continue;
         const double v = dot(p.n, xt - Point3{}) + p.c;  // distance at t
@@ -216,7 +216,7 @@ std::vector<Crossing> Skin::intersect_segment(const Point3& a, const Point3& b) 
 std::vector<Crossing> Skin::intersect_segment_from(const Point3& a, const Point3& b,
                                                    MixedCell hint) const {
   if (!finite(a) || !finite(b)) return {};
-  LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, {}, hint};
+  Impl::LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, {}, hint};
   w.run();
   return std::move(w.out);
 }
@@ -225,7 +225,7 @@ void Skin::intersect_segment(const Point3& a, const Point3& b, MixedCell hint,
                              std::vector<Crossing>& out) const {
   out.clear();
   if (!finite(a) || !finite(b)) return;
-  LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, std::move(out), hint};
+  Impl::LineWalk w{*this, a, b - a, 1.0, ~std::size_t{0}, std::move(out), hint};
   w.run();
   out = std::move(w.out);
 }
@@ -233,7 +233,7 @@ void Skin::intersect_segment(const Point3& a, const Point3& b, MixedCell hint,
 std::vector<Crossing> Skin::intersect_ray(const Point3& origin, const Vec3& direction,
                                           std::size_t max_crossings, MixedCell hint) const {
   if (!finite(origin) || !finite(direction) || !(norm(direction) > 0)) return {};
-  LineWalk w{*this, origin, direction, kInf, max_crossings, {}, hint};
+  Impl::LineWalk w{*this, origin, direction, kInf, max_crossings, {}, hint};
   w.run();
   return std::move(w.out);
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The skin surface F_B of a set of spheres B for a shrink factor s in (0,1): its mixed complex,
 // patch quadrics, implicit value and gradient, local length scale, segment and ray
-// intersection, projections and components (thesis §2.2, §3.2, §4.3; DESIGN.md §4).
+// intersection, projections and components (thesis §2.2, §3.2, §4.3; docs/design.md §4).
 //
 // Mixed cells. For every simplex delta_X of the regular triangulation D_B (vertices, edges,
 // triangles, tetrahedra) the mixed cell is mu_X = (1-s) delta_X + s nu_X, with nu_X the power
@@ -20,7 +20,7 @@
 // continuous implicit function is F(x) = -s Q_X(x) on mu_X:
 //   F(x) = |y_n|^2 - s/(1-s) |y_d|^2 + s w_X,
 // which equals min over the convex combinations b of B of pi(x, shrunk b) (the definitional
-// oracle of DESIGN.md §4): negative in the body, zero on the skin, positive outside, C^1
+// oracle of docs/design.md §4): negative in the body, zero on the skin, positive outside, C^1
 // across the faces of the mixed complex. Its gradient is 2 y_n - 2 s/(1-s) y_d, so the outward
 // normal is that vector normalised.
 //
@@ -31,7 +31,19 @@
 // steps it picks violated half-spaces at random (a stochastic walk, which cannot cycle for
 // ever) and after many more it falls back to examining every cell, taking the one that x
 // violates least. It therefore always returns a cell, within a tolerance of 1e-12 times the
-// input's size; there the value is right to the same order because F is C^1.
+// input's size; there the value is right to the same order because F is C^1. That tolerance
+// and the others of the queries are named and explained in skin/src/tolerances.hpp.
+//
+// Queries and threads. A Skin does not change once built: every query is const, any number of
+// threads may query one Skin at once, and an answer depends only on the query's arguments --
+// not on other threads, nor on earlier queries (tests/skin/test_skin_threads.cpp checks this).
+// What the queries keep between calls (the half-spaces of the last cells asked for, 256 slots;
+// the frame of the last cell; project()'s buffer of crossings) lives in thread_local caches,
+// keyed by a number no other Skin of the process has, and is never handed out: every span and
+// reference a public function returns (spheres(), cell_spheres(), components(),
+// singular_points(), triangulation(), ...) is into the Skin itself and valid while it lives.
+// stats() sums over all threads (relaxed atomic counters). A thread's caches are freed when the
+// thread ends, not with the Skin.
 #pragma once
 
 #include <array>
@@ -52,8 +64,6 @@ namespace skinmesh::skin {
 using ::skinmesh::Point3;
 using ::skinmesh::Vec3;
 using ::skinmesh::WeightedPoint;
-
-struct Frame;  // private: the affine frame of a simplex (skin_impl.hpp)
 
 inline constexpr std::uint32_t kNone = ~std::uint32_t{0};
 
@@ -173,12 +183,12 @@ class Skin {
   MixedCell vertex_cell(std::uint32_t sphere) const;
 
   // --- point queries ---------------------------------------------------------------------
-  // All queries are const and may run concurrently. A non-finite point locates nowhere
-  // (invalid cell), its value is NaN (+infinity without spheres); lines with non-finite data
-  // have no crossings.
+  // Safe to call from several threads at once (the opening comment). A non-finite point
+  // locates nowhere (invalid cell), its value is NaN (+infinity without spheres); lines with
+  // non-finite data have no crossings.
   MixedCell locate(const Point3& x) const;
   MixedCell locate(const Point3& x, MixedCell hint) const;
-  // F(x), continuous, negative inside the body (DESIGN.md §4 scale: equals the QP oracle).
+  // F(x), continuous, negative inside the body (docs/design.md §4 scale: equals the QP oracle).
   double value(const Point3& x) const;
   double value_in(MixedCell c, const Point3& x) const;  // the quadric of c, anywhere
   Vec3 gradient(const Point3& x) const;
@@ -204,7 +214,7 @@ class Skin {
     return intersect_segment_from(a, b, hint);
   }
   // The same into `out` (replaced), reusing its storage: for callers that walk many short
-  // segments (the mesher's restricted tests; an allocation per walk was 1% of a run).
+  // segments (the mesher's restricted tests), which would otherwise allocate once per walk.
   void intersect_segment(const Point3& a, const Point3& b, MixedCell hint,
                          std::vector<Crossing>& out) const;
   // Crossings of the ray origin + t direction, t >= 0 (at most max_crossings of them).
@@ -243,16 +253,8 @@ class Skin {
   SkinStats stats() const;
   const SkinBuildTimes& build_times() const { return times_; }
 
-  struct Impl;
-
  private:
-  struct LineWalk;
-  friend struct LineWalk;
-  template <class F>
-  void for_each_plane(MixedCell c, F&& fn) const;
-  // The half-spaces of c, computed, and from the per-thread cache (valid until the next call).
-  void compute_planes(MixedCell c, std::vector<CellPlane>& out) const;
-  std::span<const CellPlane> cached_planes(MixedCell c) const;
+  struct Impl;  // the mixed complex and the per-thread caches (skin/src/skin_impl.hpp)
   void build_complex();
   void build_grid();
   void build_components();
