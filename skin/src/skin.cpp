@@ -11,8 +11,8 @@
 #include <stdexcept>
 
 #include "skin_impl.hpp"
-#include "tolerances.hpp"
 #include "skinmesh/kernel/predicates.hpp"
+#include "tolerances.hpp"
 
 namespace skinmesh::skin {
 
@@ -69,28 +69,29 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
   times_ = {secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4)};
 }
 
-// w_X = 0 exactly (exact sign of the orthosphere weight), or within rounding of it: |w_X| at
-// most 1e-13 of the terms it is the difference of (|z_X - z_i|^2 and w_i), where doubles
-// cannot tell a thin neck from a pinch (the cube corners at r = sqrt(1/2) in double); with z_X
-// in its cell up to the location tolerance.
+// w_X = 0 by the exact sign of the orthosphere weight of X's spheres (for a vertex w_X = -w_i,
+// exact in double), or |w_X| within rounding of zero (tolerance::kSingularRounding: weights are
+// rounded squares of radii, so tangent-in-intent balls are tangent only to 1e-16); and z_X in its
+// cell up to the location tolerance. The exact sign is asked of every cell: a float test of
+// |w_X| before it would need a bound on the error of the computed orthosphere, which thin
+// simplices do not have (the predicates' own filter decides almost every cell in double).
 void Skin::find_singular_points() {
   const auto counts = alpha_->counts();
+  const auto& b = spheres_;
   for (std::uint8_t d = 0; d < 4; ++d) {
     for (std::uint32_t i = 0; i < counts[d]; ++i) {
       const MixedCell c{d, i};
       const auto x = cell_spheres(c);
-      const auto& b = spheres_;
-      const double terms = std::max(squared_distance(centre(c), b[x[0]].p) + std::abs(b[x[0]].w),
-                                    tolerance::kSingularTermsFloor * scale_ * scale_);
-      if (!(std::abs(weight(c)) <= tolerance::kSingularFilter * terms)) continue;  // a cheap filter first
-      bool singular = std::abs(weight(c)) <= tolerance::kSingularRounding * terms;
+      const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
+                        : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
+                        : d == 2
+                            ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
+                            : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
+      bool singular = sign == Sign::kZero;
       if (!singular) {
-        const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
-                          : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
-                          : d == 2
-                              ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
-                              : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
-        singular = sign == Sign::kZero;
+        const double terms = std::max(squared_distance(centre(c), b[x[0]].p) + std::abs(b[x[0]].w),
+                                      tolerance::kSingularTermsFloor * scale_ * scale_);
+        singular = std::abs(weight(c)) <= tolerance::kSingularRounding * terms;
       }
       if (singular && margin(c, centre(c)) >= -impl_->tol) singular_.push_back(c);
     }
@@ -378,8 +379,7 @@ void Skin::Impl::for_each_plane(const Skin& skin, MixedCell c, F&& fn) const {
   }
 }
 
-void Skin::Impl::compute_planes(const Skin& skin, MixedCell c,
-                               std::vector<CellPlane>& out) const {
+void Skin::Impl::compute_planes(const Skin& skin, MixedCell c, std::vector<CellPlane>& out) const {
   const Impl& m = *this;
   const Frame& f = m.frame(skin, c);
   const auto ids = skin.cell_spheres(c);
@@ -390,8 +390,7 @@ void Skin::Impl::compute_planes(const Skin& skin, MixedCell c,
     Vec3 grads[4];
     if (c.dim == 3) {
       // Barycentric gradients of a tetrahedron from its facet normals.
-      const Point3 p[4] = {sp[ids[0]].p, sp[ids[1]].p, sp[ids[2]].p,
-                           sp[ids[3]].p};
+      const Point3 p[4] = {sp[ids[0]].p, sp[ids[1]].p, sp[ids[2]].p, sp[ids[3]].p};
       const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0], e3 = p[3] - p[0];
       const double det = dot(e1, cross(e2, e3));
       grads[1] = cross(e2, e3) / det;

@@ -139,7 +139,8 @@ struct Skin::Impl::LineWalk {
     bool out_t = outside(skin.value_in(cell, a));
     int stalls = 0;
     double nudge = tol / std::max(norm(u), tolerance::kMinLength);
-    for (std::size_t guard = 0; guard < tolerance::kMaxPieces && out.size() < max_crossings; ++guard) {
+    for (std::size_t guard = 0; guard < tolerance::kMaxPieces && out.size() < max_crossings;
+         ++guard) {
       // The cell's half-spaces come from the skin's per-thread cache (the location has just
       // asked for the first cell's): read in place, not copied.
       const Point3 xt = at(t);
@@ -290,7 +291,8 @@ std::optional<Crossing> Skin::closest_point(const Point3& x) const {
   for (int it = 0; it < tolerance::kClosestIterations; ++it) {
     const auto c = project(x, dir);
     if (!c) return best;
-    const bool done = best && squared_distance(best->point, c->point) <= tolerance::kClosestStep2 * scale() * scale();
+    const bool done = best && squared_distance(best->point, c->point) <=
+                                  tolerance::kClosestStep2 * scale() * scale();
     best = c;
     if (done) break;
     const Vec3 g = gradient_in(c->cell, c->point);

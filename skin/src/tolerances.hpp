@@ -54,8 +54,6 @@ inline constexpr double kSingularRounding = 1e-13;
 // its own centre has terms 0, and the band must not shrink to nothing there. The square of
 // 1e-13, so that the floor is below every band a real cell has.
 inline constexpr double kSingularTermsFloor = 1e-26;
-// Cells with |w_X| above kSingularFilter * terms are skipped before the exact sign is asked.
-inline constexpr double kSingularFilter = 1e-9;
 
 // --- line walks (skin_lines.cpp) ---------------------------------------------------------
 // Two opposite crossings whose parameters differ by at most kCoincident * max(1, |t|) are one

@@ -234,10 +234,13 @@ class Skin {
   // One per component and per bounded void of the dual complex (b0 + b2 of them), the outer
   // skins first in body order, then the cavities in void order.
   const std::vector<SkinComponent>& components() const { return components_; }
-  // Singular points of the skin: centres z_X of mixed cells with w_X = 0 (exactly, or to
-  // within rounding: 1e-13 of the terms it is computed from) that lie in their cell. There the
-  // patch degenerates to a double cone (two tangent balls) or a point (a zero-radius sphere), the
-  // skin is no smooth surface, and the identities of Lemma 3.2.1 and of Morse theory need not hold.
+  // Singular points of the skin: centres z_X of mixed cells with w_X = 0 that lie in their
+  // cell. w_X = 0 exactly (the kernel's exact sign for the spheres as given), or to within the
+  // rounding of radii squared (|w_X| at most 1e-13 of the terms it is computed from; the unit
+  // cube's corners at r = sqrt(1/2) are tangent only to 1e-16 in double). There the patch
+  // degenerates to a double cone (two tangent balls) or a point (a zero-radius sphere), the
+  // skin is no smooth surface, and the identities of Lemma 3.2.1 and of Morse theory need not
+  // hold.
   const std::vector<MixedCell>& singular_points() const { return singular_; }
   // The body component (Topology::component numbering) of a point with F(x) < 0, found as
   // the component of a ball containing x (kNone if x is in no ball).
