@@ -32,8 +32,8 @@ struct Skin::Impl {
     std::uint32_t cell;  // coface index (dimension + 1)
     std::uint32_t link;  // the sphere it adds
   };
-  // Arrays with an entry per simplex are in huge pages (large_array.hpp: first touch of fresh
-  // 4 kB pages was a third of the alpha complex's time).
+  // Arrays with an entry per simplex are in huge pages (large_array.hpp: the first touch of
+  // fresh 4 kB pages is costly at this size).
   template <class T>
   using Array = base::LargeVector<T>;
   struct Cofaces {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The skin surface (skin/skin.hpp) against independent oracles: the definitional QP F of
-// DESIGN.md §4 (tests/support/skin_oracle), mixed-cell membership decided from the definition
+// docs/design.md §4 (tests/support/skin_oracle), mixed-cell membership decided from the definition
 // (p in delta_X by barycentric coordinates, q in nu_X by the power distance to every sphere),
 // finite-difference curvature of F, dense sampling of F along segments.
 #include <gtest/gtest.h>

@@ -33,7 +33,8 @@ struct Query {
 std::vector<WeightedPoint> random_spheres(test::Rng& rng, int n, double box) {
   std::vector<WeightedPoint> s;
   for (int i = 0; i < n; ++i)
-    s.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, box), rng.uniform(0.3, 1.2)));
+    s.push_back(
+        WeightedPoint::from_radius(test::uniform_point(rng, 0, box), rng.uniform(0.3, 1.2)));
   return s;
 }
 
@@ -46,7 +47,9 @@ class Answers {
   void add(const Point3& p) { add(p.x), add(p.y), add(p.z); }
   void add(const Vec3& v) { add(v.x), add(v.y), add(v.z); }
   void add(MixedCell c) { add(std::uint64_t{c.dim} << 32 | c.index); }
-  void add(const Crossing& c) { add(c.t), add(c.point), add(c.cell), add(std::uint64_t{c.entering}); }
+  void add(const Crossing& c) {
+    add(c.t), add(c.point), add(c.cell), add(std::uint64_t{c.entering});
+  }
   void add(const std::vector<Crossing>& xs) {
     add(std::uint64_t{xs.size()});
     for (const Crossing& c : xs) add(c);
@@ -155,7 +158,8 @@ TEST(SkinThreads, AnswersDoNotDependOnEarlierQueries) {
   test::Rng rng;
   const Skin sk(random_spheres(rng, 120, 5.0), {0.7});
   std::vector<Query> queries;
-  for (int i = 0; i < 300; ++i) queries.push_back({test::uniform_point(rng, -1, 6), random_unit(rng)});
+  for (int i = 0; i < 300; ++i)
+    queries.push_back({test::uniform_point(rng, -1, 6), random_unit(rng)});
   std::vector<std::vector<std::uint64_t>> forward;
   for (const Query& q : queries) forward.push_back(answers(sk, q, false));
   for (std::size_t i = queries.size(); i-- > 0;)

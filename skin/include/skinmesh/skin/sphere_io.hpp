@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Reading spheres. This version reads the `.xyzr` format: one sphere per line as four numbers
+// Reading spheres from `.xyzr` files: one sphere per line as four numbers
 // `x y z r` separated by blanks, `#` starting a comment (whole line or trailing), blank lines
-// ignored. The weight of a sphere is the double r*r (DESIGN.md §3). PQR and PDB readers, radii
-// tables and the probe convention come with the molecular input (issue 4).
+// ignored. The weight of a sphere is the double r*r (docs/design.md §3). Molecules (PDB, mmCIF
+// and PQR readers, radii tables, the probe convention) are read by molecule_io.hpp.
 //
 // Hostile input never crashes and never loses data silently: every problem is an InputError
 // naming the file, the line and the offending field -- a field that is not a number, a
