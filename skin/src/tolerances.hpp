@@ -4,7 +4,8 @@
 // diagonal of the box of the balls) and line parameters relative to max(1, |t|), so no test
 // depends on the units of the input (docs/design.md §7). The decisions that must be exact are
 // not here: the triangulation and the alpha complex use the kernel's exact predicates, and a
-// singular point is decided by the exact sign of w_X (skin.cpp, find_singular_points).
+// singular point is decided by the exact sign of w_X (skin.cpp, find_singular_points), with
+// only the rounding band of radii squared below added to it.
 #pragma once
 
 #include <cstddef>
@@ -29,7 +30,8 @@ inline constexpr double kLocate = 1e-12;
 // The walk chooses the most violated half-space for kGreedySteps steps, then violated ones
 // at random (a stochastic walk, which ends with probability 1), and after kMaxSteps steps
 // examines every cell (Skin::stats() counts the walks that reach either bound). Bounds on
-// the cost of a walk, not tolerances: any values give the same cell up to kLocate.
+// the cost of a walk, not tolerances: whatever they are, the cell returned holds x up to
+// kLocate, or is the one x violates least.
 inline constexpr int kGreedySteps = 256;
 inline constexpr int kMaxSteps = 20000;
 
@@ -50,15 +52,15 @@ inline constexpr double kGridWiden = 1e-9;
 // z_X and w_X for well-shaped simplices; a genuinely thin neck or small gap is orders larger
 // (tests/skin/test_skin_components.cpp: unit balls 2.001 apart have no singular point).
 inline constexpr double kSingularRounding = 1e-13;
-// The floor of the terms, relative to scale()^2: a zero-radius sphere whose cell centre is
-// its own centre has terms 0, and the band must not shrink to nothing there. The square of
-// 1e-13, so that the floor is below every band a real cell has.
+// The floor of the terms, relative to scale()^2: a zero-radius sphere's vertex cell has terms
+// 0, and the band must not shrink to nothing there. (1e-13 scale)^2: the terms of a cell whose
+// orthosphere and spheres are 1e-13 of the input's size, far below any real cell's.
 inline constexpr double kSingularTermsFloor = 1e-26;
 
 // --- line walks (skin_lines.cpp) ---------------------------------------------------------
 // Two opposite crossings whose parameters differ by at most kCoincident * max(1, |t|) are one
 // point counted twice (a sign of F ~ 0 flipping between the cells meeting at a corner the
-// line passes, or a tangency), and cancel: ten ulps of the parameter.
+// line passes, or a tangency), and cancel: about five ulps of the parameter.
 inline constexpr double kCoincident = 1e-15;
 // The two roots of a piece with equal end signs count when they lie in the piece to within
 // kPieceEnds * max(1, |t0|) of its ends (a start point on the skin, a root on a cell face),
@@ -67,14 +69,15 @@ inline constexpr double kPieceEnds = 1e-12;
 // Polishing steps of a root on its cell's quadric (LineWalk::add), each re-expanding the
 // quadric at the estimate; a step that does not move the root ends the polishing early.
 inline constexpr int kPolishSteps = 4;
-// A walk that does not advance for kStalls consecutive pieces is at a corner of the mixed
-// complex it cannot get past in exact arithmetic's sense; it is nudged forward by
+// A walk that does not advance for kStalls consecutive pieces (pieces of zero length, the
+// cells at a corner of the mixed complex handing it on to each other) is nudged forward by
 // kLocate * scale() / |u|, the nudge growing by kNudgeGrowth each time.
 inline constexpr int kStalls = 64;
 inline constexpr double kNudgeGrowth = 4;
-// The most pieces one walk visits: 10^8, more than the mixed cells of any input that fits in
-// memory, so that only a walk that fails to advance could reach it, and then it ends instead
-// of looping.
+// The most pieces one walk visits. A line meets each mixed cell (convex) in one interval, so
+// a walk that advances visits at most as many pieces as there are cells, and 10^8 is far above
+// the cells of the inputs met (1t7i.pdb: 44,241): only a walk that fails to advance can reach
+// it, and then it ends instead of looping.
 inline constexpr std::size_t kMaxPieces = 100000000;
 
 // --- projection (skin_lines.cpp, Skin::project and Skin::closest_point) ------------------
@@ -85,7 +88,8 @@ inline constexpr double kProjectStart = 0.1;
 inline constexpr double kProjectMin = 1e-6;
 inline constexpr double kProjectGrowth = 4;
 // closest_point() stops when two successive feet are within sqrt(kClosestStep2) * scale():
-// 1e-14, the rounding of a point of the skin. At most kClosestIterations projections.
+// 1e-14 of scale(), some 50 ulps, about as well as a point of the skin is known. At most
+// kClosestIterations projections.
 inline constexpr double kClosestStep2 = 1e-28;
 inline constexpr int kClosestIterations = 100;
 
