@@ -12,6 +12,7 @@
 
 #include "skin_impl.hpp"
 #include "skinmesh/kernel/predicates.hpp"
+#include "tolerances.hpp"
 
 namespace skinmesh::skin {
 
@@ -54,10 +55,10 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
     box_max_ = {std::max(box_max_.x, b.p.x + r), std::max(box_max_.y, b.p.y + r),
                 std::max(box_max_.z, b.p.z + r)};
   }
-  scale_ = spheres_.empty() ? 1 : std::max(norm(box_max_ - box_min_), 1e-300);
+  scale_ = spheres_.empty() ? 1 : std::max(norm(box_max_ - box_min_), tolerance::kMinLength);
 
   impl_ = std::make_unique<Impl>();
-  impl_->tol = 1e-12 * scale_;
+  impl_->tol = tolerance::kLocate * scale_;
   const auto t2 = clock::now();
   build_complex();
   build_grid();
@@ -68,28 +69,29 @@ Skin::Skin(std::span<const WeightedPoint> spheres, SkinOptions options)
   times_ = {secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4)};
 }
 
-// w_X = 0 exactly (exact sign of the orthosphere weight), or within rounding of it: |w_X| at
-// most 1e-13 of the terms it is the difference of (|z_X - z_i|^2 and w_i), where doubles
-// cannot tell a thin neck from a pinch (the cube corners at r = sqrt(1/2) in double); with z_X
-// in its cell up to the location tolerance.
+// w_X = 0 by the exact sign of the orthosphere weight of X's spheres (for a vertex w_X = -w_i,
+// exact in double), or |w_X| within rounding of zero (tolerance::kSingularRounding: weights are
+// rounded squares of radii, so tangent-in-intent balls are tangent only to 1e-16); and z_X in its
+// cell up to the location tolerance. The exact sign is asked of every cell: a float test of
+// |w_X| before it would need a bound on the error of the computed orthosphere, which thin
+// simplices do not have (the predicates' own filter decides almost every cell in double).
 void Skin::find_singular_points() {
   const auto counts = alpha_->counts();
+  const auto& b = spheres_;
   for (std::uint8_t d = 0; d < 4; ++d) {
     for (std::uint32_t i = 0; i < counts[d]; ++i) {
       const MixedCell c{d, i};
       const auto x = cell_spheres(c);
-      const auto& b = spheres_;
-      const double terms = std::max(squared_distance(centre(c), b[x[0]].p) + std::abs(b[x[0]].w),
-                                    1e-26 * scale_ * scale_);
-      if (!(std::abs(weight(c)) <= 1e-9 * terms)) continue;  // a cheap filter first
-      bool singular = std::abs(weight(c)) <= 1e-13 * terms;
+      const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
+                        : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
+                        : d == 2
+                            ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
+                            : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
+      bool singular = sign == Sign::kZero;
       if (!singular) {
-        const Sign sign = d == 0   ? (b[x[0]].w == 0 ? Sign::kZero : Sign::kPositive)
-                          : d == 1 ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]])
-                          : d == 2
-                              ? kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]])
-                              : kernel::orthosphere_weight_sign(b[x[0]], b[x[1]], b[x[2]], b[x[3]]);
-        singular = sign == Sign::kZero;
+        const double terms = std::max(squared_distance(centre(c), b[x[0]].p) + std::abs(b[x[0]].w),
+                                      tolerance::kSingularTermsFloor * scale_ * scale_);
+        singular = std::abs(weight(c)) <= tolerance::kSingularRounding * terms;
       }
       if (singular && margin(c, centre(c)) >= -impl_->tol) singular_.push_back(c);
     }
@@ -218,8 +220,8 @@ void Skin::build_grid() {
       std::clamp(static_cast<int>(std::cbrt(static_cast<double>(verts.size()) / 2.0)), 1, 256);
   m.grid_n = g;
   m.grid_lo = lo;
-  const double ext = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-300});
-  m.grid_inv_h = g / (ext * (1 + 1e-9));
+  const double ext = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, tolerance::kMinLength});
+  m.grid_inv_h = g / (ext * (1 + tolerance::kGridWiden));
   const std::size_t cells =
       static_cast<std::size_t>(g) * static_cast<std::size_t>(g) * static_cast<std::size_t>(g);
   m.grid.assign(cells, kNone);
@@ -275,9 +277,8 @@ MixedCell Skin::vertex_cell(std::uint32_t sphere) const {
   return v == kNone ? MixedCell{} : MixedCell{0, v};
 }
 
-// A reference into the per-thread cache: valid until the next frame() of another cell (a
-// copy cost as much as the patch's value).
-const Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
+// A reference into the per-thread cache, not a copy (a copy cost as much as the patch's value).
+const Skin::Impl::Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
   struct Cached {
     std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
     MixedCell cell;
@@ -292,7 +293,7 @@ const Frame& Skin::Impl::frame(const Skin& skin, MixedCell c) const {
   return last.frame;
 }
 
-Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
+Skin::Impl::Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
   Frame f;
   f.dim = c.dim;
   const auto ids = skin.cell_spheres(c);
@@ -326,7 +327,7 @@ Frame Skin::Impl::build_frame(const Skin& skin, MixedCell c) const {
   return f;
 }
 
-Vec3 Frame::delta_part(Vec3 v) const {
+Vec3 Skin::Impl::Frame::delta_part(Vec3 v) const {
   if (dim == 0) return {};
   if (dim == 3) return v;
   Vec3 r{};
@@ -335,7 +336,7 @@ Vec3 Frame::delta_part(Vec3 v) const {
 }
 
 PatchQuadric Skin::quadric(MixedCell c) const {
-  const Frame& f = impl_->frame(*this, c);
+  const Impl::Frame& f = impl_->frame(*this, c);
   PatchQuadric q;
   q.centre = f.z;
   q.weight = f.w;
@@ -351,11 +352,9 @@ PatchQuadric Skin::quadric(MixedCell c) const {
 
 Vec3 Skin::delta_part(MixedCell c, Vec3 v) const { return impl_->frame(*this, c).delta_part(v); }
 
-// The half-spaces of mu_X, facets first. Those of the last cells asked for are kept per
-// thread (a small direct-mapped cache): the walks of the mesher start again and again in the
-// few cells around a new sample, and computing them was a sixth of its run. The span is valid
-// until the next call on this thread.
-std::span<const CellPlane> Skin::cached_planes(MixedCell c) const {
+// The half-spaces of the last cells asked for are kept per thread (a small direct-mapped
+// cache): the walks of the mesher start again and again in the few cells around a new sample.
+std::span<const CellPlane> Skin::Impl::planes(const Skin& skin, MixedCell c) const {
   struct Slot {
     std::uint64_t skin = 0;  // Impl::id; 0 is no Skin's
     MixedCell cell;
@@ -364,35 +363,34 @@ std::span<const CellPlane> Skin::cached_planes(MixedCell c) const {
   static constexpr std::size_t kSlots = 256;
   thread_local std::array<Slot, kSlots> cache;
   Slot& slot = cache[(c.index * 4u + c.dim) % kSlots];
-  if (slot.skin != impl_->id || !(slot.cell == c)) {
+  if (slot.skin != id || !(slot.cell == c)) {
     slot.planes.clear();
-    compute_planes(c, slot.planes);
+    compute_planes(skin, c, slot.planes);
     slot.cell = c;
-    slot.skin = impl_->id;
+    slot.skin = id;
   }
   return slot.planes;
 }
 
-// Calls f(plane) for each half-space of mu_X, facets first, until f returns false.
 template <class F>
-void Skin::for_each_plane(MixedCell c, F&& fn) const {
-  for (const CellPlane& p : cached_planes(c)) {
+void Skin::Impl::for_each_plane(const Skin& skin, MixedCell c, F&& fn) const {
+  for (const CellPlane& p : planes(skin, c)) {
     if (!fn(p)) return;
   }
 }
 
-void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
-  const Impl& m = *impl_;
-  const Frame& f = m.frame(*this, c);
-  const auto ids = cell_spheres(c);
-  const double s = s_;
+void Skin::Impl::compute_planes(const Skin& skin, MixedCell c, std::vector<CellPlane>& out) const {
+  const Impl& m = *this;
+  const Frame& f = m.frame(skin, c);
+  const auto ids = skin.cell_spheres(c);
+  const auto& sp = skin.spheres_;
+  const double s = skin.s_;
   // Facets of delta_X: lambda_k(p) >= 0 with p = z + P_delta(x - z)/(1-s).
   if (c.dim >= 1) {
     Vec3 grads[4];
     if (c.dim == 3) {
       // Barycentric gradients of a tetrahedron from its facet normals.
-      const Point3 p[4] = {spheres_[ids[0]].p, spheres_[ids[1]].p, spheres_[ids[2]].p,
-                           spheres_[ids[3]].p};
+      const Point3 p[4] = {sp[ids[0]].p, sp[ids[1]].p, sp[ids[2]].p, sp[ids[3]].p};
       const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0], e3 = p[3] - p[0];
       const double det = dot(e1, cross(e2, e3));
       grads[1] = cross(e2, e3) / det;
@@ -418,9 +416,9 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
   // Link vertices: pi_j(q) - pi_i(q) >= 0 with q = z + P_nu(x - z)/s.
   if (c.dim <= 2) {
     const Impl::Cofaces& cf = m.cofaces[c.dim];
-    const WeightedPoint& bi = spheres_[ids[0]];
+    const WeightedPoint& bi = sp[ids[0]];
     for (std::uint32_t k = cf.offset[c.index]; k < cf.offset[c.index + 1]; ++k) {
-      const WeightedPoint& bj = spheres_[cf.entry[k].link];
+      const WeightedPoint& bj = sp[cf.entry[k].link];
       const Vec3 dij = bi.p - bj.p;
       const Vec3 u = dij - f.delta_part(dij);
       const double len = norm(u);
@@ -434,7 +432,7 @@ void Skin::compute_planes(MixedCell c, std::vector<CellPlane>& out) const {
 
 void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
   out.clear();
-  for_each_plane(c, [&](const CellPlane& p) {
+  impl_->for_each_plane(*this, c, [&](const CellPlane& p) {
     out.push_back(p);
     return true;
   });
@@ -442,7 +440,7 @@ void Skin::planes(MixedCell c, std::vector<CellPlane>& out) const {
 
 double Skin::margin(MixedCell c, const Point3& x, double floor) const {
   double best = kInf;
-  for_each_plane(c, [&](const CellPlane& p) {
+  impl_->for_each_plane(*this, c, [&](const CellPlane& p) {
     best = std::min(best, dot(p.n, x - Point3{}) + p.c);
     return best >= floor;
   });
@@ -471,14 +469,12 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
   const bool usable = hint.valid() && hint.dim < 4 && hint.index < alpha_->counts()[hint.dim];
   MixedCell cur = usable ? hint : MixedCell{0, m.grid[m.bucket(x)]};
   std::uint64_t rng = 0x9e3779b97f4a7c15ull;
-  constexpr int kGreedySteps = 256;
-  constexpr int kMaxSteps = 20000;
-  for (int step = 0; step < kMaxSteps; ++step) {
+  for (int step = 0; step < tolerance::kMaxSteps; ++step) {
     double worst = -m.tol;
     MixedCell pick;
     std::size_t violated = 0;
-    const bool greedy = step < kGreedySteps;
-    for_each_plane(cur, [&](const CellPlane& p) {
+    const bool greedy = step < tolerance::kGreedySteps;
+    m.for_each_plane(*this, cur, [&](const CellPlane& p) {
       const double v = dot(p.n, x - Point3{}) + p.c;
       if (v < -m.tol) {
         ++violated;
@@ -501,7 +497,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
       m.n_steps.fetch_add(static_cast<std::size_t>(step), std::memory_order_relaxed);
       return cur;
     }
-    if (step == kGreedySteps) m.n_stochastic.fetch_add(1, std::memory_order_relaxed);
+    if (step == tolerance::kGreedySteps) m.n_stochastic.fetch_add(1, std::memory_order_relaxed);
     cur = pick;
   }
   // Fall back to every cell: the one x violates least.
@@ -527,7 +523,7 @@ MixedCell Skin::locate(const Point3& x, MixedCell hint) const {
 // The quadric of c at x and its gradient: with r = x - z_X split into its delta and nu parts,
 // Q = |r_nu|^2 - s/(1-s) |r_delta|^2 + s w_X and grad Q = 2 r_nu - 2s/(1-s) r_delta.
 double Skin::value_gradient_in(MixedCell c, const Point3& x, Vec3* gradient) const {
-  const Frame& f = impl_->frame(*this, c);
+  const Impl::Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   const Vec3 rd = f.delta_part(r);
   const Vec3 rn = r - rd;
@@ -564,7 +560,7 @@ Vec3 Skin::normal(const Point3& x) const {
 }
 
 double Skin::local_length_scale_in(MixedCell c, const Point3& x) const {
-  const Frame& f = impl_->frame(*this, c);
+  const Impl::Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;
   if (s_ == 0.5 || c.dim == 0 || c.dim == 3) return norm(r);
   // The level set of Q through x: its shape operator is the Hessian 2A restricted to the
