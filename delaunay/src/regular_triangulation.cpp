@@ -429,8 +429,8 @@ void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint
 void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& seed,
                                   WeightChange* record) {
   // The region's cells carry Tds3::kTraversalIn, the cells tested and left kTraversalOut
-  // (in the cells' live byte: an epoch array indexed by cell was 4 bytes a cell and a cache
-  // miss a test); the out marks are cleared before the cone, which kills the region.
+  // (in the cells' live byte, read anyway: no array indexed by cell); the out marks are cleared
+  // before the cone, which kills the region.
   constexpr unsigned char in = Tds3::kTraversalIn, out = Tds3::kTraversalOut;
   boundary_.clear();
   touched_.clear();
@@ -440,7 +440,7 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
   // Without weights a vertex is hidden only by a sphere at its centre, which lies in the
   // closure of the located cell only as one of its corners (every cell holding a vertex's
   // point has the vertex): when no corner of the seed is q, no vertex can lose its cells, and
-  // the region's vertices need not be looked at again after the cone (2% of an insertion).
+  // the region's vertices need not be looked at again after the cone.
   bool may_hide = !all_weights_zero_ || seed.size() != 1;
   if (!may_hide) {
     const Point3& x = spheres_[q].p;

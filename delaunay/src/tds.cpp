@@ -242,8 +242,8 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
   // with y = v_j. In a cell with vertices a, b, x and y, leave through the facet opposite y
   // (it holds a, b and x). The cell across is either a region cell (go on there, with x as the
   // new y) or the new cell made on that facet, whose facet through p, a and b is opposite x.
-  // Most turns take one or two steps (the hash table over the boundary edges that this
-  // replaces was a quarter of an insertion's time, perf on random points).
+  // Most turns take one or two steps: no hash table over the boundary edges (docs/performance.md,
+  // "Triangulation").
   for (std::size_t k = 0; k < facets.size(); ++k) {
     const CellId c = created[k];
     const int i = facets[k].index;

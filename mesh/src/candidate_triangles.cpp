@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 
+#include "skinmesh/mesh/sample_tolerances.hpp"
+
 namespace skinmesh::mesh::detail {
 
 namespace d = skinmesh::delaunay;
@@ -102,7 +104,7 @@ void CandidateTriangles::mark_star(std::uint32_t v, bool after_insert) {
       ++tests_;
       const double rho = std::min({sv.rho, s[j]->rho, s[k]->rho});
       if (has_long_edge(dv[j], dv[k], squared_distance(s[j]->p, s[k]->p),
-                        par_.small * rho * (1 + 1e-6)))
+                        par_.small * rho * (1 + tolerance::kLongEdgePreCheck)))
         continue;
       const SampleTriangle t = sorted_triangle(v, id[j], id[k]);
       skin::Crossing z;

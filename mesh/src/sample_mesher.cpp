@@ -19,6 +19,7 @@
 #include "skinmesh/mesh/mesh_assembly.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/restricted_delaunay.hpp"
+#include "skinmesh/mesh/sample_tolerances.hpp"
 #include "skinmesh/mesh/sample_triangulation.hpp"
 #include "skinmesh/mesh/samples.hpp"
 
@@ -57,7 +58,7 @@ std::size_t close_gaps(detail::SamplePlacement& placement, detail::CandidateTria
                        SampleStats& stats) {
   std::size_t rounds = 0;
   std::vector<SampleTriangle> destroyed;
-  for (; !gaps.empty() && rounds < 32; ++rounds) {
+  for (; !gaps.empty() && rounds < tolerance::kMaxGapRounds; ++rounds) {
     const auto first = static_cast<std::uint32_t>(samples.size());
     destroyed.clear();
     candidates.start_log(&destroyed, first);

@@ -8,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "skinmesh/mesh/sample_tolerances.hpp"
+
 namespace skinmesh::mesh::detail {
 
 namespace d = skinmesh::delaunay;
@@ -30,8 +32,8 @@ double grid_cell(const skin::Skin& sk, double gamma) {
     std::nth_element(w.begin(), mid, w.end());
     r = *mid;
   }
-  r = std::sqrt(std::max(r, 1e-300) * sk.shrink());
-  return std::max(2 * gamma * r / (1 - gamma), 1e-9 * sk.scale());
+  r = std::sqrt(std::max(r, tolerance::kGridWeightFloor) * sk.shrink());
+  return std::max(2 * gamma * r / (1 - gamma), tolerance::kGridCellFloor * sk.scale());
 }
 
 }  // namespace
@@ -78,7 +80,7 @@ std::uint32_t SamplePlacement::nearest(const Point3& x, std::uint32_t start) con
 // examined (a hash grid).
 bool SamplePlacement::ball_free(const Point3& v, double rho_v, double slack) const {
   const double g = par_.gamma;
-  const double reach = g * rho_v / (1 - g) * (1 + 1e-9);
+  const double reach = g * rho_v / (1 - g) * (1 + tolerance::kBallReach);
   bool free = true;
   const double own = slack * g * rho_v;
   const std::vector<SampleSite>& sites = samples_.sites;

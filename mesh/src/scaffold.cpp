@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "skinmesh/mesh/sample_tolerances.hpp"
 #include "skinmesh/mesh/sample_grid.hpp"
 
 namespace skinmesh::mesh::detail {
@@ -122,7 +123,7 @@ std::vector<Point3> outer_scaffold(std::span<const WeightedPoint> spheres, doubl
         if (budget == 0) return free = false;
         --budget;
         const double rj = std::sqrt(std::max(spheres[j].w, 0.0));
-        free = squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - 1e-12);
+        free = squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - tolerance::kScaffoldClearance);
         return free;
       });
       if (budget == 0) return out;

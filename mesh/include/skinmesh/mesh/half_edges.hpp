@@ -22,8 +22,8 @@ struct HalfEdge {
 // The 3F half-edges (sides a -> b of each triangle abc), sorted by (lo, hi, triangle), so that
 // the half-edges of one edge are adjacent. Linear apart from sorting each vertex's few edges: a
 // counting sort on lo (vertex ids are dense), written in triangle order so that each bucket is
-// already by triangle, then each bucket by (hi, triangle). A comparison sort of all half-edges
-// cost 5% of a mesher run.
+// already by triangle, then each bucket by (hi, triangle), instead of a comparison sort of all
+// of them (docs/performance.md, "Surface mesher").
 std::vector<HalfEdge> sorted_half_edges(std::span<const std::array<std::uint32_t, 3>> triangles,
                                         std::size_t vertex_count);
 

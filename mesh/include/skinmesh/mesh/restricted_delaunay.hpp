@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "skinmesh/mesh/sample_tolerances.hpp"
 #include "skinmesh/mesh/sample_triangulation.hpp"
 #include "skinmesh/mesh/samples.hpp"
 #include "skinmesh/skin/skin.hpp"
@@ -34,9 +35,9 @@ class CandidateTriangles;  // the sample mesher's (mesh/src/candidate_triangles.
 
 // The long-edge shortcut (Algorithm 4.3): a triangle's circumradius is at least half its
 // longest edge, so one with a squared edge length above (2 limit)^2 has no circumradius below
-// limit (with a relative margin of 1e-9 for the rounding of the lengths).
+// limit (with the relative margin tolerance::kLongEdge for the rounding of the lengths).
 inline bool has_long_edge(double ab2, double bc2, double ac2, double limit) {
-  const double l2 = 4 * limit * limit * (1 + 1e-9);
+  const double l2 = 4 * limit * limit * (1 + tolerance::kLongEdge);
   return ab2 > l2 || bc2 > l2 || ac2 > l2;
 }
 
