@@ -1,9 +1,13 @@
 # SPDX-License-Identifier: MIT
-# One Google Benchmark program per bench_*.cpp, linked with every module.
-file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
-foreach(source ${bench_sources})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+# One Google Benchmark program per source, linked with every module.
+foreach(name
+    bench_alpha
+    bench_mesh
+    bench_predicates
+    bench_skin
+    bench_spatial_sort
+    bench_triangulation)
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE skinmesh::mesh skinmesh::morse skinmesh::skin
                                         skinmesh::delaunay skinmesh::kernel
                                         benchmark::benchmark skinmesh::options)

@@ -1,7 +1,11 @@
 # SPDX-License-Identifier: MIT
 # skinmesh_skin: the skin surface of a set of spheres, and reading spheres from files.
-file(GLOB skin_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(skinmesh_skin STATIC ${skin_sources})
+add_library(skinmesh_skin STATIC
+  src/molecule_io.cpp
+  src/skin.cpp
+  src/skin_components.cpp
+  src/skin_lines.cpp
+  src/sphere_io.cpp)
 add_library(skinmesh::skin ALIAS skinmesh_skin)
 target_include_directories(skinmesh_skin
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -22,17 +22,34 @@ function(skinmesh_add_test_suite name)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
-file(GLOB base_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/base/*.cpp)
-skinmesh_add_test_suite(test_base ${base_tests})
+skinmesh_add_test_suite(test_base
+  base/test_atomic_file.cpp
+  base/test_flat_map.cpp
+  base/test_large_array.cpp
+  base/test_pod_vector.cpp
+  base/test_text_fields.cpp
+  base/test_union_find.cpp)
 target_link_libraries(test_base PRIVATE skinmesh::base)
 
 # Kernel: tests may include the kernel's private headers (expansion arithmetic, polynomials).
-file(GLOB kernel_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/*.cpp)
-skinmesh_add_test_suite(test_kernel ${kernel_tests})
+skinmesh_add_test_suite(test_kernel
+  kernel/test_constructions.cpp
+  kernel/test_expansion.cpp
+  kernel/test_lifted_expansion.cpp
+  kernel/test_perturbation.cpp
+  kernel/test_predicates.cpp
+  kernel/test_stages.cpp
+  kernel/test_triangle_intersection.cpp)
 target_include_directories(test_kernel PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
 
-file(GLOB delaunay_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/delaunay/*.cpp)
-skinmesh_add_test_suite(test_delaunay ${delaunay_tests})
+skinmesh_add_test_suite(test_delaunay
+  delaunay/test_alpha_complex.cpp
+  delaunay/test_alpha_oracles.cpp
+  delaunay/test_brute_force_oracle.cpp
+  delaunay/test_facet_marks.cpp
+  delaunay/test_regular_triangulation.cpp
+  delaunay/test_spatial_sort.cpp
+  delaunay/test_tds.cpp)
 target_link_libraries(test_delaunay PRIVATE skinmesh::delaunay)
 
 # The tools, run as a user runs them.
@@ -41,21 +58,34 @@ add_test(NAME tools.skin_delaunay
 add_test(NAME tools.skin_alpha
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_alpha.sh $<TARGET_FILE:skin-alpha>)
 
-file(GLOB skin_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/skin/*.cpp)
-skinmesh_add_test_suite(test_skin ${skin_tests})
+skinmesh_add_test_suite(test_skin
+  skin/test_molecule_alpha.cpp
+  skin/test_molecule_cif.cpp
+  skin/test_molecule_io.cpp
+  skin/test_skin_components.cpp
+  skin/test_skin_oracle.cpp
+  skin/test_skin_surface.cpp
+  skin/test_skin_threads.cpp
+  skin/test_sphere_io.cpp)
 target_link_libraries(test_skin PRIVATE skinmesh::skin skinmesh::delaunay)
 # Real molecules beside the checkout (../shared/data), used when present.
 target_compile_definitions(test_skin PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-file(GLOB morse_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/morse/*.cpp)
-skinmesh_add_test_suite(test_morse ${morse_tests})
+skinmesh_add_test_suite(test_morse
+  morse/test_critical_points.cpp)
 target_link_libraries(test_morse PRIVATE skinmesh::morse skinmesh::skin)
 target_compile_definitions(test_morse PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME tools.skin_info
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_info.sh $<TARGET_FILE:skin-info>)
 
-file(GLOB mesh_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp)
-skinmesh_add_test_suite(test_mesh ${mesh_tests})
+skinmesh_add_test_suite(test_mesh
+  mesh/test_determinism.cpp
+  mesh/test_incidence_lists.cpp
+  mesh/test_mesh_io.cpp
+  mesh/test_mesh_quality.cpp
+  mesh/test_sample_mesher.cpp
+  mesh/test_sample_mesher_inputs.cpp
+  mesh/test_surface_mesh.cpp)
 target_link_libraries(test_mesh PRIVATE skinmesh::mesh)
 target_compile_definitions(test_mesh PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME tools.skin_mesh

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "skinmesh/base/atomic_file.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
@@ -24,38 +25,9 @@ using skinmesh::base::AtomicWriteError;
 using skinmesh::base::write_file_atomically;
 using skinmesh::base::write_files_atomically;
 
-// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("skinmesh_atomic_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
+using skinmesh::test::TempDir;
 
- private:
-  fs::path path_;
-};
-
-std::string contents(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string contents(const std::string& path) { return skinmesh::test::file_bytes(path); }
 
 TEST(AtomicFile, WritesAndReplaces) {
   TempDir dir;
