@@ -88,15 +88,21 @@ inline std::string parse_double(std::string_view t, double& x) {
   return {};
 }
 
-inline std::string parse_signed(std::string_view t, long long& x) {
-  switch (base::parse_integer(base::strip_plus(t), x)) {
+// The message for an integer field that did not parse (empty when it did); `kind` names what
+// was expected ("an integer", "a non-negative integer").
+inline std::string integer_problem(ParseStatus status, std::string_view t, const char* kind) {
+  switch (status) {
     case ParseStatus::kOk:
       return {};
     case ParseStatus::kOutOfRange:
       return "integer out of range: '" + shown(t) + "'";
     default:
-      return "not an integer: '" + shown(t) + "'";
+      return std::string("not ") + kind + ": '" + shown(t) + "'";
   }
+}
+
+inline std::string parse_signed(std::string_view t, long long& x) {
+  return integer_problem(base::parse_integer(base::strip_plus(t), x), t, "an integer");
 }
 
 inline std::string parse_count(std::string_view t, unsigned long long& x) {
@@ -105,14 +111,7 @@ inline std::string parse_count(std::string_view t, unsigned long long& x) {
     if (parse_signed(t, v).empty()) return "negative count " + shown(t);
     return "not a non-negative integer: '" + shown(t) + "'";
   }
-  switch (base::parse_integer(base::strip_plus(t), x)) {
-    case ParseStatus::kOk:
-      return {};
-    case ParseStatus::kOutOfRange:
-      return "integer out of range: '" + shown(t) + "'";
-    default:
-      return "not a non-negative integer: '" + shown(t) + "'";
-  }
+  return integer_problem(base::parse_integer(base::strip_plus(t), x), t, "a non-negative integer");
 }
 
 inline constexpr unsigned long long kMaxVertices = std::numeric_limits<std::uint32_t>::max();
