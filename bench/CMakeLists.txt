@@ -11,6 +11,4 @@ foreach(name
   target_link_libraries(${name} PRIVATE skinmesh::mesh skinmesh::morse skinmesh::skin
                                         skinmesh::delaunay skinmesh::kernel
                                         benchmark::benchmark skinmesh::options)
-  # Where to look for the extra molecules in a data folder beside the checkout (when present).
-  target_compile_definitions(${name} PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "molecules.hpp"
 #include "random_spheres.hpp"
 #include "skinmesh/delaunay/alpha_complex.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
@@ -74,14 +75,13 @@ BENCHMARK(BM_betti_curve_random)->Arg(100000)->Unit(benchmark::kMillisecond)->It
 }  // namespace
 
 // Molecules: the thesis's radius convention sqrt(2) (r_vdw + 1.4), Bondi radii, from
-// the data folder beside the checkout and from Debian's pymol-data, when present.
+// Debian's pymol-data and every .pdb/.pqr of the directory SKINMESH_MOLECULES (molecules.hpp).
 int main(int argc, char** argv) {
   std::vector<std::filesystem::path> files;
-  const std::filesystem::path shared =
-      std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
+  const std::filesystem::path extra = skinmesh::bench::molecule_dir();
   std::error_code ec;
-  if (std::filesystem::is_directory(shared, ec)) {
-    for (const auto& e : std::filesystem::directory_iterator(shared, ec)) {
+  if (!extra.empty() && std::filesystem::is_directory(extra, ec)) {
+    for (const auto& e : std::filesystem::directory_iterator(extra, ec)) {
       const auto ext = e.path().extension().string();
       if (ext == ".pdb" || ext == ".pqr") files.push_back(e.path());
     }

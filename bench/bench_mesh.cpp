@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "molecules.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
@@ -57,12 +58,11 @@ void mesh_molecule(benchmark::State& state, const std::string& path, Scaffold sc
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path shared =
-      std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
+  // pymol-data's, then those of SKINMESH_MOLECULES (molecules.hpp).
   std::vector<std::filesystem::path> files = {"/usr/share/pymol/data/demo/pept.pdb",
                                               "/usr/share/pymol/data/tut/1hpv.pdb"};
-  for (const char* name : {"1crn.pdb", "1t7i.pdb", "1hsi.pdb", "1iye.pdb"})
-    files.push_back(shared / name);
+  for (const auto& f : skinmesh::bench::extra_molecules({"1crn.pdb", "1t7i.pdb", "1hsi.pdb", "1iye.pdb"}))
+    files.push_back(f);
   std::error_code ec;
   for (const auto& f : files) {
     if (!std::filesystem::exists(f, ec)) continue;

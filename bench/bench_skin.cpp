@@ -35,6 +35,7 @@
 #include <utility>
 #include <vector>
 
+#include "molecules.hpp"
 #include "random_spheres.hpp"
 #include "skinmesh/delaunay/spatial_sort.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
@@ -171,14 +172,12 @@ std::unique_ptr<Scene> make_scene(std::string name, const std::vector<WeightedPo
   return scene;
 }
 
-std::filesystem::path source_dir() { return std::filesystem::path(SKINMESH_SOURCE_DIR); }
-
 const Scene& molecule_scene() {
   static const std::unique_ptr<Scene> scene = [] {
     std::error_code ec;
-    for (const std::filesystem::path& f :
-         {source_dir() / ".." / "shared" / "data" / "pdb" / "1t7i.pdb",
-          std::filesystem::path("/usr/share/pymol/data/tut/1hpv.pdb")}) {
+    std::vector<std::filesystem::path> files = skinmesh::bench::extra_molecules({"1t7i.pdb"});
+    files.emplace_back("/usr/share/pymol/data/tut/1hpv.pdb");
+    for (const std::filesystem::path& f : files) {
       if (!std::filesystem::exists(f, ec)) continue;
       try {
         return make_scene(f.filename().string(), sk::read_spheres_file(f.string(), {}));
@@ -327,12 +326,12 @@ void register_queries(const std::string& scene_name, const Scene& (*scene)()) {
 }  // namespace
 
 // Molecules for the build: the thesis's radius convention sqrt(2) (r_vdw + 1.4), Bondi radii,
-// from Debian's pymol-data and from the data folder beside the checkout, when present.
+// from Debian's pymol-data and from the directory SKINMESH_MOLECULES (molecules.hpp).
 int main(int argc, char** argv) {
-  const std::filesystem::path shared = source_dir() / ".." / "shared" / "data" / "pdb";
-  std::vector<std::filesystem::path> files = {
-      "/usr/share/pymol/data/tut/1hpv.pdb", "/usr/share/pymol/data/demo/1tii.pdb",
-      shared / "1t7i.pdb", shared / "1iye.pdb", shared / "1aon.pdb"};
+  std::vector<std::filesystem::path> files = {"/usr/share/pymol/data/tut/1hpv.pdb",
+                                              "/usr/share/pymol/data/demo/1tii.pdb"};
+  for (const auto& f : skinmesh::bench::extra_molecules({"1t7i.pdb", "1iye.pdb", "1aon.pdb"}))
+    files.push_back(f);
   std::error_code ec;
   for (const auto& f : files) {
     if (!std::filesystem::exists(f, ec)) continue;
