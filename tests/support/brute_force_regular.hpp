@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A brute-force regular triangulation, the oracle for the incremental one on small inputs
-// (issue 3: "for n <= 30 the set of cells equals a brute-force enumeration of all 4-subsets
-// whose orthosphere is empty under the same perturbed predicate").
+// (the triangulation's acceptance: for n <= 30 the set of cells equals a brute-force enumeration
+// of all 4-subsets whose orthosphere is empty under the same perturbed predicate).
 //
 // A 4-subset {a, b, c, d} with non-coplanar centres is a cell of the regular triangulation of
 // the perturbed weights iff no other sphere q is closer than orthogonal to its orthosphere:
