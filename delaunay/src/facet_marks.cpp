@@ -20,7 +20,7 @@ void FacetMarks::cells_dying(const Tds3& tds, std::span<const CellId> dying) {
   for (const CellId c : dying) bits_[c.value] |= kScratch;
   const bool all = report_ == Report::kAll;
   for (const CellId c : dying) {
-    const unsigned m = bits_[c.value] & 15u;
+    const unsigned m = static_cast<unsigned>(bits_[c.value]) & 15u;
     if (m == 0 && !all) continue;
     for (int i = 0; i < 4; ++i) {
       const bool on = ((m >> i) & 1u) != 0;

@@ -8,8 +8,8 @@
 //
 // A candidate is a marked facet of the triangulation (delaunay::FacetMarks, which follows the
 // triangulation through its observer door and reports the marked triangles each insertion
-// destroyed and the cells it made). Per sample, the candidates at it are kept in incidence lists (the
-// front reads them, at()), the first sample's entry in its witness's orientation.
+// destroyed and the cells it made). Per sample, the candidates at it are kept in incidence lists
+// (the front reads them, at()), the first sample's entry in its witness's orientation.
 #pragma once
 
 #include <cstddef>

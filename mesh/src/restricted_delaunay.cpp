@@ -37,8 +37,7 @@ bool RestrictedDelaunay::restricted(d::CellId c, int i, const SampleTriangle& t,
   // The edge lies on the line through o along the triangle's normal; it is clipped to that
   // stretch first, so that the walk is short and starts next to the samples.
   if (!(R <= reach)) return false;  // every point z of the Voronoi edge has |z - a| >= R
-  const double half =
-      near_o ? par_.narrow * rho : std::sqrt(std::max(0.0, reach * reach - R * R));
+  const double half = near_o ? par_.narrow * rho : std::sqrt(std::max(0.0, reach * reach - R * R));
   Vec3 nt = cross(b - a, cc - a);
   nt = nt / norm(nt);
   const d::RegularTriangulation& dt = tri_.dt;
@@ -249,9 +248,10 @@ void RestrictedDelaunay::update(std::uint32_t first, std::vector<SampleTriangle>
 }
 
 void RestrictedDelaunay::sort(std::vector<RestrictedTriangle>& found) {
-  std::sort(found.begin(), found.end(), [](const RestrictedTriangle& x, const RestrictedTriangle& y) {
-    return std::tie(x.t[0], x.t[1], x.t[2]) < std::tie(y.t[0], y.t[1], y.t[2]);
-  });
+  std::sort(found.begin(), found.end(),
+            [](const RestrictedTriangle& x, const RestrictedTriangle& y) {
+              return std::tie(x.t[0], x.t[1], x.t[2]) < std::tie(y.t[0], y.t[1], y.t[2]);
+            });
 }
 
 }  // namespace skinmesh::mesh

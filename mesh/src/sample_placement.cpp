@@ -40,8 +40,8 @@ double grid_cell(const skin::Skin& sk, double gamma) {
 
 SamplePlacement::SamplePlacement(const skin::Skin& skin, const SamplingParameters& parameters,
                                  bool progress, SampleSet& samples,
-                                 SampleTriangulation& triangulation,
-                                 CandidateTriangles& candidates, FrontEdges& front)
+                                 SampleTriangulation& triangulation, CandidateTriangles& candidates,
+                                 FrontEdges& front)
     : sk_(skin),
       par_(parameters),
       samples_(samples),

@@ -58,7 +58,7 @@ class SamplePlacement {
   SampleTriangulation& tri_;
   CandidateTriangles& candidates_;
   FrontEdges& front_;
-  SampleGrid grid_;                  // the samples, for ball_free()
+  SampleGrid grid_;                   // the samples, for ball_free()
   std::vector<SampleTriangle> tris_;  // process()'s candidates at the edge
   std::size_t inserted_ = 0, rejected_ = 0, front_edges_ = 0;
   bool progress_;

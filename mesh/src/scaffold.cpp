@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "skinmesh/mesh/sample_tolerances.hpp"
 #include "skinmesh/mesh/sample_grid.hpp"
+#include "skinmesh/mesh/sample_tolerances.hpp"
 
 namespace skinmesh::mesh::detail {
 
@@ -109,8 +109,8 @@ std::vector<Point3> outer_scaffold(std::span<const WeightedPoint> spheres, doubl
   taken.reset(spacing);
   for (std::uint32_t j = 0; j < spheres.size(); ++j) near_spheres.add(spheres[j].p, j);
   const double a = 1 / std::sqrt(3.0);
-  const Vec3 directions[14] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},  {0, 0, 1},
-                               {0, 0, -1}, {a, a, a},  {a, a, -a},  {a, -a, a},  {a, -a, -a},
+  const Vec3 directions[14] = {{1, 0, 0},  {-1, 0, 0},  {0, 1, 0},   {0, -1, 0},  {0, 0, 1},
+                               {0, 0, -1}, {a, a, a},   {a, a, -a},  {a, -a, a},  {a, -a, -a},
                                {-a, a, a}, {-a, a, -a}, {-a, -a, a}, {-a, -a, -a}};
   std::size_t budget = kScaffoldTestsPerSphere * spheres.size();
   for (const WeightedPoint& b : spheres) {
@@ -123,7 +123,8 @@ std::vector<Point3> outer_scaffold(std::span<const WeightedPoint> spheres, doubl
         if (budget == 0) return free = false;
         --budget;
         const double rj = std::sqrt(std::max(spheres[j].w, 0.0));
-        free = squared_distance(q, spheres[j].p) >= (rj + dist) * (rj + dist) * (1 - tolerance::kScaffoldClearance);
+        free = squared_distance(q, spheres[j].p) >=
+               (rj + dist) * (rj + dist) * (1 - tolerance::kScaffoldClearance);
         return free;
       });
       if (budget == 0) return out;

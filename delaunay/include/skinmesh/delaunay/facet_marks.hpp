@@ -30,7 +30,7 @@ class FacetMarks final : public CellObserver {
 
   // Whether facet i of the live cell c is marked; mark() sets or clears it on both sides.
   bool marked(CellId c, int i) const {
-    return c.value < bits_.size() && ((bits_[c.value] >> i) & 1u) != 0;
+    return c.value < bits_.size() && ((static_cast<unsigned>(bits_[c.value]) >> i) & 1u) != 0;
   }
   void mark(const Tds3& tds, CellId c, int i, bool on) {
     if (bits_.size() < tds.cell_slots()) cover(tds);  // cells made before any report

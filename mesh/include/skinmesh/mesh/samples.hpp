@@ -22,7 +22,9 @@ namespace skinmesh::mesh {
 // the narrow window eps^2/2 (Lemma 4.2.2).
 struct SamplingParameters {
   SamplingParameters(double gamma_, double epsilon_)
-      : gamma(gamma_), epsilon(epsilon_), small(epsilon / (1 - epsilon)),
+      : gamma(gamma_),
+        epsilon(epsilon_),
+        small(epsilon / (1 - epsilon)),
         narrow(epsilon * epsilon / 2) {}
   double gamma, epsilon;
   double small, narrow;
