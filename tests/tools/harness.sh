@@ -7,6 +7,7 @@
 # removed at exit ($dir) and the counters $pass and $fail; the script ends with `finish NAME`,
 # whose status is the script's. Run by hand: bash tests/tools/test_skin_mesh.sh PATH/TO/skin-mesh
 set -u
+harness_dir=$(dirname "${BASH_SOURCE[0]}")
 if [ $# -lt 1 ]; then
   echo "usage: $0 PATH/TO/TOOL" >&2
   exit 2
@@ -53,12 +54,43 @@ tally() {
   done
 }
 
+# jrun NAME [EXPR...] -- ARGS...: runs the tool with ARGS --json and wants status 0; keeps
+# stdout in $dir/NAME.json and records NAME and the EXPRs (Python over the object j) for
+# json_checks, which wants stdout one JSON object keeping the tool's contract and every EXPR
+# true. A failed run counts one failure for the contract and one per EXPR.
+json_names=()
+jrun() {
+  local name=$1; shift
+  local exprs=() got n
+  while [ "$1" != "--" ]; do exprs+=("$1"); shift; done; shift
+  for n in "${json_names[@]}"; do
+    [ "$n" = "$name" ] && { bad "jrun $name: the name is already taken"; return 1; }
+  done
+  "$tool" "$@" --json >"$dir/$name.json" 2>"$dir/$name.err"; got=$?
+  if [ "$got" -ne 0 ]; then
+    echo "FAIL $name: status $got (want 0), output:"; cat "$dir/$name.json" "$dir/$name.err"
+    fail=$((fail + 1 + ${#exprs[@]})); return 1
+  fi
+  printf '%s\0' "${exprs[@]}" >"$dir/$name.exprs"
+  json_names+=("$name")
+}
+# json_checks CONTRACT: checks every object jrun recorded since the last json_checks, in one
+# python3 run of json_check.py, CONTRACT (a contract_*.py file) defining the tool's contract.
+json_checks() {
+  [ ${#json_names[@]} -eq 0 ] && return
+  tally < <(python3 "$harness_dir/json_check.py" "$1" "$dir" "${json_names[@]}" 2>&1 ||
+              echo "FAIL the JSON checker crashed")
+  json_names=()
+}
+
 # pdbline RECORD SERIAL NAME RESIDUE SEQ X Y Z ELEMENT: one fixed-column PDB ATOM/HETATM line
 # (x in columns 31-38, y 39-46, z 47-54, element 77-78).
 pdbline() { printf '%-6s%5d %-4s %-3s A%4d    %8.3f%8.3f%8.3f  1.00  0.00          %2s\n' "$@"; }
 
-# finish NAME: the summary line; its status (the script's last) is 0 only without failures.
+# finish NAME: the summary line (objects jrun recorded but json_checks never checked count a
+# failure); its status (the script's last) is 0 only without failures.
 finish() {
+  [ ${#json_names[@]} -eq 0 ] || bad "objects from jrun never checked (json_checks): ${json_names[*]}"
   echo "$1: $pass passed, $fail failed"
   [ "$fail" -eq 0 ]
 }

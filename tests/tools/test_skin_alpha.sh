@@ -7,84 +7,9 @@
 # Usage: test_skin_alpha.sh PATH/TO/skin-alpha
 source "$(dirname "$0")/harness.sh"
 
-# The JSON checker: argv = FILE NAME EXPR...; checks the contract of every skin-alpha object,
-# then each Python expression over the parsed object j; one line "FAIL ..." per failed check
-# and a last line "PASSED n".
-cat >"$dir/check.py" <<'EOF'
-import json, sys
-path, name, exprs = sys.argv[1], sys.argv[2], sys.argv[3:]
-passed = 0
-def failed(what):
-    print("FAIL %s: %s" % (name, what))
-    print(open(path).read()[:3000])
-def is_int(x):
-    return isinstance(x, int) and not isinstance(x, bool)
-def counts(x, n):
-    return isinstance(x, list) and len(x) == n and all(is_int(v) and v >= 0 for v in x)
-try:
-    j = json.loads(open(path).read())  # the whole of stdout: exactly one JSON value
-except ValueError as e:
-    failed("stdout is not one JSON value: %s" % e)
-    print("PASSED 0")
-    sys.exit()
-problems = []
-if not isinstance(j, dict):
-    problems.append("not a JSON object")
-else:
-    for key in ("simplices", "euler", "betti", "voids", "seconds", "spheres", "dimension",
-                "redundant", "delaunay_simplices"):
-        if key not in j:
-            problems.append("missing key " + key)
-if not problems:
-    if not counts(j["simplices"], 4): problems.append("simplices is not 4 counts")
-    if not counts(j["delaunay_simplices"], 4): problems.append("delaunay_simplices is not 4 counts")
-    if not counts(j["betti"], 3): problems.append("betti is not 3 counts")
-    for key in ("euler", "voids", "spheres", "dimension", "redundant"):
-        if not is_int(j[key]): problems.append(key + " is not an integer")
-    s = j["seconds"]
-    if not (isinstance(s, (int, float)) and not isinstance(s, bool) and s >= 0):
-        problems.append("seconds is not a non-negative number")
-if not problems:
-    v, e, t, T = j["simplices"]
-    b0, b1, b2 = j["betti"]
-    if j["euler"] != v - e + t - T: problems.append("euler != v - e + t - T")
-    if b0 - b1 + b2 != j["euler"]: problems.append("b0 - b1 + b2 != euler")
-    if j["voids"] != b2: problems.append("voids != betti[2]")
-    if any(k > d for k, d in zip(j["simplices"], j["delaunay_simplices"])):
-        problems.append("more simplices in K than in the Delaunay triangulation")
-    if not 0 <= j["dimension"] <= 3: problems.append("dimension out of range")
-if problems:
-    failed("JSON contract: " + "; ".join(problems))
-    print("PASSED 0")
-    sys.exit()
-passed += 1
-for expr in exprs:
-    try:
-        ok = eval("(" + expr + ")")
-    except Exception as e:
-        ok = False
-        expr += "  (%s: %s)" % (type(e).__name__, e)
-    if ok:
-        passed += 1
-    else:
-        failed(expr)
-print("PASSED %d" % passed)
-EOF
+# jrun (harness.sh) records the JSON objects; json_checks at the end checks them against
+# skin-alpha's contract (contract_skin_alpha.py) and the expressions.
 
-# jrun NAME [EXPR...] -- ARGS...: runs the tool with ARGS --json, wants status 0, stdout one
-# JSON object keeping the contract, and every EXPR (Python over the object j) true. The object
-# stays in $dir/NAME.json.
-jrun() {
-  local name=$1; shift
-  local exprs=() got
-  while [ "$1" != "--" ]; do exprs+=("$1"); shift; done; shift
-  "$tool" "$@" --json >"$dir/$name.json" 2>"$dir/$name.err"; got=$?
-  if [ "$got" -ne 0 ]; then
-    echo "FAIL $name: status $got (want 0), output:"; cat "$dir/$name.json" "$dir/$name.err"
-    fail=$((fail + 1 + ${#exprs[@]})); return 1
-  fi
-  tally < <(python3 "$dir/check.py" "$dir/$name.json" "$name" "${exprs[@]}" 2>&1 || echo "FAIL $name: checker crashed")
-}
 # betti NAME B0 B1 B2 [EXPR...] -- ARGS...: jrun, and the Betti numbers.
 betti() {
   local name=$1 b0=$2 b1=$3 b2=$4; shift 4
@@ -216,5 +141,8 @@ if [ "$got" -eq 0 ] && grep -qF "usage: skin-alpha" "$dir/out"; then ok; else
 # An error writes nothing on stdout.
 "$tool" "$dir/neg.xyzr" --json >"$dir/out" 2>"$dir/err"
 if [ ! -s "$dir/out" ]; then ok; else bad "an error wrote on stdout"; cat "$dir/out"; fi
+
+# Now check the JSON objects.
+json_checks "$(dirname "$0")/contract_skin_alpha.py"
 
 finish skin-alpha
