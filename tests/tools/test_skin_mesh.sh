@@ -5,35 +5,6 @@
 # bound, parameter checks against the theory, and exit codes with messages.
 # Usage: test_skin_mesh.sh PATH/TO/skin-mesh
 source "$(dirname "$0")/harness.sh"
-# json NAME EXPR... -- ARGS: runs the tool with --json and evaluates Python expressions over j.
-json() {
-  local name=$1; shift
-  local exprs=()
-  while [ "$1" != "--" ]; do exprs+=("$1"); shift; done; shift
-  if ! "$tool" "$@" --json >"$dir/j.json" 2>"$dir/err"; then
-    bad "$name: exit status $?"; cat "$dir/err"; return
-  fi
-  python3 - "$dir/j.json" "$name" "${exprs[@]}" <<'PY' || fail=$((fail + 1))
-import json, sys
-j = json.load(open(sys.argv[1]))
-name = sys.argv[2]
-bad = 0
-for key in ("vertices", "triangles", "components", "euler", "min_angle_deg", "angle_histogram", "seconds"):
-    if key not in j:
-        print("FAIL %s: missing key %s" % (name, key)); bad += 1
-if not bad:
-    if sum(j["angle_histogram"]) != j["triangles"] or len(j["angle_histogram"]) != 4:
-        print("FAIL %s: histogram does not count the triangles" % name); bad += 1
-    if j["vertices"] - j["triangles"] * 3 // 2 + j["triangles"] != j["euler"]:
-        print("FAIL %s: V - E + F with E = 3F/2 (closed) differs from euler" % name); bad += 1
-for e in sys.argv[3:]:
-    if not eval(e):
-        print("FAIL %s: %s" % (name, e)); bad += 1
-sys.exit(1 if bad else 0)
-PY
-  [ $? -eq 0 ] && ok
-}
-
 printf '1 2 3 1.5\n' >"$dir/one.xyzr"
 printf '0 0 0 1\n1.5 0 0 1\n' >"$dir/two.xyzr"
 python3 - "$dir/cube.xyzr" <<'PY'
@@ -45,21 +16,23 @@ with open(sys.argv[1], "w") as f:
                 f.write("%d %d %d 0.75\n" % (x, y, z))
 PY
 
-json one 'j["components"] == 1' 'j["euler"] == 2' 'j["min_angle_deg"] >= j["angle_bound_deg"]' \
+jrun one 'j["components"] == 1' 'j["euler"] == 2' 'j["min_angle_deg"] >= j["angle_bound_deg"]' \
   'abs(j["angle_bound_deg"] - 19.978) < 0.01' 'j["closed"] and j["manifold"] and j["oriented"]' -- "$dir/one.xyzr"
-json two 'j["components"] == 1' 'j["euler"] == 2' -- "$dir/two.xyzr"
-json memory 'j["peak_memory_bytes"] > 0' 'abs(j["bytes_per_vertex"] * j["vertices"] - j["peak_memory_bytes"]) < 1e-6 * j["peak_memory_bytes"]' \
+jrun two 'j["components"] == 1' 'j["euler"] == 2' -- "$dir/two.xyzr"
+jrun memory 'j["peak_memory_bytes"] > 0' 'abs(j["bytes_per_vertex"] * j["vertices"] - j["peak_memory_bytes"]) < 1e-6 * j["peak_memory_bytes"]' \
   '0 < j["start_memory_bytes"] <= j["peak_memory_bytes"]' \
   'abs(j["job_bytes_per_vertex"] * j["vertices"] - (j["peak_memory_bytes"] - j["start_memory_bytes"])) < 1e-6 * j["peak_memory_bytes"]' \
   'j["candidates"] >= j["triangles"] - j["gap_points"]' 'j["front_edges"] > 0' \
   '0 < j["witnesses_reused"] <= j["triangles"]' -- "$dir/two.xyzr"
-json cube 'j["components"] == 2' 'j["euler"] == 4' \
+jrun cube 'j["components"] == 2' 'j["euler"] == 4' \
   'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr"
-json cube-remove 'j["components"] == 1' 'j["component_list"][0]["kind"] == "outer"' -- "$dir/cube.xyzr" --cavities remove
-json cube-only 'j["components"] == 1' 'j["component_list"][0]["kind"] == "cavity"' -- "$dir/cube.xyzr" --cavities only
-json cube-scaffold 'j["scaffold"] - j["scaffold_outer"] == 8' 'j["scaffold_outer"] > 0' 'not j["scaffold_rerun"]' 'j["scaffold_cuts"] == 0' 'j["euler"] == 4' -- "$dir/cube.xyzr"
-json cube-plain 'j["scaffold"] == 0' 'not j["scaffold_rerun"]' 'j["euler"] == 4' 'j["components"] == 2' -- "$dir/cube.xyzr" --no-scaffold
-json coarser 'abs(j["angle_bound_deg"] - 13.004) < 0.01' 'j["min_angle_deg"] >= j["angle_bound_deg"]' -- "$dir/one.xyzr" --gamma 0.15 --epsilon 0.25
+jrun cube-remove 'j["components"] == 1' 'j["component_list"][0]["kind"] == "outer"' -- "$dir/cube.xyzr" --cavities remove
+jrun cube-only 'j["components"] == 1' 'j["component_list"][0]["kind"] == "cavity"' -- "$dir/cube.xyzr" --cavities only
+jrun cube-scaffold 'j["scaffold"] - j["scaffold_outer"] == 8' 'j["scaffold_outer"] > 0' 'not j["scaffold_rerun"]' 'j["scaffold_cuts"] == 0' 'j["euler"] == 4' -- "$dir/cube.xyzr"
+jrun cube-plain 'j["scaffold"] == 0' 'not j["scaffold_rerun"]' 'j["euler"] == 4' 'j["components"] == 2' -- "$dir/cube.xyzr" --no-scaffold
+jrun coarser 'abs(j["angle_bound_deg"] - 13.004) < 0.01' 'j["min_angle_deg"] >= j["angle_bound_deg"]' -- "$dir/one.xyzr" --gamma 0.15 --epsilon 0.25
+
+json_checks "$(dirname "$0")/contract_skin_mesh.py"
 
 # Every format: written whole, nothing else left in the directory.
 for ext in off ply obj stl vtk; do
