@@ -11,8 +11,8 @@
 // destructor is not timed).
 //
 // Queries run on two skins, each built once on first use (outside any timed loop): "molecule"
-// (1t7i.pdb from the data folder beside the checkout, else pymol-data's 1hpv.pdb, else 2000 random
-// spheres; the label names it) and "random1e5" (random_spheres(100000)). Each has 1e5 query
+// (1t7i.pdb from the directory SKINMESH_MOLECULES, else pymol-data's 1hpv.pdb, else 2000
+// random spheres; the label names it) and "random1e5" (random_spheres(100000)). Each has 1e5 query
 // points in two distributions, made beforehand:
 //   random  uniform in the skin's box [box_min, box_max];
 //   near    crossings of the skin with segments from a sphere centre to a random point three

@@ -18,8 +18,7 @@ d::TriangulationOptions CandidateTriangles::triangulation_options() {
 }
 
 void CandidateTriangles::start_log(std::vector<SampleTriangle>* log, std::uint32_t below) {
-  if (!log_all_) log_all_destroyed();
-  log_all_ = true;
+  log_all_destroyed();
   log_ = log;
   log_below_ = below;
 }

@@ -92,7 +92,6 @@ class CandidateTriangles {
   IncidenceLists incident_;  // candidate triangles at each sample
   std::size_t count_ = 0;
   std::size_t marked_ = 0, stale_ = 0, tests_ = 0;
-  bool log_all_ = false;
   std::vector<SampleTriangle>* log_ = nullptr;
   std::uint32_t log_below_ = 0;
   // Scratch of mark_star(), kept to reuse its storage.

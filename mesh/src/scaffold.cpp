@@ -11,14 +11,10 @@
 
 namespace skinmesh::mesh::detail {
 
-namespace {
-
 // The scaffold's grids are sized by the spheres' radii; where they differ much, one bucket
-// can hold many spheres. Past this many distance tests per sphere the scaffold's searches
-// give up (molecules stay far below it; the scaffold only saves time).
-constexpr std::size_t kScaffoldTestsPerSphere = 4096;
-
-}  // namespace
+// can hold many spheres: past tolerance::kScaffoldTestsPerSphere distance tests per sphere
+// the scaffold's searches give up.
+using tolerance::kScaffoldTestsPerSphere;
 
 Scaffold make_scaffold(const skin::Skin& skin, const SampleOptions& options) {
   double w_max = 0;

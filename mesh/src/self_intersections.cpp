@@ -27,13 +27,6 @@ using kernel::lex_min;
 using kernel::make_closed_segment;
 using kernel::make_closed_triangle;
 
-int o3(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  return to_int(kernel::orient3d(a, b, c, d));
-}
-int o2(const Point3& a, const Point3& b, const Point3& c, Axis ax) {
-  return to_int(kernel::orient2d(a, b, c, ax));
-}
-
 // Triangles (v, a, b) and (v, c, d) share exactly the vertex v: do they have a common point
 // other than v? Take such a point x; the ray from v through x leaves each triangle at an "exit"
 // point: on the opposite edge [a, b] of a proper triangle, at a or b for a degenerate one. The
@@ -90,8 +83,9 @@ bool improper_pair(const SurfaceMesh& mesh, std::size_t i, std::size_t j, const 
       if (si.proper && sj.proper) {
         // Planes through the line uv: they meet in [u, v] only, unless they are one plane and
         // the triangles lie on the same side of the edge.
-        if (o3(u, v, a, b) != 0) return false;
-        return o2(u, v, a, si.axis) * o2(u, v, b, si.axis) > 0;
+        if (kernel::orient3d(u, v, a, b) != Sign::kZero) return false;
+        const Sign sa = kernel::orient2d(u, v, a, si.axis), sb = kernel::orient2d(u, v, b, si.axis);
+        return sa != Sign::kZero && sa == sb;
       }
       // A proper triangle meets the line uv in [u, v] only.
       if (si.proper || sj.proper) return false;

@@ -22,7 +22,8 @@ class CellObserver {
   // and its neighbours outside it are the cells that survive around it. A facet shared by two
   // dying cells dies with them; every other facet of theirs survives, in a born cell.
   virtual void cells_dying(const Tds3& tds, std::span<const CellId> dying) = 0;
-  // `born` replaced the cells reported dying just before: linked, with the vertices they keep.
+  // `born` replaced the cells reported dying just before (for the first cells of a
+  // triangulation, none): linked, with the vertices they keep.
   // Their ids may be slots of cells that died, this time or earlier.
   virtual void cells_born(const Tds3& tds, std::span<const CellId> born) = 0;
   // Every cell may have been renamed or removed without a dying/born report (a raise of the

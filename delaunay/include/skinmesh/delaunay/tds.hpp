@@ -206,7 +206,7 @@ class Tds3 {
 
   // ---- observer -----------------------------------------------------------------------------
   // The client told of every cell that dies and is born (cell_observer.hpp), or none. Copies
-  // of the structure have none.
+  // and moves of the structure have none, and a move detaches it from the source too.
   void set_observer(CellObserver* o) { observer_.p = o; }
   CellObserver* observer() const { return observer_.p; }
 
@@ -275,15 +275,22 @@ class Tds3 {
   std::vector<std::uint32_t> history_count_;  // per cell slot: number of children
   std::vector<CellId> history_children_;
 
-  // The observer pointer, not carried by copies (a copy is another triangulation).
+  // The observer pointer, carried by neither copies nor moves: the observer follows the cells
+  // of the structure it was attached to, and a moved-from structure no longer has them.
   struct ObserverSlot {
     CellObserver* p = nullptr;
     ObserverSlot() = default;
-    ObserverSlot(const ObserverSlot&) {}
-    ObserverSlot& operator=(const ObserverSlot&) {
+    ObserverSlot(const ObserverSlot&) noexcept {}
+    ObserverSlot(ObserverSlot&& o) noexcept { o.p = nullptr; }
+    ObserverSlot& operator=(const ObserverSlot&) noexcept {
       p = nullptr;
       return *this;
     }
+    ObserverSlot& operator=(ObserverSlot&& o) noexcept {
+      p = o.p = nullptr;
+      return *this;
+    }
+    ~ObserverSlot() = default;
   };
   ObserverSlot observer_;
 };

@@ -38,6 +38,11 @@ inline constexpr double kGridWeightFloor = 1e-300;
 // result is certified afterwards, so the margin only decides which points are tried.
 inline constexpr double kScaffoldClearance = 1e-12;
 
+// The scaffold's grid searches (scaffold.cpp) give up past this many distance tests per
+// sphere: a bucket can hold many spheres where radii differ much, and the scaffold only saves
+// time (the molecules of the tables make 300 to 570).
+inline constexpr std::size_t kScaffoldTestsPerSphere = 4096;
+
 // The gap rounds (close_gaps) end when a round inserts nothing; each inserted point is a skin
 // point with no sample within gamma rho, so the rounds end (the samples stay an empty-ball
 // packing). This bound only stops a run that would not: no input of the tests or of the
