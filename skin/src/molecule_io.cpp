@@ -3,9 +3,11 @@
 #include "skinmesh/skin/molecule_io.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string_view>
 #include <tuple>
 
@@ -731,7 +733,18 @@ std::vector<WeightedPoint> read_spheres_file(const std::string& path,
   const auto atoms = ext == "PQR" ? read_pqr(in, path, options, report)
                      : cif        ? read_cif(in, path, options, report)
                                   : read_pdb(in, path, options, report);
-  return molecular_spheres(atoms, options);
+  std::vector<WeightedPoint> spheres = molecular_spheres(atoms, options);
+  // A probe or scale so large that a weight overflows would hand infinite weights on (the
+  // skin refuses them; the triangulation would take them): refused here, as the .xyzr reader
+  // refuses a radius whose square overflows.
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    if (std::isfinite(spheres[k].w)) continue;
+    std::ostringstream what;
+    what << "the molecular radius " << options.radius_scale << " * (" << atoms[k].radius
+         << " + probe " << options.probe << ") is too large: its square overflows";
+    throw InputError(path, atoms[k].line, what.str());
+  }
+  return spheres;
 }
 
 }  // namespace skinmesh::skin

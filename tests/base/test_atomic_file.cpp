@@ -29,6 +29,26 @@ using skinmesh::test::TempDir;
 
 std::string contents(const std::string& path) { return skinmesh::test::file_bytes(path); }
 
+// Regression (issue 16): writing through a symbolic link replaced the link by a regular file;
+// the link must stay and its target get the bytes, for links to links, relative links and a
+// dangling link too.
+TEST(AtomicFile, WritingThroughASymbolicLinkWritesItsTarget) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "real");
+  write_file_atomically(dir.file("real/mesh.ply"), std::string_view("old"));
+  fs::create_symlink("real/mesh.ply", dir.path() / "link.ply");           // relative
+  fs::create_symlink(dir.path() / "link.ply", dir.path() / "link2.ply");  // to a link
+  write_file_atomically(dir.file("link2.ply"), std::string_view("new"));
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "link.ply"));
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "link2.ply"));
+  EXPECT_EQ(contents(dir.file("real/mesh.ply")), "new");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"link.ply", "link2.ply", "real"}));
+  fs::create_symlink("real/fresh.ply", dir.path() / "dangling.ply");
+  write_files_atomically({{dir.file("dangling.ply"), "made"}});
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "dangling.ply"));
+  EXPECT_EQ(contents(dir.file("real/fresh.ply")), "made");
+}
+
 TEST(AtomicFile, WritesAndReplaces) {
   TempDir dir;
   const std::string bytes("a\0b\n", 4);

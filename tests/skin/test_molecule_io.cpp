@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "skinmesh/skin/molecule_io.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh::skin {
@@ -126,6 +127,32 @@ std::string pqr_error(const std::string& text) {
     return e.what();
   }
   return "no error";
+}
+
+// Regression (issue 16): --probe 1e200 made every weight infinite; skin-mesh and skin-info
+// then aborted on the skin's exception and skin-delaunay triangulated the infinite weights.
+// The reader refuses a molecular radius whose square overflows, naming the file and line.
+TEST(Pdb, ProbeWhoseSquareOverflowsIsRefused) {
+  test::TempDir dir;
+  const std::string path = dir.file("huge_probe.pdb");
+  {
+    std::ofstream out(path);
+    out << pdb("ATOM", 1, " N  ", ' ', "ALA", 1, 2, 3, " N") << "\n"
+        << pdb("ATOM", 2, " CA ", ' ', "ALA", 2, 2, 3, " C") << "\n";
+  }
+  MoleculeOptions o;
+  o.probe = 1e200;
+  try {
+    read_spheres_file(path, o);
+    ADD_FAILURE() << "an infinite weight was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1u);
+    EXPECT_NE(std::string(e.what()).find("its square overflows"), std::string::npos) << e.what();
+  }
+  o.probe = 1e100;  // (sqrt(2) (1.55 + 1e100))^2 = 2e200: finite, accepted
+  const auto s = read_spheres_file(path, o);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_TRUE(std::isfinite(s[0].w));
 }
 
 TEST(Pqr, LastFiveFieldsAndErrors) {

@@ -23,6 +23,9 @@ printf '0 0 0 1\n1 0 0 1\n2 0 0 1\n' >"$dir/line.xyzr"
 printf 'ATOM 1 N ALA 1 0 0 0 -0.3 1.85\nATOM 2 CA ALA 1 1.5 0 0 0.1 2.0\nATOM 3 C ALA 1 1.5 1.5 0 0.5 2.0\nATOM 4 O ALA 1 0 1.5 1.5 -0.5 1.6\n' >"$dir/mol.pqr"
 printf 'ATOM 1 N ALA 1 0 0 0 -0.3 0\n' >"$dir/zero.pqr"
 check_out pdb 0 "spheres        4" -- "$dir/mol.pdb" --check
+# Regression (issue 16): a probe so large that the weights overflow was triangulated as
+# infinite weights and reported valid; it is refused as bad input, naming the line.
+check probe_overflow 2 "mol.pdb:1: the molecular radius" -- "$dir/mol.pdb" --probe 1e200
 check_out pdb_hydrogens 0 "spheres        5" -- "$dir/mol.pdb" --hydrogens --check
 check pdb_bad 2 "bad.pdb:2: field y is not a number: 'x.000'" -- "$dir/bad.pdb"
 check_out pqr 0 "spheres        4" -- "$dir/mol.pqr" --check

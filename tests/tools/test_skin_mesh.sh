@@ -7,6 +7,7 @@
 source "$(dirname "$0")/harness.sh"
 printf '1 2 3 1.5\n' >"$dir/one.xyzr"
 printf '0 0 0 1\n1.5 0 0 1\n' >"$dir/two.xyzr"
+{ pdbline ATOM 1 " N" ALA 1 0 0 0 N; pdbline ATOM 2 " CA" ALA 1 1.5 0 0 C; } >"$dir/mol.pdb"
 python3 - "$dir/cube.xyzr" <<'PY'
 import sys
 with open(sys.argv[1], "w") as f:
@@ -33,6 +34,11 @@ jrun cube-plain 'j["scaffold"] == 0' 'not j["scaffold_rerun"]' 'j["euler"] == 4'
 jrun coarser 'abs(j["angle_bound_deg"] - 13.004) < 0.01' 'j["min_angle_deg"] >= j["angle_bound_deg"]' -- "$dir/one.xyzr" --gamma 0.15 --epsilon 0.25
 
 json_checks "$(dirname "$0")/contract_skin_mesh.py"
+
+# Regression (issue 16): --probe 1e200 aborted the tool (an uncaught exception of the skin on
+# the infinite weights); it is bad input, exit 2 with the file and line, and nothing written.
+check probe_overflow 2 "its square overflows" -- "$dir/mol.pdb" --probe 1e200 -o "$dir/probe.ply"
+[ ! -e "$dir/probe.ply" ] && ok || bad "probe_overflow: a file was written"
 
 # Every format: written whole, nothing else left in the directory.
 for ext in off ply obj stl vtk; do

@@ -23,18 +23,35 @@ std::string temporary_name(const std::string& path) {
          std::to_string(g_temporary_counter.fetch_add(1));
 }
 
+// The file a path names after following its symbolic links (a link to a link too, and a
+// dangling link to where it points), so that writing through a link replaces its target and
+// keeps the link; a path that is no link is itself. Relative link targets are relative to the
+// link's directory. A loop of links is left to the rename, which then fails.
+std::string resolve_links(const std::string& path) {
+  std::filesystem::path p(path);
+  std::error_code ec;
+  for (int hops = 0; hops < 40 && std::filesystem::is_symlink(p, ec); ++hops) {
+    const std::filesystem::path to = std::filesystem::read_symlink(p, ec);
+    if (ec) break;
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return p.string();
+}
+
 using Body = std::function<void(std::ostream&)>;
 
-// Writes every (path, body) to a temporary beside it, then renames them in order. On failure
-// removes the temporaries and the targets already renamed.
+// Writes every (path, body) to a temporary beside the file it names (resolve_links), then
+// renames them onto those files in order. On failure removes the temporaries and the targets
+// already renamed. Messages name the paths as given.
 void write_all(const std::vector<std::pair<const std::string*, const Body*>>& files) {
-  std::vector<std::string> temps;
+  std::vector<std::string> temps, targets;
   const auto remove_all = [](const std::vector<std::string>& paths, std::size_t from) {
     for (std::size_t k = from; k < paths.size(); ++k) std::remove(paths[k].c_str());
   };
   try {
     for (const auto& [path, body] : files) {
-      const std::string tmp = temporary_name(*path);
+      targets.push_back(resolve_links(*path));
+      const std::string tmp = temporary_name(targets.back());
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       if (!out) {
         const int err = errno;
@@ -54,10 +71,10 @@ void write_all(const std::vector<std::pair<const std::string*, const Body*>>& fi
   }
   for (std::size_t k = 0; k < files.size(); ++k) {
     std::error_code ec;
-    std::filesystem::rename(temps[k], *files[k].first, ec);
+    std::filesystem::rename(temps[k], targets[k], ec);
     if (ec) {
       remove_all(temps, k);
-      for (std::size_t j = 0; j < k; ++j) std::remove(files[j].first->c_str());
+      for (std::size_t j = 0; j < k; ++j) std::remove(targets[j].c_str());
       throw AtomicWriteError(*files[k].first, "cannot rename " + temps[k] + ": " + ec.message());
     }
   }

@@ -4,6 +4,8 @@
 // within one file system) and then renamed over the target. On any failure the temporaries are
 // removed and AtomicWriteError is thrown; no target is created or changed. The data is not
 // fsync'ed: a crash of the machine (not of the program) may still leave an empty target.
+// A target that is a symbolic link is followed: the file it points to is replaced (the
+// temporary goes beside that file) and the link stays a link.
 //
 // Several files are renamed one after another, not in one atomic step: if a later rename
 // fails, the targets already renamed are removed again (so an older file of that name is lost).
