@@ -27,6 +27,7 @@ add_subdirectory(delaunay)
 add_subdirectory(skin)
 add_subdirectory(morse)
 add_subdirectory(mesh)
+add_subdirectory(tet)
 add_subdirectory(tools)
 
 if(SKINMESH_BUILD_TESTS)

@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+# skinmesh_tet: tetrahedral meshes of the skin body and the solvent (thesis Chapter 5).
+add_library(skinmesh_tet STATIC
+  src/tet_mesh.cpp
+  src/tet_quality.cpp
+  src/tet_mesher.cpp)
+add_library(skinmesh::tet ALIAS skinmesh_tet)
+target_include_directories(skinmesh_tet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skinmesh_tet
+  PUBLIC skinmesh::mesh skinmesh::skin skinmesh::delaunay skinmesh::kernel
+  PRIVATE skinmesh::base skinmesh::options)
