@@ -11,12 +11,7 @@
 namespace skinmesh::tet {
 namespace {
 
-Vec3 cross(const Vec3& u, const Vec3& v) {
-  return {u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
-}
-double dot(const Vec3& u, const Vec3& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
-double norm(const Vec3& u) { return std::sqrt(dot(u, u)); }
-Vec3 sub(const Point3& a, const Point3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 sub(const Point3& a, const Point3& b) { return a - b; }
 
 std::size_t bin_of(double x, const std::array<double, 5>& lower) {
   std::size_t b = 0;
