@@ -428,9 +428,15 @@ void RegularTriangulation::insert_3d(std::uint32_t q, std::optional<CellId> hint
 // left without cells are hidden (redundant). `record`, if given, receives what undo() needs.
 void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& seed,
                                   WeightChange* record) {
-  // The region's cells carry Tds3::kTraversalIn, the cells tested and left kTraversalOut
-  // (in the cells' live byte, read anyway: no array indexed by cell); the out marks are cleared
-  // before the cone, which kills the region.
+  grow_region(q, seed, record);
+  cone_region(q, record);
+}
+
+// The region's cells carry Tds3::kTraversalIn, the cells tested and left kTraversalOut (in
+// the cells' live byte, read anyway: no array indexed by cell); the out marks are cleared
+// here, the in marks by the cone (which kills the region) or by drop_region().
+void RegularTriangulation::grow_region(std::uint32_t q, const std::vector<CellId>& seed,
+                                       WeightChange* record) {
   constexpr unsigned char in = Tds3::kTraversalIn, out = Tds3::kTraversalOut;
   boundary_.clear();
   touched_.clear();
@@ -467,6 +473,16 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
     }
   }
   for (const CellId c : left_) tds_.set_traversal_mark(c, 0);
+}
+
+void RegularTriangulation::drop_region() {
+  for (const CellId c : region_) tds_.set_traversal_mark(c, 0);
+  region_.clear();
+  boundary_.clear();
+  touched_.clear();
+}
+
+void RegularTriangulation::cone_region(std::uint32_t q, WeightChange* record) {
   tds_.cone(region_, boundary_, vertex_of(q), created_);
   stats_.cells_created += created_.size();
   stats_.cells_destroyed += region_.size();
@@ -485,6 +501,36 @@ void RegularTriangulation::recone(std::uint32_t q, const std::vector<CellId>& se
     }
   }
   last_cell_ = created_.front();
+}
+
+std::optional<std::uint32_t> RegularTriangulation::insert_unless(
+    const WeightedPoint& sphere, std::optional<CellId> hint, const InsertionVeto& veto) {
+  if (dimension_ != 3)
+    throw std::logic_error("insert_unless: the triangulation is not 3-dimensional");
+  const auto q = static_cast<std::uint32_t>(spheres_.size());
+  const bool zero_before = all_weights_zero_;
+  all_weights_zero_ &= sphere.w == 0;
+  spheres_.push_back(sphere);
+  state_.push_back(State::kPending);
+  tds_.add_vertex();
+  auto withdraw = [&] {
+    spheres_.pop_back();
+    state_.pop_back();
+    tds_.remove_last_vertex();
+    all_weights_zero_ = zero_before;
+    return std::nullopt;
+  };
+  const CellId c = locate(q, hint);
+  if (!in_conflict(c, q)) return withdraw();  // it would be redundant: not inserted
+  grow_region(q, {c}, nullptr);
+  if (veto && veto(region_, q)) {
+    drop_region();
+    return withdraw();
+  }
+  ++stats_.inserted;
+  ++stats_.cavities;
+  cone_region(q, nullptr);
+  return q;
 }
 
 // Edelsbrunner-Shah insertion by flips (see Insertion::kFlips). With the link facet (a, b, e)

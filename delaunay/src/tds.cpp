@@ -54,6 +54,12 @@ VertexId Tds3::add_vertex() {
   return VertexId{static_cast<std::uint32_t>(vertex_cell_.size() - 1)};
 }
 
+void Tds3::remove_last_vertex() {
+  if (vertex_cell_.size() <= 1 || vertex_cell_.back() != kNoCell)
+    fail("remove_last_vertex: the last vertex is in a cell");
+  vertex_cell_.pop_back();
+}
+
 CellId Tds3::allocate_new_cell() {
   const CellId c{static_cast<std::uint32_t>(cells_.size())};
   if (c.value >= (1u << 30)) fail("more than 2^30 cells");

@@ -52,6 +52,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -120,6 +121,15 @@ class RegularTriangulation {
   // none. With Insertion::kCavity in three dimensions an insertion is one cone: one report of
   // its conflict region dying, then one of the new vertex's star being born.
   void set_observer(CellObserver* observer) { tds_.set_observer(observer); }
+  // Inserts a sphere unless `veto` objects: it sees the conflict region (the cells the sphere
+  // would replace, still intact) and the index the sphere would get, before anything
+  // changes. Returns the index, or nothing when vetoed or when the sphere would be redundant
+  // (then it is not appended either). Dimension 3 only. (The volume mesher refuses a
+  // circumcentre whose insertion would remove a protected facet, thesis Algorithm 5.1.)
+  using InsertionVeto = std::function<bool(std::span<const CellId> region, std::uint32_t index)>;
+  std::optional<std::uint32_t> insert_unless(const WeightedPoint& sphere,
+                                             std::optional<CellId> hint,
+                                             const InsertionVeto& veto);
 
   // ---- access -------------------------------------------------------------------------------
   const Tds3& tds() const { return tds_; }
@@ -213,6 +223,9 @@ class RegularTriangulation {
   bool in_flat(std::uint32_t index) const;
   void raise(std::uint32_t index);
   void recone(std::uint32_t index, const std::vector<CellId>& seed, WeightChange* record);
+  void grow_region(std::uint32_t index, const std::vector<CellId>& seed, WeightChange* record);
+  void cone_region(std::uint32_t index, WeightChange* record);
+  void drop_region();
   void insert_by_flips(std::uint32_t index, CellId holder);
   bool in_conflict_flat(const Tds3::Cell& cell, CellId c, std::uint32_t q) const;
   bool flat_is_valid(std::string* why) const;

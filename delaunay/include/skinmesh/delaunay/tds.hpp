@@ -102,6 +102,8 @@ class Tds3 {
   // ---- vertices -----------------------------------------------------------------------------
   // A new vertex with no incident cell yet; the infinite vertex exists from the start.
   VertexId add_vertex();
+  // Removes the last vertex added, which must be in no cell (an insertion given up).
+  void remove_last_vertex();
   std::size_t vertex_count() const { return vertex_cell_.size(); }  // including the infinite one
   // A live cell incident to v, or kNoCell if v is in no cell (not yet inserted, redundant).
   CellId incident_cell(VertexId v) const { return vertex_cell_[v.value]; }

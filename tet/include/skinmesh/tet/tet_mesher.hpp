@@ -61,6 +61,10 @@ namespace skinmesh::tet {
 struct TetOptions {
   double ratio = 1.5;             // c: skinny when r/l > c (Algorithm 5.1)
   double sliver_angle_deg = 5;    // a sliver: r/l <= c and minimum dihedral below this
+  // Steps 3 and 4 work on every tetrahedron (not skinny) whose least dihedral angle is below
+  // max(sliver angle, this): beyond the thesis, which stops at its slivers (the issue's
+  // target is 10 degrees, aiming at 15).
+  double improve_angle_deg = 15;
   double pump_omega = 0.4;        // pumped radius at most omega N(x), omega < 1/2
   bool exude = true;              // step 3
   bool cleanup = true;            // step 4

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// The two spatial queries of the volume mesher: the distance from a point to the nearest
+// sample (d'(x) of thesis §5.3.1, the refinement's priority) and membership in the union of
+// the protecting balls (§5.3.1: the surface triangles' diametral balls), with the least power
+// distance from a point to them (the pumping bound of §5.3.3).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "skinmesh/kernel/types.hpp"
+
+namespace skinmesh::tet::detail {
+
+// A static kd-tree (median splits on the widest axis) over points.
+class NearestPoints {
+ public:
+  NearestPoints() = default;
+  explicit NearestPoints(std::span<const Point3> points);
+  bool empty() const { return points_.empty(); }
+  // The squared distance to the nearest point (infinity when there is none).
+  double squared_distance(const Point3& x) const;
+
+ private:
+  struct Node {
+    std::uint32_t begin, end;  // range in order_
+    int axis;                  // -1 for a leaf
+    double split;
+  };
+  std::uint32_t build(std::uint32_t begin, std::uint32_t end);
+  void search(std::uint32_t node, const Point3& x, double& best) const;
+
+  std::vector<Point3> points_;  // in tree order
+  std::vector<Node> nodes_;     // children of node k: left k + 1, right `right_[k]`
+  std::vector<std::uint32_t> right_;
+};
+
+struct Ball {
+  Point3 centre;
+  double squared_radius = 0;
+};
+
+// Balls bucketed on a uniform grid (each ball in every cell its bounding box meets).
+class BallGrid {
+ public:
+  BallGrid() = default;
+  explicit BallGrid(std::vector<Ball> balls);
+  std::size_t size() const { return balls_.size(); }
+  // Whether x lies strictly inside one of the balls.
+  bool contains(const Point3& x) const;
+  // min over the balls of |x - c|^2 - r^2 among those that can be below `cap` (the others are
+  // not looked at), or `cap` when none is.
+  double least_power(const Point3& x, double cap) const;
+
+ private:
+  std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const;
+  template <class F>
+  void visit(const Point3& lo, const Point3& hi, F&& f) const;
+
+  std::vector<Ball> balls_;
+  double cell_ = 1;
+  Point3 origin_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
+};
+
+}  // namespace skinmesh::tet::detail

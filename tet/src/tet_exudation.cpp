@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: MIT
+// Steps 3 and 4 of tet_mesher.hpp: sliver exudation by pumping (thesis Algorithms 5.2 and
+// 5.3; Cheng et al., "Sliver exudation", 2000) and the random insertions near the slivers
+// left (Li and Teng, SODA 2001).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "skinmesh/kernel/constructions.hpp"
+#include "volume_state.hpp"
+
+namespace skinmesh::tet::detail {
+namespace {
+
+// The angle steps 3 and 4 work to: every tetrahedron whose least dihedral angle is below it
+// is treated as a sliver there (the report counts slivers by the sliver angle alone).
+double target_angle(const VolumeState& s) {
+  return std::max(s.options.sliver_angle_deg, s.options.improve_angle_deg);
+}
+
+// What a star is worth: fewer skinny cells first, then a larger least dihedral angle.
+struct StarScore {
+  std::size_t skinny = 0;
+  std::size_t slivers = 0;
+  double min_dihedral = 180;
+  bool better_than(const StarScore& o) const {
+    if (skinny != o.skinny) return skinny < o.skinny;
+    return min_dihedral > o.min_dihedral;
+  }
+};
+
+StarScore score_cells(const VolumeState& s, std::span<const CellId> cells) {
+  StarScore score;
+  for (const CellId c : cells) {
+    if (s.dt.tds().is_infinite(c)) continue;
+    const double ratio = s.radius_edge(c);
+    const DihedralRange d = s.dihedrals(c);
+    if (ratio > s.options.ratio) {
+      ++score.skinny;
+    } else if (d.min_deg < target_angle(s)) {
+      ++score.slivers;
+    }
+    score.min_dihedral = std::min(score.min_dihedral, d.min_deg);
+  }
+  return score;
+}
+
+bool is_sliver(const VolumeState& s, CellId c) {
+  return !(s.radius_edge(c) > s.options.ratio) &&
+         s.dihedrals(c).min_deg < s.options.sliver_angle_deg;
+}
+
+// Below the target angle and not skinny: what steps 3 and 4 act on.
+bool is_poor(const VolumeState& s, CellId c) {
+  return !(s.radius_edge(c) > s.options.ratio) && s.dihedrals(c).min_deg < target_angle(s);
+}
+
+// The live cell with these four vertices, or kNoCell.
+CellId find_cell(const Tds3& tds, const std::array<VertexId, 4>& v) {
+  if (tds.incident_cell(v[0]) == delaunay::kNoCell) return delaunay::kNoCell;
+  for (const CellId c : tds.incident_cells(v[0])) {
+    if (tds.has_vertex(c, v[1]) && tds.has_vertex(c, v[2]) && tds.has_vertex(c, v[3])) return c;
+  }
+  return delaunay::kNoCell;
+}
+
+// Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
+void pump(VolumeState& s, std::uint32_t x) {
+  RegularTriangulation& dt = s.dt;
+  const Tds3& tds = dt.tds();
+  const VertexId vx = RegularTriangulation::vertex_of(x);
+  const Point3 px = dt.sphere(x).p;
+  // N(x): the distance to the nearest other vertex (a nearest vertex is adjacent in the
+  // Delaunay triangulation; with the small weights of pumping we take the adjacent ones).
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const VertexId v : tds.adjacent_vertices(vx)) {
+    if (!s.is_finite_sphere_vertex(v)) continue;
+    nearest = std::min(nearest, squared_distance(px, s.point(v)));
+  }
+  const double omega = s.options.pump_omega;
+  double cap = omega * omega * nearest;
+  // No weight may bring x's sphere closer than orthogonal to a protecting sphere: then the
+  // protecting sphere stays orthogonal to its three vertices and further than orthogonal
+  // from every other sphere, and its triangle stays regular (§5.3.3).
+  cap = std::min(cap, 0.999 * s.protecting.least_power(px, cap));
+  if (!(cap > dt.sphere(x).w)) return;
+
+  std::vector<CellId> star = tds.incident_cells(vx);
+  const StarScore start = score_cells(s, star);
+  StarScore best = start;
+  std::vector<RegularTriangulation::WeightChange> changes;
+  std::size_t best_steps = 0;
+  double w = dt.sphere(x).w;
+  for (int step = 0; step < 64; ++step) {
+    // The critical weights: for each link facet (opposite x in a star cell) not protected,
+    // the weight at which x's sphere is orthogonal to the orthosphere of the cell across it.
+    double next = std::numeric_limits<double>::infinity();
+    for (const CellId c : star) {
+      const int i = tds.index_of(c, vx);
+      const CellId d = tds.neighbour(c, i);
+      if (tds.is_infinite(d)) continue;
+      if (s.protected_facets.count(facet_key_of(tds, c, i))) continue;
+      const kernel::Orthosphere o = dt.orthosphere(d);
+      const double critical = squared_distance(px, o.centre) - o.weight;
+      if (critical > w && critical < next) next = critical;
+    }
+    if (!(next < cap)) break;
+    // Just past the critical weight, so that the exact test sees the flip.
+    w = std::min(cap, next + std::max(next * 1e-9, 1e-300));
+    changes.push_back(dt.raise_weight(x, w));
+    ++s.stats.pump_flips;
+    const auto& change = changes.back();
+    bool hid = false;
+    for (const auto& st : change.states)
+      if (st.first != x) hid = true;
+    if (hid || s.keeper.broke) {
+      dt.undo(change);
+      changes.pop_back();
+      s.keeper.broke = false;
+      break;
+    }
+    star = tds.incident_cells(vx);
+    const StarScore now = score_cells(s, star);
+    if (now.better_than(best)) {
+      best = now;
+      best_steps = changes.size();
+    }
+  }
+  while (changes.size() > best_steps) {
+    dt.undo(changes.back());
+    changes.pop_back();
+  }
+  if (best_steps > 0) ++s.stats.pumped_vertices;
+}
+
+}  // namespace
+
+void exude(VolumeState& s) {
+  const Tds3& tds = s.dt.tds();
+  std::vector<std::array<VertexId, 4>> slivers;
+  for (const CellId c : s.meshed_cells()) {
+    if (is_sliver(s, c)) {
+      ++s.stats.slivers_refined;
+      if (s.boundary_corners(c) == 4) ++s.stats.slivers_surface;
+    }
+    if (is_poor(s, c)) slivers.push_back(tds.cell(c).v);
+  }
+  if (!s.options.exude) return;
+  std::vector<bool> pumped(s.dt.size(), false);
+  for (const auto& v : slivers) {
+    const CellId c = find_cell(tds, v);
+    if (c == delaunay::kNoCell || !is_poor(s, c)) continue;  // gone already
+    for (const VertexId u : v) {
+      const std::uint32_t x = RegularTriangulation::index_of(u);
+      if (x < s.boundary_vertices || pumped[x]) continue;  // Algorithm 5.2: interior vertices
+      pumped[x] = true;
+      s.keeper.remember = true;
+      pump(s, x);
+      s.keeper.remember = false;
+      s.keeper.forget();
+    }
+  }
+  std::size_t left = 0;
+  for (const CellId c : s.meshed_cells())
+    if (is_sliver(s, c)) ++left;
+  s.stats.slivers_after_pumping = left;
+}
+
+void clean_up(VolumeState& s) {
+  if (!s.options.cleanup) return;
+  RegularTriangulation& dt = s.dt;
+  const Tds3& tds = dt.tds();
+  // A weight low enough that a sphere conflicts with no cell: it enters redundant, and a
+  // weight raise to 0 then inserts it with a record that undo() reverses.
+  Point3 lo = dt.sphere(0).p, hi = lo;
+  for (std::uint32_t i = 0; i < dt.size(); ++i) {
+    const Point3& p = dt.sphere(i).p;
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const double hidden = -(4 * squared_distance(lo, hi) + 1);
+  std::uint64_t rng = s.options.seed * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
+  auto uniform = [&rng] {
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return static_cast<double>(rng >> 11) * 0x1p-53;
+  };
+  constexpr int kTries = 60;
+  constexpr double kDelta = 0.35;  // the picking ball's radius, in circumradii
+  for (int round = 0; round < 5; ++round) {
+    std::vector<std::array<VertexId, 4>> slivers;
+    for (const CellId c : s.meshed_cells())
+      if (is_poor(s, c)) slivers.push_back(tds.cell(c).v);
+    if (slivers.empty()) break;
+    for (const auto& v : slivers) {
+      const CellId c = find_cell(tds, v);
+      if (c == delaunay::kNoCell || !is_poor(s, c)) continue;
+      const auto p = s.corners(c);
+      const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+      const double r = std::sqrt(squared_distance(o, p[0]));
+      // A sliver of four surface vertices lies against the skin with its circumcentre near
+      // it (Lemma 5.3.1): only the half of the ball on the body's side can help.
+      const bool against_skin = s.boundary_corners(c) == 4;
+      const Vec3 outward = against_skin ? s.skin->normal(o) : Vec3{};
+      for (int k = 0; k < kTries; ++k) {
+        Vec3 d;
+        do {
+          d = {2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1};
+        } while (squared_norm(d) > 1);
+        if (dot(d, outward) > 0) d = -d;
+        // A point in the body near the skin makes tetrahedra with the surface triangles that
+        // are as tall as its depth: for those, the whole inner half of the circumball (a
+        // tetrahedron on a triangle of circumradius rho needs a height near rho to keep
+        // r/l <= 1.5).
+        const double reach = against_skin ? 0.95 : kDelta;
+        // Inside the protecting region too: Algorithm 5.1 keeps out of it so that its
+        // insertions cannot cascade near the surface, but this is one point, accepted only
+        // if every protected facet survives (the region check below) and its star is good;
+        // it is how the slivers with four surface vertices, whose circumcentres lie near the
+        // skin (Lemma 5.3.1), are removed without touching the surface.
+        const Point3 q = o + reach * r * d;
+        const std::uint32_t index = dt.insert({q, hidden});
+        s.kind.push_back(VertexKind::kInterior);
+        if (dt.state(index) != RegularTriangulation::State::kRedundant)
+          throw std::logic_error("clean-up: a hidden sphere became a vertex");
+        s.keeper.remember = true;
+        const auto change = dt.raise_weight(index, 0);
+        bool ok = change.created > 0 && !s.keeper.broke;
+        for (const auto& st : change.states)
+          if (st.first != index) ok = false;
+        if (ok) {
+          const auto star = tds.incident_cells(RegularTriangulation::vertex_of(index));
+          for (const CellId b : star)
+            if (tds.is_infinite(b) || !s.is_meshed(b)) ok = false;
+          if (ok) {
+            const StarScore score = score_cells(s, star);
+            ok = score.skinny == 0 && score.slivers == 0;
+          }
+        }
+        if (!ok && change.created > 0) dt.undo(change);
+        s.keeper.remember = false;
+        s.keeper.forget();
+        s.keeper.broke = false;
+        if (ok) {
+          ++s.stats.cleanup_points;
+          break;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace skinmesh::tet::detail

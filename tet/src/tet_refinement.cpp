@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// Step 2 of tet_mesher.hpp: prioritized Delaunay refinement (thesis Algorithm 5.1).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+#include "skinmesh/kernel/constructions.hpp"
+#include "volume_state.hpp"
+
+namespace skinmesh::tet::detail {
+namespace {
+
+struct Entry {
+  double priority;  // d'(t)^2 of the circumcentre t
+  std::uint32_t cell;
+  std::array<VertexId, 4> v;  // the cell as it was: a stale entry no longer matches
+  // Ties broken by cell id and vertices, so that the order (and the mesh) is deterministic.
+  friend bool operator<(const Entry& x, const Entry& y) {
+    if (x.priority != y.priority) return x.priority < y.priority;
+    return x.cell < y.cell;
+  }
+};
+
+}  // namespace
+
+void refine(VolumeState& s) {
+  const Tds3& tds = s.dt.tds();
+  std::priority_queue<Entry> queue;
+  auto consider = [&](CellId c) {
+    if (tds.is_infinite(c) || !s.is_meshed(c)) return;
+    if (!(s.radius_edge(c) > s.options.ratio)) return;
+    const auto p = s.corners(c);
+    const Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    queue.push({s.nearest.squared_distance(t), c.value, tds.cell(c).v});
+  };
+  for (const CellId c : s.meshed_cells()) consider(c);
+
+  const double limit = s.options.max_steiner_factor *
+                       static_cast<double>(std::max<std::uint32_t>(s.boundary_vertices, 1));
+  // The veto (RegularTriangulation::insert_unless): the conflict region must lie in the
+  // skinny cell's region; crossing into another means removing a protected facet between
+  // them (regions are separated by protected facets only), which Algorithm 5.1 must not do.
+  std::uint32_t want = kNoRegion;
+  bool outside = false;
+  auto veto = [&](std::span<const CellId> region, std::uint32_t) {
+    for (const CellId c : region) {
+      if (tds.is_infinite(c) || s.region_of(c) == kNoRegion) {
+        outside = true;
+        return true;
+      }
+      if (s.region_of(c) != want) return true;
+    }
+    return false;
+  };
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last = start;
+  while (!queue.empty()) {
+    const Entry e = queue.top();
+    queue.pop();
+    const CellId c{e.cell};
+    if (!tds.is_live(c) || tds.cell(c).v != e.v) continue;  // stale
+    const auto p = s.corners(c);
+    const Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    if (s.protecting.contains(t)) {
+      ++s.stats.protected_skips;
+      continue;
+    }
+    want = s.region_of(c);
+    outside = false;
+    const auto index = s.dt.insert_unless({t, 0}, c, veto);
+    if (!index) {
+      if (outside) {
+        ++s.stats.outside_skips;
+      } else {
+        ++s.stats.veto_skips;
+      }
+      continue;
+    }
+    if (s.keeper.broke)
+      throw std::logic_error("refinement: an insertion joined two regions");
+    s.kind.push_back(VertexKind::kInterior);
+    ++s.stats.steiner_points;
+    if (static_cast<double>(s.stats.steiner_points) > limit)
+      throw std::runtime_error("the refinement inserted more than " +
+                               std::to_string(static_cast<long long>(limit)) +
+                               " points (the safety bound; Theorem 5.3.1 proves termination)");
+    for (const CellId b : s.keeper.born) consider(b);
+    if (s.options.progress_seconds > 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last).count() >= s.options.progress_seconds) {
+        last = now;
+        std::fprintf(stderr, "skin-tet: refinement: %zu points inserted, %zu queued\n",
+                     s.stats.steiner_points, queue.size());
+      }
+    }
+  }
+}
+
+}  // namespace skinmesh::tet::detail

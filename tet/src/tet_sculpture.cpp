@@ -1,0 +1,300 @@
+// SPDX-License-Identifier: MIT
+// Step 1 of tet_mesher.hpp: the samples' Delaunay triangulation, its protected facets, the
+// regions, and T0 (thesis §5.3.1).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "skinmesh/kernel/constructions.hpp"
+#include "skinmesh/kernel/predicates.hpp"
+#include "skinmesh/tet/tet_quality.hpp"
+#include "volume_state.hpp"
+
+namespace skinmesh::tet::detail {
+namespace {
+
+std::string fmt(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+}  // namespace
+
+FacetKey facet_key(VertexId a, VertexId b, VertexId c) {
+  std::uint32_t x = a.value, y = b.value, z = c.value;
+  if (y < x) std::swap(x, y);
+  if (z < y) std::swap(y, z);
+  if (y < x) std::swap(x, y);
+  return {{x, y, z}};
+}
+
+FacetKey facet_key_of(const Tds3& tds, CellId c, int i) {
+  const auto& f = delaunay::kFacetVertex[static_cast<std::size_t>(i)];
+  return facet_key(tds.vertex(c, f[0]), tds.vertex(c, f[1]), tds.vertex(c, f[2]));
+}
+
+RegionKeeper::QuadKey RegionKeeper::quad_key(const Tds3& tds, CellId c) {
+  QuadKey k{};
+  for (int i = 0; i < 4; ++i) k.v[i] = tds.vertex(c, i).value;
+  std::sort(std::begin(k.v), std::end(k.v));
+  return k;
+}
+
+void RegionKeeper::cells_dying(const Tds3& tds, std::span<const CellId> dying) {
+  dying_region_ = region[dying[0].value];
+  for (const CellId c : dying) {
+    if (region[c.value] != dying_region_) broke = true;
+    if (remember) memo_.emplace(quad_key(tds, c), region[c.value]);
+  }
+}
+
+void RegionKeeper::cells_born(const Tds3& tds, std::span<const CellId> cells) {
+  if (region.size() < tds.cell_slots()) region.resize(tds.cell_slots(), kNoRegion);
+  for (const CellId c : cells) {
+    std::uint32_t r = tds.is_infinite(c) ? kNoRegion : dying_region_;
+    if (remember && !memo_.empty()) {
+      const auto it = memo_.find(quad_key(tds, c));
+      if (it != memo_.end()) r = it->second;
+    }
+    region[c.value] = r;
+  }
+  born.assign(cells.begin(), cells.end());
+}
+
+std::array<Point3, 4> VolumeState::corners(CellId c) const {
+  const auto& v = dt.tds().cell(c).v;
+  return {point(v[0]), point(v[1]), point(v[2]), point(v[3])};
+}
+
+double VolumeState::radius_edge(CellId c) const {
+  const auto p = corners(c);
+  return radius_edge_ratio(p[0], p[1], p[2], p[3]);
+}
+
+DihedralRange VolumeState::dihedrals(CellId c) const {
+  const auto p = corners(c);
+  return dihedral_range_deg(p[0], p[1], p[2], p[3]);
+}
+
+std::vector<CellId> VolumeState::meshed_cells() const {
+  std::vector<CellId> out;
+  const Tds3& tds = dt.tds();
+  for (std::uint32_t k = 0; k < tds.cell_slots(); ++k) {
+    const CellId c{k};
+    if (tds.is_live(c) && !tds.is_infinite(c) && is_meshed(c)) out.push_back(c);
+  }
+  return out;
+}
+
+TetQuality VolumeState::quality() const {
+  std::vector<Point3> pts;
+  std::vector<std::array<std::uint32_t, 4>> tets;
+  const Tds3& tds = dt.tds();
+  for (const CellId c : meshed_cells()) {
+    const auto& v = tds.cell(c).v;
+    std::array<std::uint32_t, 4> t{};
+    for (int i = 0; i < 4; ++i) {
+      t[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(pts.size());
+      pts.push_back(point(v[static_cast<std::size_t>(i)]));
+    }
+    tets.push_back(t);
+  }
+  return measure_tets(pts, tets, options.ratio, options.sliver_angle_deg);
+}
+
+int VolumeState::boundary_corners(CellId c) const {
+  int n = 0;
+  for (const VertexId v : dt.tds().cell(c).v)
+    if (is_finite_sphere_vertex(v) && RegularTriangulation::index_of(v) < boundary_vertices) ++n;
+  return n;
+}
+
+void sculpt(VolumeState& s, std::span<const Point3> box_points) {
+  const mesh::SurfaceMesh& surface = *s.surface;
+  const std::size_t ns = surface.vertex_count();
+  std::vector<WeightedPoint> points;
+  points.reserve(ns + box_points.size());
+  for (const Point3& p : surface.positions) points.push_back({p, 0});
+  for (const Point3& p : box_points) points.push_back({p, 0});
+  s.dt.insert_all(points);
+  if (s.dt.dimension() != 3)
+    throw std::runtime_error("the samples span no volume (their dimension is " +
+                             std::to_string(s.dt.dimension()) + ")");
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (s.dt.state(i) != RegularTriangulation::State::kVertex)
+      throw std::runtime_error("sample " + std::to_string(i) +
+                               " repeats another one: it is not a vertex of their Delaunay "
+                               "triangulation");
+  }
+  s.boundary_vertices = static_cast<std::uint32_t>(points.size());
+  s.kind.assign(ns, VertexKind::kSkin);
+  s.kind.resize(points.size(), VertexKind::kBox);
+  s.stats.surface_vertices = ns;
+  s.stats.surface_triangles = surface.triangle_count();
+  s.stats.box_vertices = box_points.size();
+
+  const Tds3& tds = s.dt.tds();
+  // The surface triangles as facets: each must be one (a restricted Delaunay triangle is a
+  // Delaunay facet, §5.3.1). inner[k] is the cell on the body's side of triangle k.
+  std::vector<CellId> inner(surface.triangle_count()), outer(surface.triangle_count());
+  std::vector<CellId> star;
+  for (std::uint32_t k = 0; k < surface.triangle_count(); ++k) {
+    const auto& t = surface.triangles[k];
+    const VertexId a = RegularTriangulation::vertex_of(t[0]);
+    const VertexId b = RegularTriangulation::vertex_of(t[1]);
+    const VertexId c = RegularTriangulation::vertex_of(t[2]);
+    tds.incident_cells(a, star);
+    CellId found = delaunay::kNoCell;
+    int opposite = -1;
+    for (const CellId x : star) {
+      if (tds.has_vertex(x, b) && tds.has_vertex(x, c)) {
+        found = x;
+        for (int i = 0; i < 4; ++i) {
+          const VertexId v = tds.vertex(x, i);
+          if (v != a && v != b && v != c) opposite = i;
+        }
+        break;
+      }
+    }
+    if (found == delaunay::kNoCell)
+      throw std::runtime_error("surface triangle " + std::to_string(k) + " (" +
+                               std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
+                               std::to_string(t[2]) +
+                               ") is not a facet of the samples' Delaunay triangulation");
+    const CellId across = tds.neighbour(found, opposite);
+    // The cell whose apex lies below the triangle (against its outward normal) is inner.
+    const VertexId apex = tds.vertex(found, opposite);
+    bool found_inner;
+    if (apex == delaunay::kInfiniteVertex) {
+      found_inner = false;
+    } else {
+      found_inner = kernel::orient3d(surface.positions[t[0]], surface.positions[t[1]],
+                                     surface.positions[t[2]], s.point(apex)) == Sign::kNegative;
+    }
+    inner[k] = found_inner ? found : across;
+    outer[k] = found_inner ? across : found;
+    const std::uint32_t component = surface.has_component() ? surface.component[t[0]] : 0;
+    s.protected_facets[facet_key(a, b, c)] = {k, skin_marker(component)};
+  }
+
+  // Regions: flood fill across the facets that are not protected.
+  const std::uint32_t slots = static_cast<std::uint32_t>(tds.cell_slots());
+  constexpr std::uint32_t kUnset = 0xffffffffu;
+  std::vector<std::uint32_t> group(slots, kUnset);
+  std::uint32_t groups = 0;
+  std::vector<CellId> stack;
+  for (std::uint32_t k = 0; k < slots; ++k) {
+    const CellId c0{k};
+    if (!tds.is_live(c0) || tds.is_infinite(c0) || group[k] != kUnset) continue;
+    group[k] = groups;
+    stack.assign(1, c0);
+    while (!stack.empty()) {
+      const CellId c = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 4; ++i) {
+        const CellId d = tds.neighbour(c, i);
+        if (tds.is_infinite(d) || group[d.value] != kUnset) continue;
+        if (s.protected_facets.count(facet_key_of(tds, c, i))) continue;
+        group[d.value] = groups;
+        stack.push_back(d);
+      }
+    }
+    ++groups;
+  }
+  const bool box = !box_points.empty();
+  std::vector<std::uint32_t> label(groups, kUnset);
+  auto give = [&](CellId c, std::uint32_t r, std::uint32_t k) {
+    if (tds.is_infinite(c)) {
+      if (r == kBodyRegion)
+        throw std::runtime_error("surface triangle " + std::to_string(k) +
+                                 " has the hull of the samples on its inner side");
+      return;
+    }
+    std::uint32_t& l = label[group[c.value]];
+    if (l == kUnset) l = r;
+    if (l != r)
+      throw std::runtime_error("the surface does not separate the regions: the cells on the " +
+                               std::string(r == kBodyRegion ? "inner" : "outer") +
+                               " side of surface triangle " + std::to_string(k) +
+                               " are joined to cells on the other side of the surface");
+  };
+  const auto& components = s.skin->components();
+  std::uint32_t max_region = box ? kSolventRegion : kBodyRegion;
+  for (std::uint32_t k = 0; k < surface.triangle_count(); ++k) {
+    const auto& t = surface.triangles[k];
+    const std::uint32_t comp = surface.has_component() ? surface.component[t[0]] : 0;
+    std::uint32_t out_region = kNoRegion;
+    if (comp < components.size() &&
+        components[comp].kind == skin::SkinComponent::Kind::kCavity &&
+        components[comp].region != skin::kNone) {
+      out_region = kFirstCavityRegion + components[comp].region;
+    } else {
+      out_region = kSolventRegion;
+    }
+    max_region = std::max(max_region, out_region);
+    give(inner[k], kBodyRegion, k);
+    give(outer[k], out_region, k);
+  }
+  s.keeper.region.assign(slots, kNoRegion);
+  for (std::uint32_t k = 0; k < slots; ++k) {
+    const CellId c{k};
+    if (!tds.is_live(c) || tds.is_infinite(c)) continue;
+    const std::uint32_t l = label[group[k]];
+    // A group no surface triangle bounds lies between the surface and the hull: solvent.
+    s.keeper.region[k] = l == kUnset ? kSolventRegion : l;
+  }
+  s.meshed.assign(max_region + 1, box);
+  s.meshed[kNoRegion] = false;
+  s.meshed[kBodyRegion] = true;
+  s.keeper.protected_facets = &s.protected_facets;
+  s.dt.set_observer(&s.keeper);
+
+  // T0 (§5.3.1): the cells whose circumcentre lies inside the body, against the regions.
+  for (std::uint32_t k = 0; k < slots; ++k) {
+    const CellId c{k};
+    if (!tds.is_live(c) || tds.is_infinite(c)) continue;
+    const auto p = s.corners(c);
+    const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    const double f = s.skin->value(o);
+    const bool inside = f < 0;
+    const bool body = s.keeper.region[k] == kBodyRegion;
+    if (inside == body) continue;
+    ++s.stats.sculpture_mismatches;
+    const int on_surface = s.boundary_corners(c);
+    const DihedralRange d = dihedral_range_deg(p[0], p[1], p[2], p[3]);
+    if (on_surface == 4) ++s.stats.sculpture_flat_surface_mismatches;
+    if (s.stats.sculpture_notes.size() < 5) {
+      std::string note = "the tetrahedron of samples " +
+                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 0))) + ", " +
+                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 1))) + ", " +
+                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 2))) + ", " +
+                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 3))) +
+                         " has its circumcentre " + (inside ? "inside" : "outside") +
+                         " the skin (F = " + fmt(f) + ") but lies " +
+                         (body ? "inside" : "outside") +
+                         " the surface mesh; its least dihedral angle is " + fmt(d.min_deg) +
+                         " degrees";
+      note += on_surface == 4
+                  ? " and its four vertices are samples: the flat tetrahedron between surface "
+                    "triangles and the skin of Lemma 5.3.1"
+                  : "";
+      s.stats.sculpture_notes.push_back(note);
+    }
+  }
+
+  // The spatial indexes.
+  s.nearest = NearestPoints(std::span<const Point3>(surface.positions.data(), ns));
+  std::vector<Ball> balls;
+  balls.reserve(surface.triangle_count());
+  for (const auto& t : surface.triangles) {
+    const Point3& a = surface.positions[t[0]];
+    const Point3 o = kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
+    balls.push_back({o, squared_distance(o, a)});
+  }
+  s.protecting = BallGrid(std::move(balls));
+}
+
+}  // namespace skinmesh::tet::detail

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+// The volume mesher's working state (tet_mesher.hpp): the weighted Delaunay triangulation of
+// the samples and the Steiner points, a region per cell kept through every change by the
+// observer door (cell_observer.hpp), the protected facets (the surface's triangles), and the
+// spatial indexes. Each step of tet_mesher.hpp is one file of tet/src working on it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "skinmesh/delaunay/cell_observer.hpp"
+#include "skinmesh/delaunay/regular_triangulation.hpp"
+#include "skinmesh/mesh/surface_mesh.hpp"
+#include "skinmesh/skin/skin.hpp"
+#include "skinmesh/tet/tet_mesh.hpp"
+#include "skinmesh/tet/tet_mesher.hpp"
+#include "spatial_index.hpp"
+
+namespace skinmesh::tet::detail {
+
+using delaunay::CellId;
+using delaunay::RegularTriangulation;
+using delaunay::Tds3;
+using delaunay::VertexId;
+
+inline constexpr std::uint32_t kNoRegion = 0;  // outside every meshed region (or infinite)
+
+// Sorted vertex ids of a triangle, packed for hashing.
+struct FacetKey {
+  std::uint32_t v[3];
+  friend bool operator==(const FacetKey&, const FacetKey&) = default;
+};
+struct FacetKeyHash {
+  std::size_t operator()(const FacetKey& k) const {
+    std::uint64_t h = k.v[0] * 0x9e3779b97f4a7c15ULL;
+    h ^= (h >> 29) + k.v[1] * 0xbf58476d1ce4e5b9ULL;
+    h ^= (h >> 31) + k.v[2] * 0x94d049bb133111ebULL;
+    return static_cast<std::size_t>(h ^ (h >> 32));
+  }
+};
+FacetKey facet_key(VertexId a, VertexId b, VertexId c);
+FacetKey facet_key_of(const Tds3& tds, CellId c, int i);
+
+struct ProtectedFacet {
+  std::uint32_t face = 0;  // index into the output's face list (surface triangles first)
+  std::uint32_t marker = 0;
+};
+
+// Follows the cells: their region, and whether an operation removed a protected facet or
+// merged regions (which the steps then undo or refuse).
+class RegionKeeper final : public delaunay::CellObserver {
+ public:
+  std::vector<std::uint32_t> region;  // per cell slot
+  const std::unordered_map<FacetKey, ProtectedFacet, FacetKeyHash>* protected_facets = nullptr;
+  bool broke = false;          // a protected facet died, or dying cells had several regions
+  std::vector<CellId> born;    // the cells of the last operation (for the queue)
+  // While a tentative change may be undone (pumping, the clean-up's trials): the regions of
+  // the cells that died, by vertex set, so that a cell an undo brings back gets its own
+  // region again even when the change had joined regions.
+  bool remember = false;
+  void forget() { memo_.clear(); }
+
+  void cells_dying(const Tds3& tds, std::span<const CellId> dying) override;
+  void cells_born(const Tds3& tds, std::span<const CellId> cells) override;
+  void cells_renamed(const Tds3&) override { broke = true; }
+
+  struct QuadKey {
+    std::uint32_t v[4];
+    friend bool operator==(const QuadKey&, const QuadKey&) = default;
+  };
+  struct QuadHash {
+    std::size_t operator()(const QuadKey& k) const {
+      std::uint64_t h = 0x2545f4914f6cdd1dULL;
+      for (const std::uint32_t x : k.v) h = (h ^ x) * 0x100000001b3ULL;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  static QuadKey quad_key(const Tds3& tds, CellId c);
+
+ private:
+  std::uint32_t dying_region_ = kNoRegion;
+  std::unordered_map<QuadKey, std::uint32_t, QuadHash> memo_;
+};
+
+struct VolumeState {
+  const skin::Skin* skin = nullptr;
+  const mesh::SurfaceMesh* surface = nullptr;
+  TetOptions options;
+  RegularTriangulation dt;
+  RegionKeeper keeper;
+  std::unordered_map<FacetKey, ProtectedFacet, FacetKeyHash> protected_facets;
+  std::vector<VertexKind> kind;  // per sphere index
+  std::vector<bool> meshed;      // per region id: meshed (tets output and refined)
+  NearestPoints nearest;         // the samples (and the box's)
+  BallGrid protecting;           // the skin triangles' diametral balls
+  std::uint32_t boundary_vertices = 0;  // spheres 0 .. boundary_vertices-1: skin, then box
+  std::vector<std::array<std::uint32_t, 3>> box_faces;   // output faces of the box (indices)
+  std::vector<std::uint32_t> box_markers;
+  TetStats stats;
+
+  explicit VolumeState(const delaunay::TriangulationOptions& o) : dt(o) {}
+
+  std::uint32_t region_of(CellId c) const { return keeper.region[c.value]; }
+  bool is_meshed(CellId c) const {
+    const std::uint32_t r = region_of(c);
+    return r < meshed.size() && meshed[r];
+  }
+  const Point3& point(VertexId v) const {
+    return dt.sphere(RegularTriangulation::index_of(v)).p;
+  }
+  bool is_finite_sphere_vertex(VertexId v) const {
+    return v.value >= RegularTriangulation::kFirstSphereVertex;
+  }
+  // The four corners of a finite cell.
+  std::array<Point3, 4> corners(CellId c) const;
+  double radius_edge(CellId c) const;
+  DihedralRange dihedrals(CellId c) const;
+  // Every live finite cell of a meshed region.
+  std::vector<CellId> meshed_cells() const;
+  // Quality of the meshed cells, as the output will have it.
+  TetQuality quality() const;
+  // The kinds of the cell's vertices: how many are boundary (skin or box) vertices.
+  int boundary_corners(CellId c) const;
+};
+
+// Step 1 (tet_sculpture.cpp): the triangulation of the samples (and the box's), the protected
+// facets, the regions by flood fill, and the comparison with T0 (F at the circumcentres).
+void sculpt(VolumeState& s, std::span<const Point3> box_points);
+// Step 2 (tet_refinement.cpp): Algorithm 5.1.
+void refine(VolumeState& s);
+// Steps 3 and 4 (tet_exudation.cpp): Algorithms 5.2 and 5.3, then the random insertions.
+void exude(VolumeState& s);
+void clean_up(VolumeState& s);
+
+}  // namespace skinmesh::tet::detail
