@@ -153,7 +153,7 @@ void exude(VolumeState& s) {
     if (c == delaunay::kNoCell || !is_poor(s, c)) continue;  // gone already
     for (const VertexId u : v) {
       const std::uint32_t x = RegularTriangulation::index_of(u);
-      if (x < s.boundary_vertices || pumped[x]) continue;  // Algorithm 5.2: interior vertices
+      if (s.kind[x] != VertexKind::kInterior || pumped[x]) continue;  // Algorithm 5.2: interior vertices
       pumped[x] = true;
       s.keeper.remember = true;
       pump(s, x);
@@ -201,9 +201,11 @@ void clean_up(VolumeState& s) {
       const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
       const double r = std::sqrt(squared_distance(o, p[0]));
       // A sliver of four surface vertices lies against the skin with its circumcentre near
-      // it (Lemma 5.3.1): only the half of the ball on the body's side can help.
+      // it (Lemma 5.3.1): only the half of the ball on its own region's side can help (the
+      // body's, against the skin's outward normal; the solvent's or a cavity's, along it).
       const bool against_skin = s.boundary_corners(c) == 4;
-      const Vec3 outward = against_skin ? s.skin->normal(o) : Vec3{};
+      Vec3 outward = against_skin ? s.skin->normal(o) : Vec3{};
+      if (s.region_of(c) != kBodyRegion) outward = -outward;
       for (int k = 0; k < kTries; ++k) {
         Vec3 d;
         do {

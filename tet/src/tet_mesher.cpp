@@ -2,12 +2,14 @@
 // The driver of tet_mesher.hpp: the steps in order, then the output mesh.
 #include "skinmesh/tet/tet_mesher.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 
 #include "skinmesh/base/text_fields.hpp"
+#include "skinmesh/kernel/predicates.hpp"
 #include "volume_state.hpp"
 
 namespace skinmesh::tet {
@@ -83,6 +85,61 @@ TetMesh extract(const VolumeState& s, std::vector<RegionSummary>* regions) {
   return m;
 }
 
+// The box's samples: each edge of the box divided into equal parts of about `h`, each face a
+// grid of those divisions (shared edges and corners once). The box is the hull of the
+// triangulation; the grid's squares are cospherical, and the perturbation picks a diagonal.
+std::vector<Point3> box_samples(const Point3& lo, const Point3& hi, double h) {
+  const Vec3 side = hi - lo;
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::ceil(side[a] / h)));
+  auto at = [&](int a, int i) {
+    const double lo_a = a == 0 ? lo.x : (a == 1 ? lo.y : lo.z);
+    const double hi_a = a == 0 ? hi.x : (a == 1 ? hi.y : hi.z);
+    return i == n[a] ? hi_a : lo_a + side[a] * static_cast<double>(i) / n[a];
+  };
+  std::vector<Point3> out;
+  for (int i = 0; i <= n[0]; ++i)
+    for (int j = 0; j <= n[1]; ++j)
+      for (int k = 0; k <= n[2]; ++k) {
+        const bool face = i == 0 || i == n[0] || j == 0 || j == n[1] || k == 0 || k == n[2];
+        if (face) out.push_back({at(0, i), at(1, j), at(2, k)});
+      }
+  return out;
+}
+
+// The hull facets as the box's output faces: counter-clockwise seen from outside, marked by
+// their plane.
+void box_faces(VolumeState& s) {
+  const detail::Tds3& tds = s.dt.tds();
+  for (std::uint32_t k = 0; k < tds.cell_slots(); ++k) {
+    const CellId c{k};
+    if (!tds.is_live(c) || tds.is_infinite(c)) continue;
+    for (int i = 0; i < 4; ++i) {
+      if (!tds.is_infinite(tds.neighbour(c, i))) continue;
+      const auto& f = delaunay::kFacetVertex[static_cast<std::size_t>(i)];
+      std::array<std::uint32_t, 3> t = {RegularTriangulation::index_of(tds.vertex(c, f[0])),
+                                        RegularTriangulation::index_of(tds.vertex(c, f[1])),
+                                        RegularTriangulation::index_of(tds.vertex(c, f[2]))};
+      const Point3& a = s.dt.sphere(t[0]).p;
+      const Point3& b = s.dt.sphere(t[1]).p;
+      const Point3& cc = s.dt.sphere(t[2]).p;
+      if (kernel::orient3d(a, b, cc, s.point(tds.vertex(c, i))) == Sign::kPositive)
+        std::swap(t[1], t[2]);
+      std::uint32_t face = 0;
+      const double lo[3] = {s.box_lo.x, s.box_lo.y, s.box_lo.z};
+      const double hi[3] = {s.box_hi.x, s.box_hi.y, s.box_hi.z};
+      for (int axis = 0; axis < 3; ++axis) {
+        if (a[axis] == lo[axis] && b[axis] == lo[axis] && cc[axis] == lo[axis])
+          face = static_cast<std::uint32_t>(2 * axis);
+        if (a[axis] == hi[axis] && b[axis] == hi[axis] && cc[axis] == hi[axis])
+          face = static_cast<std::uint32_t>(2 * axis + 1);
+      }
+      s.box_faces.push_back(t);
+      s.box_markers.push_back(kBoxMarker + face);
+    }
+  }
+}
+
 }  // namespace
 
 std::string check_options(const TetOptions& o) {
@@ -126,7 +183,25 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
 
   TetResult result;
   auto t = Clock::now();
-  detail::sculpt(s, {});
+  std::vector<Point3> box_points;
+  if (options.box_margin > 0) {
+    // The molecule's box: the skin's samples' bounding box, M beyond on every side.
+    Point3 lo = surface.mesh.positions[0], hi = lo;
+    for (const Point3& p : surface.mesh.positions) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    const double m = options.box_margin;
+    s.box = true;
+    s.box_lo = {lo.x - m, lo.y - m, lo.z - m};
+    s.box_hi = {hi.x + m, hi.y + m, hi.z + m};
+    // Coarse far out: the grid's spacing is half the margin (the refinement grades the
+    // solvent from the skin's spacing to it), but no more than 64 divisions of the largest side.
+    const Vec3 side = s.box_hi - s.box_lo;
+    const double h = std::max(m / 2, std::max({side.x, side.y, side.z}) / 64);
+    box_points = box_samples(s.box_lo, s.box_hi, h);
+  }
+  detail::sculpt(s, box_points);
   s.stats.seconds_sculpture = seconds_since(t);
   result.t0 = s.quality();
 
@@ -142,6 +217,7 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
   detail::clean_up(s);
   s.stats.seconds_cleanup = seconds_since(t);
 
+  if (s.box) box_faces(s);
   result.mesh = extract(s, &result.regions);
   result.final = measure(result.mesh, options.ratio, options.sliver_angle_deg);
   result.stats = s.stats;

@@ -32,45 +32,51 @@ double radius_edge_ratio(const Point3& a, const Point3& b, const Point3& c, cons
   return std::isfinite(q) ? q : std::numeric_limits<double>::infinity();
 }
 
-// The dihedral angle at edge (i, j) is the angle between the outward normals of the two
-// faces holding it, subtracted from 180 degrees: the faces opposite the other two vertices.
-std::array<double, 6> dihedral_angles_deg(const Point3& a, const Point3& b, const Point3& c,
-                                          const Point3& d) {
-  const Point3* p[4] = {&a, &b, &c, &d};
-  // Face k is opposite vertex k; its normal oriented away from vertex k.
-  Vec3 n[4];
-  for (int k = 0; k < 4; ++k) {
-    const Point3& x = *p[(k + 1) % 4];
-    const Point3& y = *p[(k + 2) % 4];
-    const Point3& z = *p[(k + 3) % 4];
-    Vec3 m = cross(sub(y, x), sub(z, x));
-    if (dot(m, sub(*p[k], x)) > 0) m = {-m.x, -m.y, -m.z};
-    n[k] = m;
-  }
-  constexpr int edges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+namespace {
+
+// The cosines of the six dihedral angles, at edges ab, ac, ad, bc, bd, cd. The dihedral angle
+// at edge (i, j) is 180 degrees minus the angle between the outward normals of the two faces
+// holding it (those opposite the other two vertices), so its cosine is minus theirs.
+std::array<double, 6> dihedral_cosines(const Point3& a, const Point3& b, const Point3& c,
+                                       const Point3& d) {
+  // Outward normals of the faces opposite a, b, c, d (any positive scale), for either
+  // orientation of the tetrahedron.
+  const Vec3 ab = b - a, ac = c - a, ad = d - a, bc = c - b, bd = d - b;
+  const double volume6 = dot(cross(ab, ac), ad);
+  const double s = volume6 < 0 ? -1.0 : 1.0;
+  const Vec3 n[4] = {s * cross(bd, bc), s * cross(ac, ad), s * cross(ad, ab), s * cross(ab, ac)};
+  double len[4];
+  for (int k = 0; k < 4; ++k) len[k] = norm(n[k]);
+  // Edge (i, j) lies on the faces opposite the two other vertices.
+  constexpr int faces[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
   std::array<double, 6> out{};
   for (int e = 0; e < 6; ++e) {
-    // The faces holding edge (i, j) are those opposite the other two vertices k, l.
-    int k = -1, l = -1;
-    for (int v = 0; v < 4; ++v) {
-      if (v == edges[e][0] || v == edges[e][1]) continue;
-      (k < 0 ? k : l) = v;
-    }
-    const Vec3& u = n[k];
-    const Vec3& w = n[l];
-    const double nu = norm(u), nw = norm(w);
-    double cosine = nu > 0 && nw > 0 ? dot(u, w) / (nu * nw) : 1;
-    cosine = std::clamp(cosine, -1.0, 1.0);
-    out[static_cast<std::size_t>(e)] = 180.0 - std::acos(cosine) * 180.0 / std::numbers::pi;
+    const int k = faces[e][0], l = faces[e][1];
+    const double denominator = len[k] * len[l];
+    const double cosine = denominator > 0 ? -dot(n[k], n[l]) / denominator : -1.0;
+    out[static_cast<std::size_t>(e)] = std::clamp(cosine, -1.0, 1.0);
   }
   return out;
 }
 
+double degrees_of(double cosine) { return std::acos(cosine) * 180.0 / std::numbers::pi; }
+
+}  // namespace
+
+std::array<double, 6> dihedral_angles_deg(const Point3& a, const Point3& b, const Point3& c,
+                                          const Point3& d) {
+  const auto cosines = dihedral_cosines(a, b, c, d);
+  std::array<double, 6> out{};
+  for (std::size_t e = 0; e < 6; ++e) out[e] = degrees_of(cosines[e]);
+  return out;
+}
+
+// The least angle has the largest cosine: two arc cosines instead of six.
 DihedralRange dihedral_range_deg(const Point3& a, const Point3& b, const Point3& c,
                                  const Point3& d) {
-  const auto angles = dihedral_angles_deg(a, b, c, d);
-  const auto [lo, hi] = std::minmax_element(angles.begin(), angles.end());
-  return {*lo, *hi};
+  const auto cosines = dihedral_cosines(a, b, c, d);
+  const auto [lo, hi] = std::minmax_element(cosines.begin(), cosines.end());
+  return {degrees_of(*hi), degrees_of(*lo)};
 }
 
 TetQuality measure_tets(std::span<const Point3> positions,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Step 2 of tet_mesher.hpp: prioritized Delaunay refinement (thesis Algorithm 5.1).
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <queue>
@@ -45,9 +46,15 @@ void refine(VolumeState& s) {
   // them (regions are separated by protected facets only), which Algorithm 5.1 must not do.
   std::uint32_t want = kNoRegion;
   bool outside = false;
+  bool on_box = false;  // a point on the box's faces: the hull cells beyond it change too
   auto veto = [&](std::span<const CellId> region, std::uint32_t) {
     for (const CellId c : region) {
-      if (tds.is_infinite(c) || s.region_of(c) == kNoRegion) {
+      if (tds.is_infinite(c)) {
+        if (on_box) continue;
+        outside = true;
+        return true;
+      }
+      if (s.region_of(c) == kNoRegion) {
         outside = true;
         return true;
       }
@@ -64,10 +71,25 @@ void refine(VolumeState& s) {
     const CellId c{e.cell};
     if (!tds.is_live(c) || tds.cell(c).v != e.v) continue;  // stale
     const auto p = s.corners(c);
-    const Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
     if (s.protecting.contains(t)) {
       ++s.stats.protected_skips;
       continue;
+    }
+    // With a box, a circumcentre beyond it is moved to the nearest point of the box: that
+    // splits the box's faces where the solvent's tetrahedra need it (Shewchuk's split of an
+    // encroached boundary facet, done at the projection; the box has no acute angle).
+    on_box = false;
+    if (s.box) {
+      const Point3 clamped{std::clamp(t.x, s.box_lo.x, s.box_hi.x),
+                           std::clamp(t.y, s.box_lo.y, s.box_hi.y),
+                           std::clamp(t.z, s.box_lo.z, s.box_hi.z)};
+      on_box = !(clamped == t);
+      t = clamped;
+      if (on_box && s.protecting.contains(t)) {
+        ++s.stats.protected_skips;
+        continue;
+      }
     }
     want = s.region_of(c);
     outside = false;
@@ -82,7 +104,7 @@ void refine(VolumeState& s) {
     }
     if (s.keeper.broke)
       throw std::logic_error("refinement: an insertion joined two regions");
-    s.kind.push_back(VertexKind::kInterior);
+    s.kind.push_back(on_box ? VertexKind::kBox : VertexKind::kInterior);
     ++s.stats.steiner_points;
     if (static_cast<double>(s.stats.steiner_points) > limit)
       throw std::runtime_error("the refinement inserted more than " +

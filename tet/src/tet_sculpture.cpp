@@ -43,11 +43,17 @@ RegionKeeper::QuadKey RegionKeeper::quad_key(const Tds3& tds, CellId c) {
   return k;
 }
 
+// Infinite cells (region none) die with the hull facets a point on the box replaces; the
+// finite cells decide the region.
 void RegionKeeper::cells_dying(const Tds3& tds, std::span<const CellId> dying) {
-  dying_region_ = region[dying[0].value];
+  dying_region_ = kNoRegion;
+  bool first = true;
   for (const CellId c : dying) {
-    if (region[c.value] != dying_region_) broke = true;
     if (remember) memo_.emplace(quad_key(tds, c), region[c.value]);
+    if (tds.is_infinite(c)) continue;
+    if (first) dying_region_ = region[c.value];
+    first = false;
+    if (region[c.value] != dying_region_) broke = true;
   }
 }
 
@@ -108,7 +114,7 @@ TetQuality VolumeState::quality() const {
 int VolumeState::boundary_corners(CellId c) const {
   int n = 0;
   for (const VertexId v : dt.tds().cell(c).v)
-    if (is_finite_sphere_vertex(v) && RegularTriangulation::index_of(v) < boundary_vertices) ++n;
+    if (is_finite_sphere_vertex(v) && kind[RegularTriangulation::index_of(v)] != VertexKind::kInterior) ++n;
   return n;
 }
 
@@ -286,7 +292,9 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   }
 
   // The spatial indexes.
-  s.nearest = NearestPoints(std::span<const Point3>(surface.positions.data(), ns));
+  std::vector<Point3> boundary(surface.positions);
+  boundary.insert(boundary.end(), box_points.begin(), box_points.end());
+  s.nearest = NearestPoints(boundary);
   std::vector<Ball> balls;
   balls.reserve(surface.triangle_count());
   for (const auto& t : surface.triangles) {

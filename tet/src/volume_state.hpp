@@ -100,6 +100,8 @@ struct VolumeState {
   std::uint32_t boundary_vertices = 0;  // spheres 0 .. boundary_vertices-1: skin, then box
   std::vector<std::array<std::uint32_t, 3>> box_faces;   // output faces of the box (indices)
   std::vector<std::uint32_t> box_markers;
+  bool box = false;
+  Point3 box_lo, box_hi;  // the box, with box
   TetStats stats;
 
   explicit VolumeState(const delaunay::TriangulationOptions& o) : dt(o) {}

@@ -14,7 +14,8 @@
 //     from outside the body (its normal points away from region 1), like the surface mesh;
 //     a box triangle is counter-clockwise seen from outside the box.
 //   * The skin's vertices come first, in the surface mesh's order (vertex i of the surface
-//     mesh is vertex i here), then the box's, then the interior (Steiner) vertices.
+//     mesh is vertex i here), then the box's samples, then the vertices the mesher added (in
+//     the box's faces and inside), in the order it added them; `kind` says which is which.
 //   * `weights` are the vertices' weights in the weighted Delaunay triangulation the mesh is a
 //     part of (sliver exudation, thesis §5.3.3): squared radii; empty when all are zero.
 #pragma once
