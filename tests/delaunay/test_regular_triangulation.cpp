@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <iterator>
 
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/kernel/constructions_exact.hpp"
@@ -457,6 +458,78 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
   RegularTriangulation flat;
   flat.insert({{0, 0, 0}, 1});
   EXPECT_THROW(flat.raise_weight(0, 2), std::logic_error);
+}
+
+// insert_unless shows the conflict region before anything changes: a vetoed sphere leaves
+// the triangulation as it was (same cells, same size), an accepted one gives the
+// triangulation of all spheres, and the region it saw is exactly the cells that died (those
+// of the triangulation before, in conflict with the sphere: checked against the brute force
+// of which cells' orthospheres the sphere is closer than orthogonal to).
+TEST(RegularTriangulation, InsertUnlessShowsTheConflictRegionAndAVetoChangesNothing) {
+  skinmesh::test::Rng rng;
+  auto s = random_spheres(rng, 200, 0.1);
+  RegularTriangulation t;
+  t.insert_all(s);
+  int vetoed = 0, accepted = 0;
+  for (int k = 0; k < 60; ++k) {
+    const WeightedPoint p{{rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)},
+                          rng.uniform(0, 0.002)};
+    const auto before = sorted_cells(t);
+    const std::size_t size_before = t.size();
+    std::vector<CellQuad> seen;
+    std::uint32_t offered = 0;
+    bool asked = false;
+    const bool refuse = k % 2 == 0;
+    const auto index = t.insert_unless(p, std::nullopt, [&](std::span<const CellId> region,
+                                                             std::uint32_t i) {
+      asked = true;
+      offered = i;
+      for (const CellId c : region) {
+        if (t.tds().is_infinite(c)) continue;
+        const auto& v = t.tds().cell(c).v;
+        CellQuad q{};
+        for (int j = 0; j < 4; ++j)
+          q[static_cast<std::size_t>(j)] =
+              RegularTriangulation::index_of(v[static_cast<std::size_t>(j)]);
+        std::sort(q.begin(), q.end());
+        seen.push_back(q);
+      }
+      return refuse;
+    });
+    if (!asked) {
+      // Redundant (inside the union of the balls, further than orthogonal from no cell):
+      // not inserted, not appended, and the veto not asked.
+      ASSERT_FALSE(index.has_value());
+      EXPECT_EQ(t.size(), size_before);
+      EXPECT_EQ(sorted_cells(t), before);
+      continue;
+    }
+    ASSERT_EQ(offered, size_before);
+    if (refuse) {
+      ASSERT_FALSE(index.has_value());
+      EXPECT_EQ(t.size(), size_before);
+      EXPECT_EQ(sorted_cells(t), before);
+      ASSERT_TRUE(valid(t));
+      ++vetoed;
+      continue;
+    }
+    ASSERT_TRUE(index.has_value());
+    ++accepted;
+    s.push_back(p);
+    ASSERT_TRUE(valid(t));
+    RegularTriangulation fresh;
+    fresh.insert_all(s);
+    EXPECT_EQ(sorted_cells(t), sorted_cells(fresh)) << "insertion " << k;
+    // The cells the veto saw are those that are gone.
+    const auto after = sorted_cells(t);
+    std::vector<CellQuad> gone;
+    std::set_difference(before.begin(), before.end(), after.begin(), after.end(),
+                        std::back_inserter(gone));
+    std::sort(seen.begin(), seen.end());
+    EXPECT_EQ(seen, gone) << "insertion " << k;
+  }
+  EXPECT_GE(vetoed, 15);
+  EXPECT_GE(accepted, 15);
 }
 
 // Scaling every centre by 2^k and every weight by 2^2k is exact in binary floating point and
