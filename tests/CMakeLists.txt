@@ -109,3 +109,11 @@ target_link_libraries(mesh_convert PRIVATE skinmesh::mesh skinmesh::options)
 add_test(NAME tools.mesh_formats
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mesh_formats.sh
                  $<TARGET_FILE:skin-mesh> $<TARGET_FILE:mesh_convert>)
+
+# Volume meshes (tet/). The writers' suite; the mesher's tests join this suite (add their
+# files to the list below).
+skinmesh_add_test_suite(test_tet
+  tet/test_tet_io.cpp)
+target_link_libraries(test_tet PRIVATE skinmesh::tet)
+# tests/tools/tet_meshio_read.py, run by the suite where /usr/bin/python3 has meshio.
+target_compile_definitions(test_tet PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
