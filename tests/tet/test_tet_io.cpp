@@ -874,25 +874,32 @@ std::string join(const std::set<unsigned>& values) {
   return s;
 }
 
-TEST(TetIo, MeshioReadsEveryFormat) {
-  if (!have_meshio()) GTEST_SKIP() << "/usr/bin/python3 has no meshio (Debian's python3-meshio)";
-  TempDir dir;
-  const TetMesh m = cube_mesh();
+// The arguments of tet_meshio_read.py that state what the file of `m` holds.
+std::string meshio_expect(const TetMesh& m, TetFormat f) {
   const std::set<unsigned> regions(m.tet_region.begin(), m.tet_region.end());
   const std::set<unsigned> markers(m.face_marker.begin(), m.face_marker.end());
   std::set<unsigned> kinds;
   for (const VertexKind k : m.kind) kinds.insert(static_cast<unsigned>(k));
-  const std::string counts = "--vertices " + std::to_string(m.vertex_count()) + " --tets " +
-                             std::to_string(m.tet_count()) + " --faces " +
-                             std::to_string(m.faces.size()) + " --regions " + join(regions) +
-                             " --markers " + join(markers);
+  std::string args = "--vertices " + std::to_string(m.vertex_count()) + " --tets " +
+                     std::to_string(m.tet_count()) + " --faces " + std::to_string(m.faces.size()) +
+                     " --regions " + join(regions) + " --markers " + join(markers);
+  if (f != TetFormat::kGmsh && f != TetFormat::kMcsf) args += " --kinds " + join(kinds);
+  return args;
+}
+
+TEST(TetIo, MeshioReadsEveryFormat) {
+  if (!have_meshio()) GTEST_SKIP() << "/usr/bin/python3 has no meshio (Debian's python3-meshio)";
+  TempDir dir;
+  const TetMesh m = cube_mesh();
+  const TetMesh one = single_tet();
   for (const TetFormat f : kAll) {
-    const std::string file = dir.file(std::string("cube") + extension(f));
-    tet::write_tet_mesh(m, file, f);
-    const bool has_kinds = f != TetFormat::kGmsh && f != TetFormat::kMcsf;
-    EXPECT_EQ(meshio_read(file, counts + (has_kinds ? " --kinds " + join(kinds) : "")), 0)
-        << tet::to_string(f);
+    for (const auto& [name, mesh] : {std::pair{"cube", &m}, std::pair{"one", &one}}) {
+      const std::string file = dir.file(name + std::string(extension(f)));
+      tet::write_tet_mesh(*mesh, file, f);
+      EXPECT_EQ(meshio_read(file, meshio_expect(*mesh, f)), 0) << tet::to_string(f) << ' ' << name;
+    }
   }
+  const std::string counts = meshio_expect(m, TetFormat::kTetgen);
   // TetGen by its .ele name too.
   EXPECT_EQ(meshio_read(dir.file("cube.ele"), counts), 0);
   // The reader can fail: a wrong count, a wrong set, a negatively oriented tetrahedron.
@@ -904,6 +911,30 @@ TEST(TetIo, MeshioReadsEveryFormat) {
     const std::string file = dir.file(std::string("flipped") + extension(f));
     tet::write_tet_mesh(flipped, file, f);
     EXPECT_EQ(meshio_read(file, ""), 1) << tet::to_string(f);
+  }
+}
+
+// Gmsh itself, where it is installed (Debian's gmsh; not a requirement): it reads the file,
+// checks it ("-check": coherence, duplicate and isolated nodes; a warning for each tetrahedron
+// of negative or zero volume) and must say nothing but Info,
+// with the element count of the file. (Not on single_tet's 1e300: Gmsh's duplicate-node
+// tolerance, relative to the bounding box, becomes infinite there.)
+TEST(TetIo, GmshReadsTheMsh) {
+  if (std::system("command -v gmsh >/dev/null 2>&1") != 0) GTEST_SKIP() << "no gmsh on the PATH";
+  TempDir dir;
+  TetMesh plain = single_tet();
+  plain.positions = {{0.1, 0.2, 0.3}, {1.1 / 3, 0.2, 0.3}, {0.1, -0.2 / 3, 0.3}, {0.1, 0.2, 2.0 / 3}};
+  for (const TetMesh& m : {cube_mesh(), plain}) {
+    tet::write_tet_mesh(m, dir.file("a.msh"), TetFormat::kGmsh);
+    const std::string cmd = "cd '" + dir.path().string() + "' && HOME='" + dir.path().string() +
+                            "' gmsh a.msh -check -nt 1 >log 2>&1";
+    const int status = std::system(cmd.c_str());
+    const std::string log = slurp(dir.file("log"));
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
+    EXPECT_EQ(log.find("Error"), std::string::npos) << log;
+    EXPECT_EQ(log.find("Warning"), std::string::npos) << log;
+    const std::string count = "Info    : " + std::to_string(m.tets.size() + m.faces.size()) + " elements\n";
+    EXPECT_NE(log.find(count), std::string::npos) << log;
   }
 }
 
