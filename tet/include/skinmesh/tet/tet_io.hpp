@@ -16,7 +16,8 @@
 //                        volume per region (tag = physical tag = region), each with the
 //                        bounding box of its elements' nodes and no bounding entities.
 //                        $Nodes: one block, all nodes on the volume of the least region (or,
-//                        without tetrahedra, the surface of the least marker). $Elements: a
+//                        without tetrahedra, the surface of the least marker; vertices with
+//                        neither are refused: std::invalid_argument). $Elements: a
 //                        block of triangles (type 2) per marker, then one of tetrahedra
 //                        (type 4) per region, in increasing tag order, element tags 1..N in
 //                        file order. With weights, a $NodeData "weight" (one real per node).
@@ -40,6 +41,9 @@
 // orientation each of these formats expects (MEDIT's, Gmsh's and VTK's reference tetrahedra
 // have d on the side into which (b - a) x (c - a) points).
 //
+// The tests read every file back with parsers of their own, with meshio (all but MCSF and the
+// .face, which meshio does not read) and, where it is installed, with Gmsh.
+//
 // Before anything is written the mesh must pass TetMesh::validate(), have no face marker 0
 // (0 is "no marker" in .vtu and "interior" in .m) and no region or marker above 2^31 - 1 (Gmsh
 // tags and the .vtu arrays are int): std::invalid_argument otherwise. Files are written
@@ -55,8 +59,8 @@
 // by two tetrahedra, is not checked here (no MC reader is at hand).
 #pragma once
 
+#include <iosfwd>
 #include <optional>
-#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
