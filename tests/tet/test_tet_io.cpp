@@ -35,10 +35,10 @@ namespace skinmesh {
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 using tet::TetFormat;
 using tet::TetMesh;
 using tet::VertexKind;
-using test::TempDir;
 using Tet = std::array<std::uint32_t, 4>;
 using Tri = std::array<std::uint32_t, 3>;
 
@@ -89,8 +89,8 @@ TetMesh cube_mesh() {
   for (std::size_t t = 0; t < m.tets.size(); ++t) {
     const Tet& c = m.tets[t];
     // Outward: the face opposite vertex i, ordered so that its normal points away from c[i].
-    const Tri out[4] = {{c[1], c[2], c[3]}, {c[0], c[3], c[2]}, {c[0], c[1], c[3]},
-                        {c[0], c[2], c[1]}};
+    const Tri out[4] = {
+        {c[1], c[2], c[3]}, {c[0], c[3], c[2]}, {c[0], c[1], c[3]}, {c[0], c[2], c[1]}};
     for (const Tri& f : out) {
       Tri key = f;
       std::sort(key.begin(), key.end());
@@ -123,8 +123,8 @@ TetMesh cube_mesh() {
 // whose shortest forms need 17 digits and exponents.
 TetMesh single_tet() {
   TetMesh m;
-  m.positions = {{0.1, 0.2, 0.3}, {1e300 / 3, 0.2, 0.3}, {0.1, 1e-300 / 3, 0.3},
-                 {0.1, 0.2, 2.0 / 3}};
+  m.positions = {
+      {0.1, 0.2, 0.3}, {1e300 / 3, 0.2, 0.3}, {0.1, 1e-300 / 3, 0.3}, {0.1, 0.2, 2.0 / 3}};
   // Orientation: b - a = (+, 0, 0), c - a = (0, -, 0), d - a = (0, 0, +): negative; swap b, c.
   m.kind = {VertexKind::kSkin, VertexKind::kSkin, VertexKind::kInterior, VertexKind::kBox};
   m.weights = {0.0, 1.0 / 3, 5e-324, 2.5};
@@ -140,10 +140,10 @@ TetMesh single_tet() {
 
 struct Parsed {
   std::vector<Point3> positions;
-  std::vector<int> kinds;        // empty if the format has none
-  std::vector<double> weights;   // empty if none
-  std::vector<std::pair<Tet, std::uint32_t>> tets;  // with the region
-  std::vector<std::pair<Tri, std::uint32_t>> faces; // with the marker
+  std::vector<int> kinds;                            // empty if the format has none
+  std::vector<double> weights;                       // empty if none
+  std::vector<std::pair<Tet, std::uint32_t>> tets;   // with the region
+  std::vector<std::pair<Tri, std::uint32_t>> faces;  // with the marker
 };
 
 // Whitespace-separated tokens, each with its line; comment lines (starting with `comment`
@@ -231,11 +231,12 @@ Parsed parse_medit(const std::string& text) {
 }
 
 // Gmsh 4.1: also checks the physical names, the entities' physical tags and bounding boxes.
-Parsed parse_gmsh(const std::string& text, const std::map<std::pair<int, int>, std::string>& names) {
+Parsed parse_gmsh(const std::string& text,
+                  const std::map<std::pair<int, int>, std::string>& names) {
   Parsed p;
   Tokens t(text, 0);
-  std::map<std::pair<int, int>, int> physical;                  // (dim, entity) -> physical
-  std::map<std::pair<int, int>, std::array<double, 6>> boxes;   // (dim, entity) -> bbox
+  std::map<std::pair<int, int>, int> physical;                 // (dim, entity) -> physical
+  std::map<std::pair<int, int>, std::array<double, 6>> boxes;  // (dim, entity) -> bbox
   std::map<long long, std::size_t> node_of_tag;
   std::map<std::pair<int, int>, std::string> got_names;
   std::vector<std::pair<std::pair<int, int>, std::vector<std::uint32_t>>> elements;
@@ -646,8 +647,9 @@ TEST(TetIo, GmshHoldsEverything) {
 
   const TetMesh one = single_tet();
   tet::write_tet_mesh(one, dir.file("b.MSH"), TetFormat::kGmsh);
-  expect_same_mesh(parse_gmsh(slurp(dir.file("b.MSH")), {{{2, 3}, "\"skin_2\""}, {{3, 1}, "\"body\""}}),
-                   one, false, true, true);
+  expect_same_mesh(
+      parse_gmsh(slurp(dir.file("b.MSH")), {{{2, 3}, "\"skin_2\""}, {{3, 1}, "\"body\""}}), one,
+      false, true, true);
 }
 
 TEST(TetIo, TetgenWritesThreeFiles) {
@@ -655,16 +657,16 @@ TEST(TetIo, TetgenWritesThreeFiles) {
   for (const TetMesh& m : {cube_mesh(), single_tet()}) {
     tet::write_tet_mesh(m, dir.file("a.ele"), TetFormat::kTetgen);
     EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.ele", "a.face", "a.node"}));
-    const Parsed p =
-        parse_tetgen(slurp(dir.file("a.node")), slurp(dir.file("a.ele")), slurp(dir.file("a.face")));
+    const Parsed p = parse_tetgen(slurp(dir.file("a.node")), slurp(dir.file("a.ele")),
+                                  slurp(dir.file("a.face")));
     expect_same_mesh(p, m, true, true, false);
   }
   // The header: 3 dimensions, no attribute without weights, one boundary marker.
   EXPECT_EQ(slurp(dir.file("a.node")).substr(0, 8), "4 3 1 1\n");
   tet::write_tet_mesh(cube_mesh(), dir.file("b.Node"), TetFormat::kTetgen);
   EXPECT_EQ(slurp(dir.file("b.node")).substr(0, 8), "8 3 0 1\n");
-  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.ele", "a.face", "a.node", "b.ele",
-                                                     "b.face", "b.node"}));
+  EXPECT_EQ(dir.entries(),
+            (std::vector<std::string>{"a.ele", "a.face", "a.node", "b.ele", "b.face", "b.node"}));
 }
 
 TEST(TetIo, VtuHoldsEverything) {
@@ -692,7 +694,8 @@ TEST(TetIo, McsfHoldsTheFaceTypes) {
   parse_mcsf(slurp(dir.file("a.m")), types);
   int marked = 0;
   for (const auto& ty : types) {
-    marked += static_cast<int>(std::count_if(ty.begin(), ty.end(), [](std::uint32_t x) { return x != 0; }));
+    marked += static_cast<int>(
+        std::count_if(ty.begin(), ty.end(), [](std::uint32_t x) { return x != 0; }));
   }
   EXPECT_EQ(marked, 16);
 }
@@ -700,7 +703,8 @@ TEST(TetIo, McsfHoldsTheFaceTypes) {
 TEST(TetIo, StreamHoldsTheFileBytes) {
   TempDir dir;
   const TetMesh m = cube_mesh();
-  for (const TetFormat f : {TetFormat::kMedit, TetFormat::kGmsh, TetFormat::kVtu, TetFormat::kMcsf}) {
+  for (const TetFormat f :
+       {TetFormat::kMedit, TetFormat::kGmsh, TetFormat::kVtu, TetFormat::kMcsf}) {
     tet::write_tet_mesh(m, dir.file("x"), f);
     std::ostringstream out;
     tet::write_tet_mesh(m, out, f);
@@ -731,7 +735,8 @@ TEST(TetIo, ExtensionTable) {
   }
   EXPECT_EQ(tet::tet_format_names(), ".mesh, .msh, .node/.ele/.face, .vtu, .m");
   using tet::tet_output_paths;
-  EXPECT_EQ(tet_output_paths("d/a.Mesh", TetFormat::kMedit), (std::vector<std::string>{"d/a.Mesh"}));
+  EXPECT_EQ(tet_output_paths("d/a.Mesh", TetFormat::kMedit),
+            (std::vector<std::string>{"d/a.Mesh"}));
   EXPECT_EQ(tet_output_paths("d/A.Ele", TetFormat::kTetgen),
             (std::vector<std::string>{"d/A.node", "d/A.ele", "d/A.face"}));
   EXPECT_EQ(tet_output_paths("d/a.face", TetFormat::kTetgen),
@@ -762,8 +767,9 @@ const char* extension(TetFormat f) {
 TEST(TetIo, WriteIntoMissingDirectoryLeavesNothing) {
   TempDir dir;
   for (const TetFormat f : kAll) {
-    EXPECT_THROW(tet::write_tet_mesh(cube_mesh(), dir.file(std::string("missing/a") + extension(f)), f),
-                 tet::TetWriteError);
+    EXPECT_THROW(
+        tet::write_tet_mesh(cube_mesh(), dir.file(std::string("missing/a") + extension(f)), f),
+        tet::TetWriteError);
   }
   EXPECT_TRUE(dir.entries().empty());
 }
@@ -771,7 +777,8 @@ TEST(TetIo, WriteIntoMissingDirectoryLeavesNothing) {
 TEST(TetIo, FailedWriteLeavesExistingFilesAlone) {
   TempDir dir;
   const TetMesh one = single_tet();
-  for (const TetFormat f : kAll) tet::write_tet_mesh(one, dir.file(std::string("a") + extension(f)), f);
+  for (const TetFormat f : kAll)
+    tet::write_tet_mesh(one, dir.file(std::string("a") + extension(f)), f);
   std::vector<std::string> before_names = dir.entries();
   std::map<std::string, std::string> before;
   for (const std::string& e : before_names) before[e] = slurp(dir.file(e));
@@ -836,7 +843,8 @@ TEST(TetIo, ReadOnlyDirectoryLeavesExistingFileAlone) {
   fs::permissions(dir.file("ro"), fs::perms::owner_all);
   EXPECT_EQ(slurp(dir.file("ro/a.mesh")), before);
   std::vector<std::string> left;
-  for (const auto& e : fs::directory_iterator(dir.file("ro"))) left.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir.file("ro")))
+    left.push_back(e.path().filename().string());
   EXPECT_EQ(left, (std::vector<std::string>{"a.mesh"}));
 }
 
@@ -923,7 +931,8 @@ TEST(TetIo, GmshReadsTheMsh) {
   if (std::system("command -v gmsh >/dev/null 2>&1") != 0) GTEST_SKIP() << "no gmsh on the PATH";
   TempDir dir;
   TetMesh plain = single_tet();
-  plain.positions = {{0.1, 0.2, 0.3}, {1.1 / 3, 0.2, 0.3}, {0.1, -0.2 / 3, 0.3}, {0.1, 0.2, 2.0 / 3}};
+  plain.positions = {
+      {0.1, 0.2, 0.3}, {1.1 / 3, 0.2, 0.3}, {0.1, -0.2 / 3, 0.3}, {0.1, 0.2, 2.0 / 3}};
   for (const TetMesh& m : {cube_mesh(), plain}) {
     tet::write_tet_mesh(m, dir.file("a.msh"), TetFormat::kGmsh);
     const std::string cmd = "cd '" + dir.path().string() + "' && HOME='" + dir.path().string() +
@@ -933,7 +942,8 @@ TEST(TetIo, GmshReadsTheMsh) {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
     EXPECT_EQ(log.find("Error"), std::string::npos) << log;
     EXPECT_EQ(log.find("Warning"), std::string::npos) << log;
-    const std::string count = "Info    : " + std::to_string(m.tets.size() + m.faces.size()) + " elements\n";
+    const std::string count =
+        "Info    : " + std::to_string(m.tets.size() + m.faces.size()) + " elements\n";
     EXPECT_NE(log.find(count), std::string::npos) << log;
   }
 }

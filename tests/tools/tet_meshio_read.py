@@ -69,7 +69,9 @@ def blocks(mesh, cell_type, name):
             values.append(np.asarray(mesh.cell_data[name][k], dtype=np.int64).ravel())
     width = 4 if cell_type == "tetra" else 3
     c = np.concatenate(cells) if cells else np.zeros((0, width), dtype=np.int64)
-    v = np.concatenate(values) if (have and values) else (np.zeros(0, dtype=np.int64) if have else None)
+    v = None
+    if have:
+        v = np.concatenate(values) if values else np.zeros(0, dtype=np.int64)
     return c, v
 
 
@@ -121,7 +123,8 @@ def read_mcsf(path):
         fail("%s: no mcsf_begin=1 ... mcsf_end=1" % path)
     if header.get("dim") != "3" or header.get("dimii") != "3":
         fail("%s: dim and dimii must be 3" % path)
-    if int(header.get("vertices", -1)) != len(verts) or int(header.get("simplices", -1)) != len(simps):
+    if int(header.get("vertices", -1)) != len(verts) or \
+            int(header.get("simplices", -1)) != len(simps):
         fail("%s: the vertices/simplices counts do not match the rows" % path)
     points = []
     for j, r in enumerate(verts):
@@ -146,7 +149,8 @@ def read_mcsf(path):
                 fail("%s: face %s has types %d and %d" % (path, key, marked[key], ftype))
     faces = np.array([list(k) for k in sorted(marked)], dtype=np.int64).reshape(-1, 3)
     markers = np.array([marked[k] for k in sorted(marked)], dtype=np.int64)
-    return (np.array(points, dtype=float).reshape(-1, 3), np.array(tets, dtype=np.int64).reshape(-1, 4),
+    return (np.array(points, dtype=float).reshape(-1, 3),
+            np.array(tets, dtype=np.int64).reshape(-1, 4),
             np.array(regions, dtype=np.int64), faces, markers)
 
 

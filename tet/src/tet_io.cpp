@@ -107,7 +107,8 @@ std::vector<std::string> tet_output_paths(const std::string& path, TetFormat for
   if (format != TetFormat::kTetgen) return {path};
   const std::string ext = extension_of(path);
   // The stem keeps the case of the given name; the extensions are TetGen's.
-  const std::string stem = is_tetgen_extension(ext) ? path.substr(0, path.size() - ext.size()) : path;
+  const std::string stem =
+      is_tetgen_extension(ext) ? path.substr(0, path.size() - ext.size()) : path;
   return {stem + ".node", stem + ".ele", stem + ".face"};
 }
 

@@ -41,7 +41,8 @@ std::string region_name(std::uint32_t r) {
 
 // Bounding box of the nodes of some cells: min x y z, max x y z.
 template <std::size_t N>
-std::array<double, 6> box_of(const TetMesh& m, const std::vector<std::array<std::uint32_t, N>>& cells,
+std::array<double, 6> box_of(const TetMesh& m,
+                             const std::vector<std::array<std::uint32_t, N>>& cells,
                              const std::vector<std::size_t>& which) {
   std::array<double, 6> b{};
   bool first = true;
@@ -115,8 +116,9 @@ std::string encode_gmsh(const TetMesh& m) {
   const Groups regions = group(m.tet_region);
   const std::size_t n = m.vertex_count();
   if (n > 0 && markers.empty() && regions.empty()) {
-    throw std::invalid_argument("tet mesh: without tetrahedra or faces, Gmsh has no entity "
-                                "to hold the vertices");
+    throw std::invalid_argument(
+        "tet mesh: without tetrahedra or faces, Gmsh has no entity "
+        "to hold the vertices");
   }
   std::string s = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n";
   put_uint(s, markers.size() + regions.size());
