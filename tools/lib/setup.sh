@@ -5,9 +5,10 @@
 # The Debian packages the build needs, with a file each installs (to check without dpkg).
 # zlib1g-dev: .gz input (skin/src/gzip_io.cpp). pymol-data: real structures for the tests
 # (docs/design.md §6) and python3-meshio: the independent reader of the mesh files in the tests,
-# both architecture-independent.
+# both architecture-independent; gmsh: the second independent reader of the volume meshes
+# (its -check of the .msh files, tests/tet/test_tet_io.cpp).
 SKINMESH_PACKAGES=(cmake ninja-build g++ pkg-config libgmp-dev libmpfr-dev libgtest-dev libbenchmark-dev
-                   zlib1g-dev pymol-data python3-meshio)
+                   zlib1g-dev pymol-data python3-meshio gmsh)
 
 skinmesh_root() { cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd; }
 
