@@ -136,11 +136,11 @@ void pump(VolumeState& s, std::uint32_t x) {
 
 }  // namespace
 
-void exude(VolumeState& s) {
+void exude(VolumeState& s, bool first) {
   const Tds3& tds = s.dt.tds();
   std::vector<std::array<VertexId, 4>> slivers;
   for (const CellId c : s.meshed_cells()) {
-    if (is_sliver(s, c)) {
+    if (first && is_sliver(s, c)) {
       ++s.stats.slivers_refined;
       if (s.boundary_corners(c) == 4) ++s.stats.slivers_surface;
     }
@@ -161,10 +161,17 @@ void exude(VolumeState& s) {
       s.keeper.forget();
     }
   }
+  if (!first) return;
   std::size_t left = 0;
   for (const CellId c : s.meshed_cells())
     if (is_sliver(s, c)) ++left;
   s.stats.slivers_after_pumping = left;
+}
+
+std::size_t poor_cells(const VolumeState& s) {
+  std::size_t n = 0;
+  for (const CellId c : s.meshed_cells()) n += is_poor(s, c);
+  return n;
 }
 
 void clean_up(VolumeState& s) {
@@ -208,9 +215,16 @@ void clean_up(VolumeState& s) {
       if (s.region_of(c) != kBodyRegion) outward = -outward;
       for (int k = 0; k < kTries; ++k) {
         Vec3 d;
-        do {
-          d = {2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1};
-        } while (squared_norm(d) > 1);
+        if (against_skin && k < 4) {
+          // First straight in from the circumcentre, at four depths (the apex of a good
+          // tetrahedron on the sliver's surface triangles), then at random.
+          const double n = norm(outward);
+          d = n > 0 ? -(0.35 + 0.2 * k) / n * outward : Vec3{};
+        } else {
+          do {
+            d = {2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1};
+          } while (squared_norm(d) > 1);
+        }
         if (dot(d, outward) > 0) d = -d;
         // A point in the body near the skin makes tetrahedra with the surface triangles that
         // are as tall as its depth: for those, the whole inner half of the circumball (a

@@ -210,12 +210,17 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
   s.stats.seconds_refinement = seconds_since(t);
   result.refined = s.quality();
 
-  t = Clock::now();
-  detail::exude(s);
-  s.stats.seconds_exudation = seconds_since(t);
-  t = Clock::now();
-  detail::clean_up(s);
-  s.stats.seconds_cleanup = seconds_since(t);
+  // Pumping, then the clean-up; what the clean-up leaves (its points' stars included) is
+  // pumped and cleaned once more.
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass > 0 && detail::poor_cells(s) == 0) break;
+    t = Clock::now();
+    detail::exude(s, pass == 0);
+    s.stats.seconds_exudation += seconds_since(t);
+    t = Clock::now();
+    detail::clean_up(s);
+    s.stats.seconds_cleanup += seconds_since(t);
+  }
 
   if (s.box) box_faces(s);
   result.mesh = extract(s, &result.regions);

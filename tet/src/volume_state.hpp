@@ -135,7 +135,11 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points);
 // Step 2 (tet_refinement.cpp): Algorithm 5.1.
 void refine(VolumeState& s);
 // Steps 3 and 4 (tet_exudation.cpp): Algorithms 5.2 and 5.3, then the random insertions.
-void exude(VolumeState& s);
+// `first`: the pass over T_n (its slivers counted in the report); later passes pump the
+// vertices of what the clean-up left, its own points included.
+void exude(VolumeState& s, bool first);
 void clean_up(VolumeState& s);
+// The cells steps 3 and 4 work on that are left (not skinny, below the target angle).
+std::size_t poor_cells(const VolumeState& s);
 
 }  // namespace skinmesh::tet::detail
