@@ -210,10 +210,30 @@ void clean_up(VolumeState& s) {
       // A sliver of four surface vertices lies against the skin with its circumcentre near
       // it (Lemma 5.3.1): only the half of the ball on its own region's side can help (the
       // body's, against the skin's outward normal; the solvent's or a cavity's, along it).
+      // The side is read off the sliver's protected faces (the surface triangles it rests
+      // on): their normals turned away from the sliver point out of its region.
       const bool against_skin = s.boundary_corners(c) == 4;
-      Vec3 outward = against_skin ? s.skin->normal(o) : Vec3{};
-      if (s.region_of(c) != kBodyRegion) outward = -outward;
-      for (int k = 0; k < kTries; ++k) {
+      Vec3 outward{};
+      if (against_skin) {
+        for (int i = 0; i < 4; ++i) {
+          if (!s.protected_facets.count(facet_key_of(tds, c, i))) continue;
+          const auto& f = delaunay::kFacetVertex[static_cast<std::size_t>(i)];
+          const Point3 a = s.point(tds.vertex(c, f[0])), b = s.point(tds.vertex(c, f[1])),
+                       e = s.point(tds.vertex(c, f[2]));
+          Vec3 n = cross(b - a, e - a);
+          const double len = norm(n);
+          if (!(len > 0)) continue;
+          n = n / len;
+          if (dot(n, s.point(tds.vertex(c, i)) - a) > 0) n = -n;  // away from the sliver
+          outward = outward + n;
+        }
+        if (squared_norm(outward) == 0) {
+          outward = s.skin->normal(o);
+          if (s.region_of(c) != kBodyRegion) outward = -outward;
+        }
+      }
+      const int tries = against_skin && round >= 2 ? 4 * kTries : kTries;
+      for (int k = 0; k < tries; ++k) {
         Vec3 d;
         if (against_skin && k < 4) {
           // First straight in from the circumcentre, at four depths (the apex of a good
@@ -230,7 +250,7 @@ void clean_up(VolumeState& s) {
         // are as tall as its depth: for those, the whole inner half of the circumball (a
         // tetrahedron on a triangle of circumradius rho needs a height near rho to keep
         // r/l <= 1.5).
-        const double reach = against_skin ? 0.95 : kDelta;
+        const double reach = against_skin ? (k % 2 ? 0.95 : 0.5) : kDelta;
         // Inside the protecting region too: Algorithm 5.1 keeps out of it so that its
         // insertions cannot cascade near the surface, but this is one point, accepted only
         // if every protected facet survives (the region check below) and its star is good;
