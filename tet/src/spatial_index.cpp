@@ -53,8 +53,8 @@ void NearestPoints::search(std::uint32_t node, const Point3& x, double& best) co
   if (d * d < best) search(far, x, best);
 }
 
-double NearestPoints::squared_distance(const Point3& x) const {
-  double best = std::numeric_limits<double>::infinity();
+double NearestPoints::squared_distance(const Point3& x, double bound) const {
+  double best = bound;
   if (!points_.empty()) search(0, x, best);
   return best;
 }

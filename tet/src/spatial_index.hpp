@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -21,8 +22,10 @@ class NearestPoints {
   NearestPoints() = default;
   explicit NearestPoints(std::span<const Point3> points);
   bool empty() const { return points_.empty(); }
-  // The squared distance to the nearest point (infinity when there is none).
-  double squared_distance(const Point3& x) const;
+  // The squared distance to the nearest point (infinity when there is none), or `bound` when
+  // no point is nearer than sqrt(bound) (a known point's distance prunes the search).
+  double squared_distance(const Point3& x,
+                          double bound = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Node {

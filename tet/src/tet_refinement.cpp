@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -32,10 +33,27 @@ void refine(VolumeState& s) {
   std::priority_queue<Entry> queue;
   auto consider = [&](CellId c) {
     if (tds.is_infinite(c) || !s.is_meshed(c)) return;
-    if (!(s.radius_edge(c) > s.options.ratio)) return;
     const auto p = s.corners(c);
     const Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
-    queue.push({s.nearest.squared_distance(t), c.value, tds.cell(c).v});
+    // r/l > c, with the circumcentre computed once.
+    const double r2 = squared_distance(t, p[0]);
+    double l2 = squared_distance(p[0], p[1]);
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        l2 = std::min(l2, squared_distance(p[static_cast<std::size_t>(i)],
+                                           p[static_cast<std::size_t>(j)]));
+    const double c2 = s.options.ratio * s.options.ratio;
+    if (!std::isfinite(r2)) return;  // a flat cell: it has no circumcentre to insert
+    if (!(r2 > c2 * l2)) return;
+    // d'(t): no vertex lies inside a Delaunay cell's circumsphere, so a corner that is a
+    // sample is a nearest sample; only the cells of Steiner points search.
+    double d2 = std::numeric_limits<double>::infinity();
+    for (const VertexId v : tds.cell(c).v) {
+      if (RegularTriangulation::index_of(v) < s.boundary_vertices)
+        d2 = std::min(d2, squared_distance(t, s.point(v)));
+    }
+    if (!std::isfinite(d2)) d2 = s.nearest.squared_distance(t);
+    queue.push({d2, c.value, tds.cell(c).v});
   };
   for (const CellId c : s.meshed_cells()) consider(c);
 
