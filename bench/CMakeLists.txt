@@ -6,9 +6,10 @@ foreach(name
     bench_predicates
     bench_skin
     bench_spatial_sort
+    bench_tet
     bench_triangulation)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE skinmesh::mesh skinmesh::morse skinmesh::skin
+  target_link_libraries(${name} PRIVATE skinmesh::tet skinmesh::mesh skinmesh::morse skinmesh::skin
                                         skinmesh::delaunay skinmesh::kernel
                                         benchmark::benchmark skinmesh::options)
 endforeach()
