@@ -56,6 +56,13 @@ bool is_poor(const VolumeState& s, CellId c) {
   return !(s.radius_edge(c) > s.options.ratio) && s.dihedrals(c).min_deg < target_angle(s);
 }
 
+// What step 4 acts on: the poor cells, and the skinny ones Algorithm 5.1 left because their
+// circumcentre lies in the protecting region (its guarantee is Thm. 5.3.1's bound; the
+// clean-up's point is one accepted only with a good star, so it cannot cascade).
+bool needs_cleanup(const VolumeState& s, CellId c) {
+  return s.radius_edge(c) > s.options.ratio || is_poor(s, c);
+}
+
 // The live cell with these four vertices, or kNoCell.
 CellId find_cell(const Tds3& tds, const std::array<VertexId, 4>& v) {
   if (tds.incident_cell(v[0]) == delaunay::kNoCell) return delaunay::kNoCell;
@@ -170,7 +177,7 @@ void exude(VolumeState& s, bool first) {
 
 std::size_t poor_cells(const VolumeState& s) {
   std::size_t n = 0;
-  for (const CellId c : s.meshed_cells()) n += is_poor(s, c);
+  for (const CellId c : s.meshed_cells()) n += needs_cleanup(s, c);
   return n;
 }
 
@@ -199,11 +206,11 @@ void clean_up(VolumeState& s) {
   for (int round = 0; round < 5; ++round) {
     std::vector<std::array<VertexId, 4>> slivers;
     for (const CellId c : s.meshed_cells())
-      if (is_poor(s, c)) slivers.push_back(tds.cell(c).v);
+      if (needs_cleanup(s, c)) slivers.push_back(tds.cell(c).v);
     if (slivers.empty()) break;
     for (const auto& v : slivers) {
       const CellId c = find_cell(tds, v);
-      if (c == delaunay::kNoCell || !is_poor(s, c)) continue;
+      if (c == delaunay::kNoCell || !needs_cleanup(s, c)) continue;
       const auto p = s.corners(c);
       const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
       const double r = std::sqrt(squared_distance(o, p[0]));
@@ -212,7 +219,7 @@ void clean_up(VolumeState& s) {
       // body's, against the skin's outward normal; the solvent's or a cavity's, along it).
       // The side is read off the sliver's protected faces (the surface triangles it rests
       // on): their normals turned away from the sliver point out of its region.
-      const bool against_skin = s.boundary_corners(c) == 4;
+      const bool against_skin = s.boundary_corners(c) == 4 || s.protecting.contains(o);
       Vec3 outward{};
       if (against_skin) {
         for (int i = 0; i < 4; ++i) {
