@@ -10,8 +10,14 @@ add_library(skinmesh_test_support STATIC
   support/skin_oracle.cpp
   support/surface_count.cpp
   support/test_random.cpp
+  support/tet_oracle.cpp
   support/z2_homology.cpp)
 target_include_directories(skinmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# tet_oracle reads the plain arrays of tet_mesh.hpp and surface_mesh.hpp (headers only): their
+# include directories, not the libraries, so that the kernel's suites do not build tet/.
+target_include_directories(skinmesh_test_support PRIVATE
+  $<TARGET_PROPERTY:skinmesh_tet,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:skinmesh_mesh,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(skinmesh_test_support
   PUBLIC skinmesh::kernel skinmesh::gmpxx GTest::gtest
   PRIVATE skinmesh::options)
@@ -109,3 +115,11 @@ target_link_libraries(mesh_convert PRIVATE skinmesh::mesh skinmesh::options)
 add_test(NAME tools.mesh_formats
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mesh_formats.sh
                  $<TARGET_FILE:skin-mesh> $<TARGET_FILE:mesh_convert>)
+
+# The tetrahedral mesher (thesis Chapter 5) against the independent oracle of tet_oracle.hpp.
+skinmesh_add_test_suite(test_tet_mesher
+  tet/test_tet_oracle.cpp
+  tet/test_tet_mesher.cpp)
+target_link_libraries(test_tet_mesher PRIVATE skinmesh::tet skinmesh::mesh skinmesh::skin
+                                              skinmesh::delaunay)
+target_compile_definitions(test_tet_mesher PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

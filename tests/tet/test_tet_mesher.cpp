@@ -1,0 +1,425 @@
+// SPDX-License-Identifier: MIT
+// The tetrahedral mesher (tet_mesher.hpp, thesis Chapter 5) against the independent oracle of
+// tet_oracle.hpp, on the issue's inputs: one sphere, two spheres, the torus ring, the cube
+// corners (an outer skin and a cavity), a hollow shell of balls, crambin (beside the checkout
+// when present) and pymol-data's peptide. Each mesh: valid, every tetrahedron positively
+// oriented (exact), conforming with no two overlapping (the degree argument of
+// tet_oracle.hpp), its skin faces the surface mesh exactly, locally (weighted) Delaunay by the
+// exact power test, the body's volume the surface's enclosed volume to 1e-9, every
+// tetrahedron's radius-edge ratio at most c and none skinny left (the issue: 0 on these
+// inputs), the reported quality and counts equal to a recount, the weights within the pumping
+// bound, and the same mesh twice. With a box: the regions 1, 2 (and 3 + k for the cavities),
+// the six box faces, and each region's volume from the faces around it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "skinmesh/mesh/mesh_geometry.hpp"
+#include "skinmesh/mesh/sample_mesher.hpp"
+#include "skinmesh/skin/molecule_io.hpp"
+#include "skinmesh/skin/skin.hpp"
+#include "skinmesh/tet/tet_mesher.hpp"
+#include "support/skin_inputs.hpp"
+#include "support/tet_oracle.hpp"
+
+namespace skinmesh {
+namespace {
+
+using skin::Skin;
+using skin::SkinComponent;
+using tet::TetMesh;
+using tet::TetOptions;
+using tet::TetResult;
+using tet::TetStats;
+
+// ---- inputs (those of the mesh suites) ----------------------------------------------------
+
+std::vector<WeightedPoint> one_sphere() { return {WeightedPoint::from_radius({1, 2, 3}, 1.5)}; }
+std::vector<WeightedPoint> two_spheres() {
+  return {WeightedPoint::from_radius({0, 0, 0}, 1), WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+}
+std::vector<WeightedPoint> torus_ring() {
+  std::vector<WeightedPoint> ring;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * M_PI * k / 12;
+    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
+  }
+  return ring;
+}
+// test_sample_mesher_inputs.cpp's hollow shell: an outer skin and a cavity (Betti 1, 0, 1).
+std::vector<WeightedPoint> hollow_shell() {
+  return test::ball_shell(5, 1.6, 300, {0.5, -0.25, 0.125});
+}
+
+std::string crambin_path() {
+  const std::string path = SKINMESH_SOURCE_DIR "/../shared/data/pdb/1crn.pdb";
+  std::error_code ec;
+  return std::filesystem::exists(path, ec) ? path : std::string{};
+}
+std::string peptide_path() {
+  const std::string path = "/usr/share/pymol/data/demo/pept.pdb";
+  std::error_code ec;
+  return std::filesystem::exists(path, ec) ? path : std::string{};
+}
+
+// ---- checks -------------------------------------------------------------------------------
+
+bool near_rel(double a, double b, double rel) {
+  return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b));
+}
+
+std::set<std::uint32_t> skin_markers(const TetMesh& m) {
+  std::set<std::uint32_t> s;
+  for (const std::uint32_t k : m.face_marker)
+    if (k < tet::kBoxMarker) s.insert(k);
+  return s;
+}
+std::set<std::uint32_t> box_markers() {
+  std::set<std::uint32_t> s;
+  for (std::uint32_t f = 0; f < 6; ++f) s.insert(tet::kBoxMarker + f);
+  return s;
+}
+
+void expect_same_mesh(const TetMesh& a, const TetMesh& b) {
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  for (std::size_t i = 0; i < a.positions.size(); ++i) {
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].x), std::bit_cast<std::uint64_t>(b.positions[i].x)) << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].y), std::bit_cast<std::uint64_t>(b.positions[i].y)) << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].z), std::bit_cast<std::uint64_t>(b.positions[i].z)) << i;
+  }
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_EQ(a.weights, b.weights);
+  EXPECT_EQ(a.tets, b.tets);
+  EXPECT_EQ(a.tet_region, b.tet_region);
+  EXPECT_EQ(a.faces, b.faces);
+  EXPECT_EQ(a.face_marker, b.face_marker);
+}
+
+// Everything that holds with or without a box.
+void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh::SampleOptions& so,
+                  const TetOptions& o, const TetResult& r) {
+  const TetMesh& m = r.mesh;
+  ASSERT_NO_THROW(m.validate());
+  ASSERT_GT(m.tet_count(), 0u);
+  EXPECT_EQ(test::tets_positively_oriented(m), "");
+  EXPECT_EQ(test::tets_conform(m), "");
+  EXPECT_EQ(test::boundary_is_surface(m, surface.mesh), "");
+  EXPECT_EQ(test::locally_regular(m), "");
+
+  // The skin's markers: one per meshed component.
+  std::set<std::uint32_t> want_skin;
+  for (const std::uint32_t c : surface.mesh.component) want_skin.insert(tet::skin_marker(c));
+  EXPECT_EQ(skin_markers(m), want_skin);
+
+  // Every vertex in a tetrahedron; the kinds counted; weights only on interior vertices,
+  // within the pumping bound (omega N(x))^2, N(x) at most the shortest edge at x.
+  std::vector<double> shortest(m.vertex_count(), std::numeric_limits<double>::infinity());
+  for (const auto& c : m.tets) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      for (std::size_t j = i + 1; j < 4; ++j) {
+        const double l = norm(m.positions[c[i]] - m.positions[c[j]]);
+        shortest[c[i]] = std::min(shortest[c[i]], l);
+        shortest[c[j]] = std::min(shortest[c[j]], l);
+      }
+    }
+  }
+  std::size_t interior = 0, box = 0, unused = 0, pumped = 0;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    interior += m.kind[v] == tet::VertexKind::kInterior;
+    box += m.kind[v] == tet::VertexKind::kBox;
+    unused += std::isinf(shortest[v]);
+    if (m.weights.empty()) continue;
+    const double w = m.weights[v];
+    EXPECT_GE(w, 0) << "vertex " << v;
+    if (w > 0) {
+      ++pumped;
+      EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " pumped";
+      const double bound = o.pump_omega * shortest[v];
+      EXPECT_LE(w, bound * bound * (1 + 1e-12)) << "vertex " << v << " pumped beyond (omega N)^2";
+    }
+  }
+  EXPECT_EQ(unused, 0u);
+  const TetStats& st = r.stats;
+  EXPECT_EQ(st.surface_vertices, surface.mesh.vertex_count());
+  EXPECT_EQ(st.surface_triangles, surface.mesh.triangle_count());
+  EXPECT_EQ(st.box_vertices, box);
+  EXPECT_EQ(interior, st.steiner_points + st.cleanup_points);
+  EXPECT_EQ(st.pumped_vertices, pumped);
+  std::size_t box_faces = 0;
+  for (const std::uint32_t k : m.face_marker) box_faces += k >= tet::kBoxMarker;
+  EXPECT_EQ(st.box_triangles, box_faces);
+  EXPECT_NEAR(st.theorem_bound, 2 * so.epsilon / (so.gamma * (1 - so.epsilon)), 1e-12);
+
+  // Quality, recomputed.
+  long double re_max = 0, dih_min = 180;
+  std::size_t skinny = 0, slivers = 0, slivers_surface = 0;
+  for (const auto& c : m.tets) {
+    const Point3 &a = m.positions[c[0]], &b = m.positions[c[1]], &cc = m.positions[c[2]],
+                 &d = m.positions[c[3]];
+    const long double re = test::radius_edge(a, b, cc, d);
+    const long double dh = test::min_dihedral_deg(a, b, cc, d);
+    re_max = std::max(re_max, re);
+    dih_min = std::min(dih_min, dh);
+    if (re > o.ratio) {
+      ++skinny;
+    } else if (dh < o.sliver_angle_deg) {
+      ++slivers;
+      slivers_surface += std::none_of(c.begin(), c.end(), [&](std::uint32_t v) {
+        return m.kind[v] == tet::VertexKind::kInterior;
+      });
+    }
+  }
+  EXPECT_LE(static_cast<double>(re_max), o.ratio * (1 + 1e-12)) << "a skinny tetrahedron";
+  EXPECT_EQ(skinny, 0u);
+  EXPECT_EQ(st.skinny_left, 0u);
+  EXPECT_EQ(r.refined.skinny, st.skinny_left);
+  EXPECT_EQ(r.final.tets, m.tet_count());
+  EXPECT_TRUE(near_rel(r.final.radius_edge_max, static_cast<double>(re_max), 1e-9))
+      << r.final.radius_edge_max << " reported, " << static_cast<double>(re_max) << " recomputed";
+  EXPECT_TRUE(near_rel(r.final.min_dihedral_deg, static_cast<double>(dih_min), 1e-9))
+      << r.final.min_dihedral_deg << " reported, " << static_cast<double>(dih_min) << " recomputed";
+  EXPECT_EQ(r.final.skinny, skinny);
+  EXPECT_EQ(r.final.slivers, slivers);
+  EXPECT_EQ(st.slivers_left, slivers);
+  EXPECT_EQ(st.slivers_left_surface, slivers_surface);
+  if (o.cleanup) {
+    // Step 4 removes every sliver with an interior vertex.
+    EXPECT_EQ(slivers, slivers_surface);
+  }
+
+  // Volumes: per region, from the tetrahedra, against the report; the body against the faces
+  // around it and against the surface mesh's own enclosed volume.
+  const auto vol = test::region_volumes(m);
+  std::map<std::uint32_t, std::size_t> count;
+  for (const std::uint32_t g : m.tet_region) ++count[g];
+  ASSERT_EQ(r.regions.size(), vol.size());
+  double total = 0;
+  for (const tet::RegionSummary& s : r.regions) {
+    ASSERT_TRUE(vol.contains(s.region)) << "region " << s.region;
+    EXPECT_EQ(s.tets, count[s.region]) << "region " << s.region;
+    EXPECT_TRUE(near_rel(s.volume, vol.at(s.region), 1e-9)) << "region " << s.region;
+    if (s.region >= tet::kFirstCavityRegion) {
+      EXPECT_EQ(s.void_index, s.region - tet::kFirstCavityRegion);
+    }
+    total += vol.at(s.region);
+  }
+  EXPECT_TRUE(near_rel(r.final.volume, total, 1e-9));
+  ASSERT_TRUE(vol.contains(tet::kBodyRegion));
+  const double body = vol.at(tet::kBodyRegion);
+  const double by_faces = test::enclosed_volume_by_faces(m, skin_markers(m));
+  EXPECT_TRUE(near_rel(body, by_faces, 1e-9)) << body << " in the tetrahedra, " << by_faces
+                                              << " enclosed by the skin faces";
+  const double by_surface = mesh::orientation_volume(surface.mesh);
+  EXPECT_TRUE(near_rel(body, by_surface, 1e-9)) << body << " in the tetrahedra, " << by_surface
+                                                << " enclosed by the surface mesh";
+  (void)sk;
+}
+
+// The regions across the skin faces: region 1 on the side the normal points away from, and on
+// the other (with a box) 2 across an outer skin, 3 + its void across a cavity's.
+void check_box(const Skin& sk, const TetOptions& o, const TetResult& r, std::set<std::uint32_t> regions) {
+  const TetMesh& m = r.mesh;
+  std::set<std::uint32_t> got(m.tet_region.begin(), m.tet_region.end());
+  EXPECT_EQ(got, regions);
+  std::set<std::uint32_t> markers(m.face_marker.begin(), m.face_marker.end());
+  for (const std::uint32_t b : box_markers()) EXPECT_TRUE(markers.contains(b)) << "box face " << b;
+
+  // The box: the vertices' bounding box, at least the margin beyond the skin's vertices.
+  Point3 lo = m.positions[0], hi = lo, slo = lo, shi = lo;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const Point3& p = m.positions[v];
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    if (m.kind[v] != tet::VertexKind::kSkin) continue;
+    slo = {std::min(slo.x, p.x), std::min(slo.y, p.y), std::min(slo.z, p.z)};
+    shi = {std::max(shi.x, p.x), std::max(shi.y, p.y), std::max(shi.z, p.z)};
+  }
+  const double tol = 1e-9 * o.box_margin;
+  EXPECT_LE(lo.x, slo.x - o.box_margin + tol);
+  EXPECT_LE(lo.y, slo.y - o.box_margin + tol);
+  EXPECT_LE(lo.z, slo.z - o.box_margin + tol);
+  EXPECT_GE(hi.x, shi.x + o.box_margin - tol);
+  EXPECT_GE(hi.y, shi.y + o.box_margin - tol);
+  EXPECT_GE(hi.z, shi.z + o.box_margin - tol);
+  const double box_volume = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+  EXPECT_TRUE(near_rel(test::enclosed_volume_by_faces(m, box_markers()), box_volume, 1e-12));
+
+  // The region beyond each skin face.
+  std::map<std::array<std::uint32_t, 3>, std::vector<std::uint32_t>> tets_of;
+  for (std::size_t t = 0; t < m.tet_count(); ++t) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::array<std::uint32_t, 3> f{};
+      std::size_t j = 0;
+      for (std::size_t i = 0; i < 4; ++i)
+        if (i != k) f[j++] = m.tets[t][i];
+      std::sort(f.begin(), f.end());
+      tets_of[f].push_back(m.tet_region[t]);
+    }
+  }
+  std::set<std::uint32_t> outer;
+  const double body = test::region_volumes(m).at(tet::kBodyRegion);
+  const auto vol = test::region_volumes(m);
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const std::uint32_t marker = m.face_marker[f];
+    if (marker >= tet::kBoxMarker) continue;
+    const SkinComponent& c = sk.components()[marker - 1];
+    auto key = m.faces[f];
+    std::sort(key.begin(), key.end());
+    const auto& rs = tets_of[key];
+    ASSERT_EQ(rs.size(), 2u) << "skin face " << f << ": with a box, a tetrahedron on each side";
+    const std::uint32_t other = rs[0] == tet::kBodyRegion ? rs[1] : rs[0];
+    const std::uint32_t want = c.kind == SkinComponent::Kind::kOuter
+                                   ? tet::kSolventRegion
+                                   : tet::kFirstCavityRegion + c.region;
+    ASSERT_EQ(other, want) << "skin face " << f << " (component " << marker - 1 << ")";
+    if (c.kind == SkinComponent::Kind::kOuter) outer.insert(marker);
+  }
+  // The volumes: each cavity's void is minus what its skin encloses; the solvent is the box
+  // less what the outer skins enclose (the body and the cavities).
+  for (const std::uint32_t marker : skin_markers(m)) {
+    const SkinComponent& c = sk.components()[marker - 1];
+    if (c.kind != SkinComponent::Kind::kCavity) continue;
+    const std::uint32_t region = tet::kFirstCavityRegion + c.region;
+    ASSERT_TRUE(vol.contains(region));
+    EXPECT_TRUE(near_rel(vol.at(region), -test::enclosed_volume_by_faces(m, {marker}), 1e-9))
+        << "cavity region " << region;
+  }
+  const double outside = test::enclosed_volume_by_faces(m, outer);
+  EXPECT_TRUE(near_rel(vol.at(tet::kSolventRegion), box_volume - outside, 1e-9))
+      << vol.at(tet::kSolventRegion) << " solvent, " << box_volume << " box, " << outside
+      << " inside the outer skin";
+  EXPECT_LT(body, outside * (1 + 1e-12));
+}
+
+struct Meshed {
+  mesh::SampleResult surface;
+  TetResult result;
+};
+
+Meshed run(const Skin& sk, const TetOptions& o, const mesh::SampleOptions& so = {}) {
+  Meshed r{mesh::sample_mesh(sk, so), {}};
+  r.result = tet::tet_mesh(sk, r.surface, so, o);
+  const auto& q = r.result.final;
+  std::cerr << "  " << r.surface.mesh.vertex_count() << " surface vertices, "
+            << r.result.mesh.vertex_count() << " vertices, " << q.tets << " tetrahedra ("
+            << r.result.stats.steiner_points << " Steiner, " << r.result.stats.cleanup_points
+            << " cleanup); r/l max " << q.radius_edge_max << ", dihedral min "
+            << q.min_dihedral_deg << ", slivers " << q.slivers << " (" << r.result.t0.slivers
+            << " in T0, " << r.result.refined.slivers << " refined)\n";
+  return r;
+}
+
+// The whole check of one input; the mesh twice (deterministic) when asked.
+void check_input(const std::vector<WeightedPoint>& spheres, bool twice, TetOptions o = {}) {
+  const Skin sk(spheres, {0.5});
+  ASSERT_TRUE(sk.singular_points().empty());
+  const mesh::SampleOptions so;
+  const Meshed a = run(sk, o, so);
+  check_result(sk, a.surface, so, o, a.result);
+  const std::set<std::uint32_t> regions(a.result.mesh.tet_region.begin(),
+                                        a.result.mesh.tet_region.end());
+  if (o.box_margin == 0) {
+    EXPECT_EQ(regions, std::set<std::uint32_t>{tet::kBodyRegion});
+  }
+  if (twice) {
+    const TetResult b = tet::tet_mesh(sk, a.surface, so, o);
+    expect_same_mesh(a.result.mesh, b.mesh);
+  }
+}
+
+TEST(TetMesher, OneSphere) { check_input(one_sphere(), true); }
+TEST(TetMesher, TwoSpheres) { check_input(two_spheres(), true); }
+TEST(TetMesher, TorusRing) { check_input(torus_ring(), true); }
+TEST(TetMesher, CubeCorners) { check_input(test::cube_corners(0.75), true); }
+TEST(TetMesher, HollowShell) { check_input(hollow_shell(), false); }
+
+TEST(TetMesher, Peptide) {
+  const std::string path = peptide_path();
+  if (path.empty()) GTEST_SKIP() << "pymol-data is not installed";
+  check_input(skin::read_spheres_file(path, {}), true);
+}
+
+TEST(TetMesher, Crambin) {
+  const std::string path = crambin_path();
+  if (path.empty()) GTEST_SKIP() << "no ../shared/data/pdb/1crn.pdb beside the checkout";
+  check_input(skin::read_spheres_file(path, {}), false);
+}
+
+// Without exudation and clean-up the output is T_n: no weights, and Delaunay (the exact
+// insphere test is the power test with zero weights).
+TEST(TetMesher, RefinedMeshIsDelaunay) {
+  TetOptions o;
+  o.exude = false;
+  o.cleanup = false;
+  for (const auto& spheres : {two_spheres(), test::cube_corners(0.75)}) {
+    const Skin sk(spheres, {0.5});
+    const mesh::SampleOptions so;
+    const Meshed a = run(sk, o, so);
+    EXPECT_TRUE(a.result.mesh.weights.empty() ||
+                std::all_of(a.result.mesh.weights.begin(), a.result.mesh.weights.end(),
+                            [](double w) { return w == 0; }));
+    EXPECT_EQ(a.result.stats.pumped_vertices, 0u);
+    EXPECT_EQ(a.result.stats.cleanup_points, 0u);
+    check_result(sk, a.surface, so, o, a.result);
+  }
+}
+
+TEST(TetMesher, BoxAroundTwoSpheres) {
+  TetOptions o;
+  o.box_margin = 3;
+  const Skin sk(two_spheres(), {0.5});
+  const mesh::SampleOptions so;
+  const Meshed a = run(sk, o, so);
+  check_result(sk, a.surface, so, o, a.result);
+  check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion});
+  const TetResult b = tet::tet_mesh(sk, a.surface, so, o);
+  expect_same_mesh(a.result.mesh, b.mesh);
+}
+
+TEST(TetMesher, BoxAroundCubeCornersAndShell) {
+  TetOptions o;
+  o.box_margin = 3;
+  for (const auto& spheres : {test::cube_corners(0.75), hollow_shell()}) {
+    const Skin sk(spheres, {0.5});
+    ASSERT_EQ(sk.components().size(), 2u);
+    const mesh::SampleOptions so;
+    const Meshed a = run(sk, o, so);
+    check_result(sk, a.surface, so, o, a.result);
+    check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion, tet::kFirstCavityRegion});
+  }
+}
+
+TEST(TetMesher, ChecksItsOptions) {
+  EXPECT_EQ(tet::check_options({}), "");
+  const Skin sk(one_sphere(), {0.5});
+  const mesh::SampleOptions so;
+  const auto surface = mesh::sample_mesh(sk, so);
+  std::vector<TetOptions> bad(7);
+  bad[0].ratio = 1;
+  bad[1].sliver_angle_deg = 0;
+  bad[2].sliver_angle_deg = 90;
+  bad[3].pump_omega = 0.5;
+  bad[4].pump_omega = 0;
+  bad[5].box_margin = -1;
+  bad[6].box_margin = std::numeric_limits<double>::infinity();
+  for (const TetOptions& o : bad) {
+    EXPECT_NE(tet::check_options(o), "");
+    EXPECT_THROW(tet::tet_mesh(sk, surface, so, o), std::invalid_argument);
+  }
+}
+
+}  // namespace
+}  // namespace skinmesh
