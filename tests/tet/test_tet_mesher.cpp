@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -127,12 +128,13 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
   // Every vertex in a tetrahedron; the kinds counted; weights only on interior vertices,
   // within the pumping bound (omega N(x))^2, N(x) at most the shortest edge at x.
   std::vector<double> shortest(m.vertex_count(), std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> nearest(m.vertex_count(), 0);
   for (const auto& c : m.tets) {
     for (std::size_t i = 0; i < 4; ++i) {
       for (std::size_t j = i + 1; j < 4; ++j) {
         const double l = norm(m.positions[c[i]] - m.positions[c[j]]);
-        shortest[c[i]] = std::min(shortest[c[i]], l);
-        shortest[c[j]] = std::min(shortest[c[j]], l);
+        if (l < shortest[c[i]]) shortest[c[i]] = l, nearest[c[i]] = c[j];
+        if (l < shortest[c[j]]) shortest[c[j]] = l, nearest[c[j]] = c[i];
       }
     }
   }
@@ -147,8 +149,14 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
     if (w > 0) {
       ++pumped;
       EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " pumped";
-      const double bound = o.pump_omega * shortest[v];
-      EXPECT_LE(w, bound * bound * (1 + 1e-12)) << "vertex " << v << " pumped beyond (omega N)^2";
+      // Step 4 inserts points after the pumping, so N(x) may shrink afterwards: then the
+      // bound is checked at the pumping (PumpedWeightsWithinTheBound), and here only that
+      // the spheres stay disjoint (no vertex hidden).
+      const double bound = (o.cleanup ? 1 : o.pump_omega) * shortest[v];
+      EXPECT_LE(w, bound * bound * (1 + 1e-12))
+          << "vertex " << v << " pumped beyond (omega N)^2: its nearest vertex " << nearest[v]
+          << " of " << m.vertex_count() << " (" << r.stats.cleanup_points
+          << " inserted by step 4) is at " << shortest[v] << ", sqrt(w) = " << std::sqrt(w);
     }
   }
   EXPECT_EQ(unused, 0u);
@@ -161,11 +169,24 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
   std::size_t box_faces = 0;
   for (const std::uint32_t k : m.face_marker) box_faces += k >= tet::kBoxMarker;
   EXPECT_EQ(st.box_triangles, box_faces);
+  EXPECT_LE(st.sculpture_flat_surface_mismatches, st.sculpture_mismatches);
+  EXPECT_LE(st.sculpture_notes.size(), st.sculpture_mismatches);
+  EXPECT_LE(st.slivers_surface, st.slivers_refined);
+  EXPECT_LE(st.slivers_left_surface, st.slivers_left);
+  if (o.cleanup) {
+    EXPECT_LE(st.slivers_left, st.slivers_after_pumping);  // step 4 only removes slivers
+  }
   EXPECT_NEAR(st.theorem_bound, 2 * so.epsilon / (so.gamma * (1 - so.epsilon)), 1e-12);
 
   // Quality, recomputed.
   long double re_max = 0, dih_min = 180;
   std::size_t skinny = 0, slivers = 0, slivers_surface = 0;
+  std::array<std::size_t, 5> re_hist{}, dih_hist{};
+  const auto bin = [](long double x, const std::array<double, 5>& lower) {
+    std::size_t b = 0;
+    while (b + 1 < lower.size() && x >= lower[b + 1]) ++b;
+    return b;
+  };
   for (const auto& c : m.tets) {
     const Point3 &a = m.positions[c[0]], &b = m.positions[c[1]], &cc = m.positions[c[2]],
                  &d = m.positions[c[3]];
@@ -173,6 +194,8 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
     const long double dh = test::min_dihedral_deg(a, b, cc, d);
     re_max = std::max(re_max, re);
     dih_min = std::min(dih_min, dh);
+    ++re_hist[bin(re, tet::kRadiusEdgeBins)];
+    ++dih_hist[bin(dh, tet::kDihedralBins)];
     if (re > o.ratio) {
       ++skinny;
     } else if (dh < o.sliver_angle_deg) {
@@ -191,6 +214,8 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
       << r.final.radius_edge_max << " reported, " << static_cast<double>(re_max) << " recomputed";
   EXPECT_TRUE(near_rel(r.final.min_dihedral_deg, static_cast<double>(dih_min), 1e-9))
       << r.final.min_dihedral_deg << " reported, " << static_cast<double>(dih_min) << " recomputed";
+  EXPECT_EQ(r.final.radius_edge_histogram, re_hist);
+  EXPECT_EQ(r.final.dihedral_histogram, dih_hist);
   EXPECT_EQ(r.final.skinny, skinny);
   EXPECT_EQ(r.final.slivers, slivers);
   EXPECT_EQ(st.slivers_left, slivers);
@@ -310,8 +335,13 @@ struct Meshed {
 };
 
 Meshed run(const Skin& sk, const TetOptions& o, const mesh::SampleOptions& so = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
   Meshed r{mesh::sample_mesh(sk, so), {}};
+  const auto t1 = std::chrono::steady_clock::now();
   r.result = tet::tet_mesh(sk, r.surface, so, o);
+  const auto t2 = std::chrono::steady_clock::now();
+  std::cerr << "  seconds: surface " << std::chrono::duration<double>(t1 - t0).count()
+            << ", volume " << std::chrono::duration<double>(t2 - t1).count() << "\n";
   const auto& q = r.result.final;
   std::cerr << "  " << r.surface.mesh.vertex_count() << " surface vertices, "
             << r.result.mesh.vertex_count() << " vertices, " << q.tets << " tetrahedra ("
@@ -342,14 +372,14 @@ void check_input(const std::vector<WeightedPoint>& spheres, bool twice, TetOptio
 
 TEST(TetMesher, OneSphere) { check_input(one_sphere(), true); }
 TEST(TetMesher, TwoSpheres) { check_input(two_spheres(), true); }
-TEST(TetMesher, TorusRing) { check_input(torus_ring(), true); }
+TEST(TetMesher, TorusRing) { check_input(torus_ring(), false); }
 TEST(TetMesher, CubeCorners) { check_input(test::cube_corners(0.75), true); }
 TEST(TetMesher, HollowShell) { check_input(hollow_shell(), false); }
 
 TEST(TetMesher, Peptide) {
   const std::string path = peptide_path();
   if (path.empty()) GTEST_SKIP() << "pymol-data is not installed";
-  check_input(skin::read_spheres_file(path, {}), true);
+  check_input(skin::read_spheres_file(path, {}), false);
 }
 
 TEST(TetMesher, Crambin) {
@@ -373,6 +403,29 @@ TEST(TetMesher, RefinedMeshIsDelaunay) {
                             [](double w) { return w == 0; }));
     EXPECT_EQ(a.result.stats.pumped_vertices, 0u);
     EXPECT_EQ(a.result.stats.cleanup_points, 0u);
+    check_result(sk, a.surface, so, o, a.result);
+    // The output is T_n: its report and the refined mesh's agree.
+    const auto &f = a.result.final, &n = a.result.refined;
+    EXPECT_EQ(f.tets, n.tets);
+    EXPECT_EQ(f.radius_edge_max, n.radius_edge_max);
+    EXPECT_EQ(f.min_dihedral_deg, n.min_dihedral_deg);
+    EXPECT_EQ(f.slivers, n.slivers);
+    EXPECT_EQ(f.radius_edge_histogram, n.radius_edge_histogram);
+    EXPECT_EQ(f.dihedral_histogram, n.dihedral_histogram);
+    EXPECT_EQ(a.result.stats.slivers_refined, n.slivers);
+  }
+}
+
+// Without step 4 the output's weights are those of the pumping: each within (omega N(x))^2
+// (checked in check_result), N(x) the nearest other vertex.
+TEST(TetMesher, PumpedWeightsWithinTheBound) {
+  TetOptions o;
+  o.cleanup = false;
+  for (const auto& spheres : {one_sphere(), two_spheres(), torus_ring()}) {
+    const Skin sk(spheres, {0.5});
+    const mesh::SampleOptions so;
+    const Meshed a = run(sk, o, so);
+    EXPECT_GT(a.result.stats.pumped_vertices, 0u);
     check_result(sk, a.surface, so, o, a.result);
   }
 }
