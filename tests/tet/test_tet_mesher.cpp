@@ -150,9 +150,10 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
       ++pumped;
       EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " pumped";
       // Step 4 inserts points after the pumping, so N(x) may shrink afterwards: then the
-      // bound is checked at the pumping (PumpedWeightsWithinTheBound), and here only that
-      // the spheres stay disjoint (no vertex hidden).
-      const double bound = (o.cleanup ? 1 : o.pump_omega) * shortest[v];
+      // bound is checked at the pumping (PumpedWeightsWithinTheBound), and below only that
+      // the spheres stay disjoint.
+      if (o.cleanup) continue;
+      const double bound = o.pump_omega * shortest[v];
       EXPECT_LE(w, bound * bound * (1 + 1e-12))
           << "vertex " << v << " pumped beyond (omega N)^2: its nearest vertex " << nearest[v]
           << " of " << m.vertex_count() << " (" << r.stats.cleanup_points
@@ -160,6 +161,22 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
     }
   }
   EXPECT_EQ(unused, 0u);
+  // The spheres (radius sqrt(w)) of the two ends of every edge are disjoint (omega < 1/2).
+  if (!m.weights.empty()) {
+    std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+    for (const auto& c : m.tets) {
+      for (std::size_t i = 0; i < 4; ++i) {
+        for (std::size_t j = i + 1; j < 4; ++j) {
+          const std::uint32_t u = std::min(c[i], c[j]), v = std::max(c[i], c[j]);
+          if (m.weights[u] == 0 && m.weights[v] == 0) continue;
+          if (!seen.insert({u, v}).second) continue;
+          EXPECT_LT(std::sqrt(m.weights[u]) + std::sqrt(m.weights[v]),
+                    norm(m.positions[u] - m.positions[v]))
+              << "the spheres of vertices " << u << " and " << v << " meet";
+        }
+      }
+    }
+  }
   const TetStats& st = r.stats;
   EXPECT_EQ(st.surface_vertices, surface.mesh.vertex_count());
   EXPECT_EQ(st.surface_triangles, surface.mesh.triangle_count());
@@ -453,6 +470,63 @@ TEST(TetMesher, BoxAroundCubeCornersAndShell) {
     check_result(sk, a.surface, so, o, a.result);
     check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion, tet::kFirstCavityRegion});
   }
+}
+
+// The oracle on a real mesh it must reject: each check sees its own defect (the checks above
+// could not fail otherwise).
+TEST(TetMesher, TheOracleSeesDefectsOfARealMesh) {
+  const Skin sk(two_spheres(), {0.5});
+  const Meshed a = run(sk, {});
+  const TetMesh& m = a.result.mesh;
+  const auto& s = a.surface.mesh;
+  ASSERT_EQ(test::tets_conform(m), "");
+  {
+    TetMesh k = m;  // a tetrahedron turned over
+    std::swap(k.tets[7][1], k.tets[7][2]);
+    EXPECT_NE(test::tets_positively_oriented(k).find("tetrahedron 7 "), std::string::npos);
+  }
+  {
+    TetMesh k = m;  // a tetrahedron missing: a hole
+    k.tets.erase(k.tets.begin() + 11);
+    k.tet_region.erase(k.tet_region.begin() + 11);
+    EXPECT_NE(test::tets_conform(k), "");
+  }
+  {
+    TetMesh k = m;  // a skin face turned over
+    std::swap(k.faces[5][0], k.faces[5][1]);
+    EXPECT_NE(test::tets_conform(k).find("face 5 "), std::string::npos);
+    EXPECT_NE(test::boundary_is_surface(k, s), "");
+  }
+  {
+    TetMesh k = m;  // a skin face missing
+    k.faces.pop_back();
+    k.face_marker.pop_back();
+    EXPECT_NE(test::tets_conform(k).find("not among the faces"), std::string::npos);
+    EXPECT_NE(test::boundary_is_surface(k, s), "");
+  }
+  {
+    TetMesh k = m;  // an interior vertex blown up: its link is no longer regular
+    if (k.weights.empty()) k.weights.assign(k.vertex_count(), 0);
+    const auto x = static_cast<std::uint32_t>(k.vertex_count() - 1);
+    ASSERT_EQ(k.kind[x], tet::VertexKind::kInterior);
+    double l = std::numeric_limits<double>::infinity();
+    for (const auto& c : k.tets)
+      if (std::find(c.begin(), c.end(), x) != c.end())
+        for (const std::uint32_t v : c)
+          if (v != x) l = std::min(l, norm(k.positions[v] - k.positions[x]));
+    k.weights[x] = 4 * l * l;
+    EXPECT_NE(test::locally_regular(k).find("closer than orthogonal"), std::string::npos);
+  }
+  {
+    TetMesh k = m;  // a vertex of the surface moved by an ulp
+    k.positions[3].x = std::nextafter(k.positions[3].x, 1e9);
+    EXPECT_NE(test::boundary_is_surface(k, s).find("vertex 3 "), std::string::npos);
+  }
+  const double body = test::region_volumes(m).at(tet::kBodyRegion);
+  TetMesh k = m;  // one tetrahedron less: the volume sees it
+  k.tets.pop_back();
+  k.tet_region.pop_back();
+  EXPECT_FALSE(near_rel(test::region_volumes(k).at(tet::kBodyRegion), body, 1e-9));
 }
 
 TEST(TetMesher, ChecksItsOptions) {
