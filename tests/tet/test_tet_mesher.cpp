@@ -459,18 +459,19 @@ TEST(TetMesher, BoxAroundTwoSpheres) {
   expect_same_mesh(a.result.mesh, b.mesh);
 }
 
-TEST(TetMesher, BoxAroundCubeCornersAndShell) {
+void check_box_with_cavity(const std::vector<WeightedPoint>& spheres) {
   TetOptions o;
   o.box_margin = 3;
-  for (const auto& spheres : {test::cube_corners(0.75), hollow_shell()}) {
-    const Skin sk(spheres, {0.5});
-    ASSERT_EQ(sk.components().size(), 2u);
-    const mesh::SampleOptions so;
-    const Meshed a = run(sk, o, so);
-    check_result(sk, a.surface, so, o, a.result);
-    check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion, tet::kFirstCavityRegion});
-  }
+  const Skin sk(spheres, {0.5});
+  ASSERT_EQ(sk.components().size(), 2u);
+  const mesh::SampleOptions so;
+  const Meshed a = run(sk, o, so);
+  check_result(sk, a.surface, so, o, a.result);
+  check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion, tet::kFirstCavityRegion});
 }
+
+TEST(TetMesher, BoxAroundCubeCorners) { check_box_with_cavity(test::cube_corners(0.75)); }
+TEST(TetMesher, BoxAroundHollowShell) { check_box_with_cavity(hollow_shell()); }
 
 // The oracle on a real mesh it must reject: each check sees its own defect (the checks above
 // could not fail otherwise).
