@@ -89,10 +89,10 @@ Sign exact_power_test(const WeightedPoint& a, const WeightedPoint& b, const Weig
     am[i][3] = sq + std::fabs(static_cast<LD>(p[i]->w)) + std::fabs(static_cast<LD>(e.w));
   }
   // Laplace expansion along columns (0, 1).
-  const auto s = [&](const LD (&x)[4][4], int i, int j, bool abs) {
+  const auto s = [&](const LD(&x)[4][4], int i, int j, bool abs) {
     return abs ? x[i][0] * x[j][1] + x[j][0] * x[i][1] : x[i][0] * x[j][1] - x[j][0] * x[i][1];
   };
-  const auto t = [&](const LD (&x)[4][4], int i, int j, bool abs) {
+  const auto t = [&](const LD(&x)[4][4], int i, int j, bool abs) {
     return abs ? x[i][2] * x[j][3] + x[j][2] * x[i][3] : x[i][2] * x[j][3] - x[j][2] * x[i][3];
   };
   const LD det = s(m, 0, 1, false) * t(m, 2, 3, false) - s(m, 0, 2, false) * t(m, 1, 3, false) +
@@ -189,15 +189,19 @@ Tri sorted(Tri t) {
 // tetrahedron): (b, c, d), (a, d, c), (a, b, d), (a, c, b).
 Tri outward_face(const std::array<std::uint32_t, 4>& c, int k) {
   switch (k) {
-    case 0: return {c[1], c[2], c[3]};
-    case 1: return {c[0], c[3], c[2]};
-    case 2: return {c[0], c[1], c[3]};
-    default: return {c[0], c[2], c[1]};
+    case 0:
+      return {c[1], c[2], c[3]};
+    case 1:
+      return {c[0], c[3], c[2]};
+    case 2:
+      return {c[0], c[1], c[3]};
+    default:
+      return {c[0], c[2], c[1]};
   }
 }
 
 struct Use {
-  Tri key;             // sorted
+  Tri key;  // sorted
   std::uint32_t tet;
   std::uint32_t apex;  // the vertex of the tetrahedron off the triangle
   int local;           // which face of the tetrahedron
@@ -274,9 +278,9 @@ std::string tets_positively_oriented(const TetMesh& m) {
 
 std::string tets_conform(const TetMesh& m) {
   const std::vector<Use> uses = triangle_uses(m);
-  const bool with_box =
-      std::any_of(m.kind.begin(), m.kind.end(), [](tet::VertexKind k) { return k == tet::VertexKind::kBox; }) ||
-      std::any_of(m.face_marker.begin(), m.face_marker.end(), is_box_marker);
+  const bool with_box = std::any_of(m.kind.begin(), m.kind.end(),
+                                    [](tet::VertexKind k) { return k == tet::VertexKind::kBox; }) ||
+                        std::any_of(m.face_marker.begin(), m.face_marker.end(), is_box_marker);
 
   // 1. At most two tetrahedra per triangle, two on opposite sides; collect the boundary and
   //    interface triangles, and the outward boundary (used once) for the cycle check.
@@ -284,7 +288,8 @@ std::string tets_conform(const TetMesh& m) {
   for (std::size_t f = 0; f < m.faces.size(); ++f) faces.push_back({sorted(m.faces[f]), f});
   std::sort(faces.begin(), faces.end());
   const auto face_of = [&](const Tri& key) -> const std::pair<Tri, std::size_t>* {
-    const auto at = std::lower_bound(faces.begin(), faces.end(), std::pair<Tri, std::size_t>{key, 0});
+    const auto at =
+        std::lower_bound(faces.begin(), faces.end(), std::pair<Tri, std::size_t>{key, 0});
     return at != faces.end() && at->first == key ? &*at : nullptr;
   };
   std::vector<Tri> boundary;
@@ -321,7 +326,8 @@ std::string tets_conform(const TetMesh& m) {
         }
       }
       for (int e = 0; e < 3; ++e) {
-        const std::uint32_t u = f[static_cast<std::size_t>(e)], v = f[static_cast<std::size_t>((e + 1) % 3)];
+        const std::uint32_t u = f[static_cast<std::size_t>(e)],
+                            v = f[static_cast<std::size_t>((e + 1) % 3)];
         edges.push_back({{std::min(u, v), std::max(u, v)}, u < v ? 1 : -1});
       }
     }
@@ -412,7 +418,8 @@ std::string tets_conform(const TetMesh& m) {
     const Tri& t = m.faces[f];
     const std::uint32_t group = is_box_marker(m.face_marker[f]) ? 0 : m.face_marker[f];
     for (int e = 0; e < 3; ++e) {
-      const std::uint32_t u = t[static_cast<std::size_t>(e)], v = t[static_cast<std::size_t>((e + 1) % 3)];
+      const std::uint32_t u = t[static_cast<std::size_t>(e)],
+                          v = t[static_cast<std::size_t>((e + 1) % 3)];
       face_edges.push_back({group, {std::min(u, v), std::max(u, v)}});
     }
   }
@@ -453,7 +460,8 @@ std::string tets_conform(const TetMesh& m) {
     static const char* kNames[6] = {"-x", "+x", "-y", "+y", "-z", "+z"};
     for (std::size_t face = 0; face < 6; ++face) {
       const std::size_t k = face / 2, u = (k + 1) % 3, v = (k + 2) % 3;
-      mpz_class want = 2 * (ip.p[ihi[u]][u] - ip.p[ilo[u]][u]) * (ip.p[ihi[v]][v] - ip.p[ilo[v]][v]);
+      mpz_class want =
+          2 * (ip.p[ihi[u]][u] - ip.p[ilo[u]][u]) * (ip.p[ihi[v]][v] - ip.p[ilo[v]][v]);
       if (face % 2 == 0) want = -want;
       if (area[face] != want) {
         return std::string("the ") + kNames[face] +
@@ -485,7 +493,8 @@ std::string boundary_is_surface(const TetMesh& m, const mesh::SurfaceMesh& s) {
   }
   // Canonical rotation: the least vertex first, the cyclic order kept.
   const auto rotated = [](const Tri& t) {
-    const std::size_t k = static_cast<std::size_t>(std::min_element(t.begin(), t.end()) - t.begin());
+    const std::size_t k =
+        static_cast<std::size_t>(std::min_element(t.begin(), t.end()) - t.begin());
     return Tri{t[k], t[(k + 1) % 3], t[(k + 2) % 3]};
   };
   std::vector<std::pair<Tri, std::size_t>> skin, surf;
@@ -505,8 +514,8 @@ std::string boundary_is_surface(const TetMesh& m, const mesh::SurfaceMesh& s) {
              (reversed ? " is a surface triangle turned over" : " is no surface triangle");
     }
     if (a == skin.size() || surf[b].first < skin[a].first) {
-      return "surface triangle " + str(surf[b].second) + " " + tri_str(s.triangles[surf[b].second]) +
-             " is no skin face (or is turned over)";
+      return "surface triangle " + str(surf[b].second) + " " +
+             tri_str(s.triangles[surf[b].second]) + " is no skin face (or is turned over)";
     }
     if (s.has_component()) {
       const std::uint32_t want = tet::skin_marker(s.component[s.triangles[surf[b].second][0]]);
@@ -532,7 +541,8 @@ std::string locally_regular(const TetMesh& m) {
     if (orient * exact_power_test(a, b, cc, d, e) == Sign::kPositive) {
       return "vertex " + str(uses[i + 1].apex) + " of " + tet_str(m, uses[i + 1].tet) +
              " is closer than orthogonal to the orthosphere of " + tet_str(m, uses[i].tet) +
-             " across their triangle " + tri_str(uses[i].key) + (m.weights.empty() ? " (Delaunay)" : " (weighted)");
+             " across their triangle " + tri_str(uses[i].key) +
+             (m.weights.empty() ? " (Delaunay)" : " (weighted)");
     }
   }
   return {};

@@ -97,9 +97,15 @@ std::set<std::uint32_t> box_markers() {
 void expect_same_mesh(const TetMesh& a, const TetMesh& b) {
   ASSERT_EQ(a.positions.size(), b.positions.size());
   for (std::size_t i = 0; i < a.positions.size(); ++i) {
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].x), std::bit_cast<std::uint64_t>(b.positions[i].x)) << i;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].y), std::bit_cast<std::uint64_t>(b.positions[i].y)) << i;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].z), std::bit_cast<std::uint64_t>(b.positions[i].z)) << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].x),
+              std::bit_cast<std::uint64_t>(b.positions[i].x))
+        << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].y),
+              std::bit_cast<std::uint64_t>(b.positions[i].y))
+        << i;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.positions[i].z),
+              std::bit_cast<std::uint64_t>(b.positions[i].z))
+        << i;
   }
   EXPECT_EQ(a.kind, b.kind);
   EXPECT_EQ(a.weights, b.weights);
@@ -262,17 +268,18 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
   ASSERT_TRUE(vol.contains(tet::kBodyRegion));
   const double body = vol.at(tet::kBodyRegion);
   const double by_faces = test::enclosed_volume_by_faces(m, skin_markers(m));
-  EXPECT_TRUE(near_rel(body, by_faces, 1e-9)) << body << " in the tetrahedra, " << by_faces
-                                              << " enclosed by the skin faces";
+  EXPECT_TRUE(near_rel(body, by_faces, 1e-9))
+      << body << " in the tetrahedra, " << by_faces << " enclosed by the skin faces";
   const double by_surface = mesh::orientation_volume(surface.mesh);
-  EXPECT_TRUE(near_rel(body, by_surface, 1e-9)) << body << " in the tetrahedra, " << by_surface
-                                                << " enclosed by the surface mesh";
+  EXPECT_TRUE(near_rel(body, by_surface, 1e-9))
+      << body << " in the tetrahedra, " << by_surface << " enclosed by the surface mesh";
   (void)sk;
 }
 
 // The regions across the skin faces: region 1 on the side the normal points away from, and on
 // the other (with a box) 2 across an outer skin, 3 + its void across a cavity's.
-void check_box(const Skin& sk, const TetOptions& o, const TetResult& r, std::set<std::uint32_t> regions) {
+void check_box(const Skin& sk, const TetOptions& o, const TetResult& r,
+               std::set<std::uint32_t> regions) {
   const TetMesh& m = r.mesh;
   std::set<std::uint32_t> got(m.tet_region.begin(), m.tet_region.end());
   EXPECT_EQ(got, regions);
@@ -317,6 +324,7 @@ void check_box(const Skin& sk, const TetOptions& o, const TetResult& r, std::set
   for (std::size_t f = 0; f < m.faces.size(); ++f) {
     const std::uint32_t marker = m.face_marker[f];
     if (marker >= tet::kBoxMarker) continue;
+    ASSERT_LT(marker - 1, sk.components().size());
     const SkinComponent& c = sk.components()[marker - 1];
     auto key = m.faces[f];
     std::sort(key.begin(), key.end());
@@ -363,9 +371,9 @@ Meshed run(const Skin& sk, const TetOptions& o, const mesh::SampleOptions& so = 
   std::cerr << "  " << r.surface.mesh.vertex_count() << " surface vertices, "
             << r.result.mesh.vertex_count() << " vertices, " << q.tets << " tetrahedra ("
             << r.result.stats.steiner_points << " Steiner, " << r.result.stats.cleanup_points
-            << " cleanup); r/l max " << q.radius_edge_max << ", dihedral min "
-            << q.min_dihedral_deg << ", slivers " << q.slivers << " (" << r.result.t0.slivers
-            << " in T0, " << r.result.refined.slivers << " refined)\n";
+            << " cleanup); r/l max " << q.radius_edge_max << ", dihedral min " << q.min_dihedral_deg
+            << ", slivers " << q.slivers << " (" << r.result.t0.slivers << " in T0, "
+            << r.result.refined.slivers << " refined)\n";
   return r;
 }
 

@@ -102,7 +102,9 @@ std::uint32_t skin_only(const Tri&, bool) { return tet::skin_marker(0); }
 std::uint32_t box_and_skin(const std::vector<Point3>& p, const Tri& t, bool boundary) {
   if (!boundary) return tet::skin_marker(0);
   for (std::uint32_t axis = 0; axis < 3; ++axis) {
-    const auto c = [&](std::uint32_t v) { return axis == 0 ? p[v].x : (axis == 1 ? p[v].y : p[v].z); };
+    const auto c = [&](std::uint32_t v) {
+      return axis == 0 ? p[v].x : (axis == 1 ? p[v].y : p[v].z);
+    };
     if (c(t[0]) == c(t[1]) && c(t[1]) == c(t[2]))
       return tet::kBoxMarker + 2 * axis + (c(t[0]) > 0 ? 1u : 0u);
   }
@@ -250,7 +252,8 @@ TEST(TetOracle, FlippedTetrahedron) {
   TetMesh m = make_mesh(cube_points(), cube5(), std::vector<std::uint32_t>(5, 1), skin_only);
   std::swap(m.tets[3][0], m.tets[3][1]);
   EXPECT_NE(test::tets_positively_oriented(m).find("tetrahedron 3 "), std::string::npos);
-  TetMesh f = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1, 2, 3}}, {1}, skin_only);
+  TetMesh f =
+      make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1, 2, 3}}, {1}, skin_only);
   EXPECT_NE(test::tets_positively_oriented(f).find("flat"), std::string::npos);
 }
 
@@ -262,7 +265,8 @@ TEST(TetOracle, OverlappingTetrahedra) {
     k.positions.push_back({0.2, 0.1, 0.05});
     k.kind.push_back(tet::VertexKind::kInterior);
     Cell c{0, 1, 2, 8};
-    if (orient(k.positions[0], k.positions[1], k.positions[2], k.positions[8]) < 0) std::swap(c[0], c[1]);
+    if (orient(k.positions[0], k.positions[1], k.positions[2], k.positions[8]) < 0)
+      std::swap(c[0], c[1]);
     k.tets.push_back(c);
     k.tet_region.push_back(1);
     EXPECT_EQ(test::tets_positively_oriented(k), "");
@@ -368,7 +372,8 @@ TEST(TetOracle, MissingSurplusAndTurnedFaces) {
 TEST(TetOracle, NonDelaunayFlatPair) {
   const std::vector<Point3> p = {{0, 0, 0}, {4, 0, 0}, {0, 4, 0}, {1, 1, 0.25}, {1, 1, -0.25}};
   const TetMesh pair = make_mesh(p, {{0, 1, 2, 3}, {0, 1, 2, 4}}, {1, 1}, skin_only);
-  const TetMesh triple = make_mesh(p, {{3, 4, 0, 1}, {3, 4, 1, 2}, {3, 4, 2, 0}}, {1, 1, 1}, skin_only);
+  const TetMesh triple =
+      make_mesh(p, {{3, 4, 0, 1}, {3, 4, 1, 2}, {3, 4, 2, 0}}, {1, 1, 1}, skin_only);
   for (const TetMesh* m : {&pair, &triple}) {
     EXPECT_EQ(test::tets_positively_oriented(*m), "");
     EXPECT_EQ(test::tets_conform(*m), "");
@@ -386,7 +391,8 @@ TEST(TetOracle, NonDelaunayFlatPair) {
   wp.weights = {11.875, 11.875, 11.875, 11.875, 0};  // orthogonal: a tie holds
   EXPECT_EQ(test::locally_regular(wp), "");
   // Co-spherical: the square's two diagonals tie; both hold.
-  const std::vector<Point3> q = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1}, {0.5, 0.5, -1}};
+  const std::vector<Point3> q = {{0, 0, 0}, {1, 0, 0},     {1, 1, 0},
+                                 {0, 1, 0}, {0.5, 0.5, 1}, {0.5, 0.5, -1}};
   const TetMesh d1 = make_mesh(q, {{0, 1, 2, 4}, {0, 2, 3, 4}, {0, 1, 2, 5}, {0, 2, 3, 5}},
                                {1, 1, 1, 1}, skin_only);
   const TetMesh d2 = make_mesh(q, {{1, 2, 3, 4}, {1, 3, 0, 4}, {1, 2, 3, 5}, {1, 3, 0, 5}},
@@ -424,10 +430,18 @@ TEST(TetOracle, ExactSignsMatchTheGmpOracle) {
     std::array<WeightedPoint, 5> w{};
     for (auto& q : w) {
       switch (family) {
-        case 0: q = test::uniform_weighted(rng, -10, 10, 0, 4); break;
-        case 1: q = {test::grid_point(rng, 3, 0.5), 0.25 * rng.uniform_int(0, 3)}; break;
-        case 2: q = {test::near_sphere_point(rng, {0.5, -0.25, 2}, 3), 0}; break;
-        default: q = {test::nudged_grid_point(rng, 4, 0.1), 0}; break;
+        case 0:
+          q = test::uniform_weighted(rng, -10, 10, 0, 4);
+          break;
+        case 1:
+          q = {test::grid_point(rng, 3, 0.5), 0.25 * rng.uniform_int(0, 3)};
+          break;
+        case 2:
+          q = {test::near_sphere_point(rng, {0.5, -0.25, 2}, 3), 0};
+          break;
+        default:
+          q = {test::nudged_grid_point(rng, 4, 0.1), 0};
+          break;
       }
     }
     const Sign o = test::exact_orient3d(w[0].p, w[1].p, w[2].p, w[3].p);
