@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # skinmesh_tet: tetrahedral meshes of the skin body and the solvent (thesis Chapter 5).
 add_library(skinmesh_tet STATIC
+  src/tet_certificate.cpp
   src/tet_mesh.cpp
   src/tet_quality.cpp
   src/tet_mesher.cpp)

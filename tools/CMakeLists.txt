@@ -33,3 +33,6 @@ target_link_libraries(skin-info PRIVATE skinmesh::morse skinmesh::skin skinmesh:
 add_executable(skin-mesh skin_mesh.cpp)
 target_link_libraries(skin-mesh PRIVATE skinmesh::mesh skinmesh::skin skinmesh::delaunay
                                         skinmesh::options skinmesh_tool_version)
+add_executable(skin-tet skin_tet.cpp)
+target_link_libraries(skin-tet PRIVATE skinmesh::tet skinmesh::mesh skinmesh::skin skinmesh::delaunay
+                                       skinmesh::options skinmesh_tool_version)

@@ -1,0 +1,359 @@
+// SPDX-License-Identifier: MIT
+#include "skinmesh/tet/tet_certificate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+#include "skinmesh/base/text_fields.hpp"
+#include "skinmesh/kernel/predicates.hpp"
+#include "skinmesh/mesh/mesh_geometry.hpp"
+#include "skinmesh/tet/tet_quality.hpp"
+
+namespace skinmesh::tet {
+namespace {
+
+using Tri = std::array<std::uint32_t, 3>;
+using base::shortest;
+
+Tri sorted(Tri t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+// b is a, read from another corner (the same orientation).
+bool same_orientation(const Tri& a, const Tri& b) {
+  for (std::size_t r = 0; r < 3; ++r) {
+    if (a[0] == b[r] && a[1] == b[(r + 1) % 3] && a[2] == b[(r + 2) % 3]) return true;
+  }
+  return false;
+}
+
+std::string tri_text(const Tri& t) {
+  std::string out = "(";  // appended, not "(" + ...: GCC 12's -Wrestrict misfires on that
+  for (std::size_t i = 0; i < 3; ++i) out.append(i ? ", " : "").append(std::to_string(t[i]));
+  return out.append(")");
+}
+
+// One kind of failure: counted, the first instance named, one sentence in the end.
+class Tally {
+ public:
+  Tally(std::string one, std::string many) : one_(std::move(one)), many_(std::move(many)) {}
+  void add(const std::string& instance) {
+    if (count_++ == 0) first_ = instance;
+  }
+  void report(std::vector<std::string>& out) const {
+    if (count_ == 1) out.push_back(one_ + ": " + first_);
+    if (count_ > 1) out.push_back(std::to_string(count_) + " " + many_ + ", the first " + first_);
+  }
+
+ private:
+  std::string one_, many_, first_;
+  std::size_t count_ = 0;
+};
+
+bool near(double x, double y, double relative) {
+  if (x == y) return true;  // infinities too
+  return std::abs(x - y) <= relative * std::max(std::abs(x), std::abs(y));
+}
+
+double signed_volume(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  return dot(b - a, cross(c - a, d - a)) / 6;
+}
+
+// A triangle of a tetrahedron, oriented counter-clockwise seen from outside it.
+struct Facet {
+  Tri key;       // sorted
+  Tri outward;
+  std::uint32_t tet = 0;
+  std::uint32_t apex = 0;  // the tetrahedron's fourth vertex
+};
+
+}  // namespace
+
+std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMesh& surface,
+                                      const TetResult& result, double ratio,
+                                      double sliver_angle_deg) {
+  std::vector<std::string> failures;
+  try {
+    mesh.validate();
+    surface.validate();
+  } catch (const std::invalid_argument& e) {
+    failures.push_back(e.what());
+    return failures;  // the rest would index out of range
+  }
+  const std::vector<Point3>& p = mesh.positions;
+  auto wp = [&](std::uint32_t v) {
+    return WeightedPoint{p[v], mesh.weights.empty() ? 0.0 : mesh.weights[v]};
+  };
+
+  // Orientation, exact.
+  Tally inverted("a tetrahedron is not positively oriented", "tetrahedra are not positively oriented");
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const auto& c = mesh.tets[t];
+    if (kernel::orient3d(p[c[0]], p[c[1]], p[c[2]], p[c[3]]) != Sign::kPositive) {
+      inverted.add("tetrahedron " + std::to_string(t));
+    }
+  }
+  inverted.report(failures);
+
+  // The vertices: the surface's first, in its order.
+  const std::size_t ns = surface.vertex_count();
+  if (mesh.vertex_count() < ns) {
+    failures.push_back("the mesh has " + std::to_string(mesh.vertex_count()) +
+                       " vertices, fewer than the surface's " + std::to_string(ns));
+    return failures;
+  }
+  Tally moved("a surface vertex is not the mesh's vertex of the same number",
+              "surface vertices are not the mesh's vertices of the same number");
+  Tally kinds("a vertex has the wrong kind", "vertices have the wrong kind");
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+    if (i < ns && !(p[i] == surface.positions[i])) moved.add("vertex " + std::to_string(i));
+    if ((i < ns) != (mesh.kind[i] == VertexKind::kSkin)) {
+      kinds.add("vertex " + std::to_string(i) + (i < ns ? " is the surface's but not of kind skin"
+                                                        : " is of kind skin but not the surface's"));
+    }
+  }
+  moved.report(failures);
+  kinds.report(failures);
+
+  // The triangles of the tetrahedra, grouped by their vertex sets.
+  std::vector<Facet> facets;
+  facets.reserve(4 * mesh.tets.size());
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const auto& [a, b, c, d] = mesh.tets[t];
+    const auto tt = static_cast<std::uint32_t>(t);
+    // Outward for orient3d(a, b, c, d) > 0: each face seen from the side away from its apex.
+    for (const auto& [f, apex] : {std::pair{Tri{b, c, d}, a}, std::pair{Tri{a, d, c}, b},
+                                  std::pair{Tri{a, b, d}, c}, std::pair{Tri{a, c, b}, d}}) {
+      facets.push_back({sorted(f), f, tt, apex});
+    }
+  }
+  std::sort(facets.begin(), facets.end(), [](const Facet& x, const Facet& y) {
+    return x.key != y.key ? x.key < y.key : x.tet < y.tet;
+  });
+  // The faces list, by vertex set.
+  std::map<Tri, std::size_t> face_of;
+  Tally repeated("a face is listed twice", "faces are listed more than once");
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!face_of.emplace(sorted(mesh.faces[f]), f).second) repeated.add("face " + std::to_string(f));
+  }
+  repeated.report(failures);
+
+  Tally crowded("a triangle lies in more than two tetrahedra", "triangles lie in more than two tetrahedra");
+  Tally same_side("two tetrahedra lie on the same side of their common triangle",
+                  "pairs of tetrahedra lie on the same side of their common triangle");
+  Tally unlisted("a boundary or interface triangle is not among the faces",
+                 "boundary or interface triangles are not among the faces");
+  Tally inner("a face lies inside one region", "faces lie inside one region");
+  Tally irregular("a triangle between two tetrahedra is not locally regular (exact power test)",
+                  "triangles between two tetrahedra are not locally regular (exact power test)");
+  Tally skin_side("a skin face is not counter-clockwise seen from outside region 1",
+                  "skin faces are not counter-clockwise seen from outside region 1");
+  Tally box_side("a box face is not a boundary triangle counter-clockwise seen from outside",
+                 "box faces are not boundary triangles counter-clockwise seen from outside");
+  std::vector<bool> face_seen(mesh.faces.size(), false);
+  for (std::size_t i = 0; i < facets.size();) {
+    std::size_t j = i;
+    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+    const Facet& f = facets[i];
+    const std::size_t n = j - i;
+    const auto listed = face_of.find(f.key);
+    const bool is_face = listed != face_of.end();
+    if (is_face) face_seen[listed->second] = true;
+    if (n > 2) {
+      crowded.add(tri_text(f.key));
+    } else if (n == 2) {
+      const Facet& g = facets[i + 1];
+      const Tri reversed{g.outward[0], g.outward[2], g.outward[1]};
+      if (!same_orientation(f.outward, reversed)) same_side.add(tri_text(f.key));
+      const auto& c = mesh.tets[f.tet];
+      if (kernel::power_test(wp(c[0]), wp(c[1]), wp(c[2]), wp(c[3]), wp(g.apex)) ==
+          Sign::kPositive) {
+        irregular.add(tri_text(f.key));
+      }
+      const bool interface = mesh.tet_region[f.tet] != mesh.tet_region[g.tet];
+      if (interface && !is_face) unlisted.add(tri_text(f.key));
+      if (!interface && is_face) inner.add("face " + std::to_string(listed->second));
+    } else if (!is_face) {
+      unlisted.add(tri_text(f.key));
+    }
+    if (is_face && n <= 2) {
+      const std::size_t k = listed->second;
+      const Tri& face = mesh.faces[k];
+      if (mesh.face_marker[k] < kBoxMarker) {
+        // Counter-clockwise seen from outside region 1: outward of a region-1 tetrahedron,
+        // inward of any other.
+        for (std::size_t m = i; m < j; ++m) {
+          const bool body = mesh.tet_region[facets[m].tet] == kBodyRegion;
+          if (same_orientation(face, facets[m].outward) != body) {
+            skin_side.add("face " + std::to_string(k));
+            break;
+          }
+        }
+      } else if (n != 1 || !same_orientation(face, f.outward)) {
+        box_side.add("face " + std::to_string(k));
+      }
+    }
+    i = j;
+  }
+  crowded.report(failures);
+  same_side.report(failures);
+  unlisted.report(failures);
+  inner.report(failures);
+  irregular.report(failures);
+  skin_side.report(failures);
+  box_side.report(failures);
+  Tally stray("a face is no triangle of a tetrahedron", "faces are no triangles of a tetrahedron");
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!face_seen[f]) stray.add("face " + std::to_string(f));
+  }
+  stray.report(failures);
+
+  // The skin faces are the surface's triangles; the box faces lie on the box.
+  std::map<Tri, std::size_t> triangle_of;
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    triangle_of.emplace(sorted(surface.triangles[t]), t);
+  }
+  Point3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+            std::numeric_limits<double>::infinity()};
+  Point3 hi{-lo.x, -lo.y, -lo.z};
+  bool box = false;
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+    if (mesh.kind[i] != VertexKind::kBox) continue;
+    box = true;
+    lo = {std::min(lo.x, p[i].x), std::min(lo.y, p[i].y), std::min(lo.z, p[i].z)};
+    hi = {std::max(hi.x, p[i].x), std::max(hi.y, p[i].y), std::max(hi.z, p[i].z)};
+  }
+  Tally not_surface("a skin face is not a triangle of the surface",
+                    "skin faces are not triangles of the surface");
+  Tally flipped("a skin face is the surface's triangle reversed",
+                "skin faces are the surface's triangles reversed");
+  Tally marker("a face has the wrong marker", "faces have the wrong marker");
+  Tally off_box("a box face does not lie on its side of the box",
+                "box faces do not lie on their sides of the box");
+  std::size_t skin_faces = 0;
+  for (std::size_t k = 0; k < mesh.faces.size(); ++k) {
+    const Tri& face = mesh.faces[k];
+    const std::uint32_t m = mesh.face_marker[k];
+    if (m < kBoxMarker) {
+      ++skin_faces;
+      const auto it = triangle_of.find(sorted(face));
+      if (it == triangle_of.end()) {
+        not_surface.add("face " + std::to_string(k) + " " + tri_text(face));
+        continue;
+      }
+      if (!same_orientation(face, surface.triangles[it->second])) {
+        flipped.add("face " + std::to_string(k));
+      }
+      const std::uint32_t want = surface.has_component() ? skin_marker(surface.component[face[0]])
+                                                         : skin_marker(0);
+      if (m != want) {
+        marker.add("face " + std::to_string(k) + " has " + std::to_string(m) + " where its skin "
+                   "component's is " + std::to_string(want));
+      }
+    } else if (m < kBoxMarker + 6) {
+      const int axis = static_cast<int>((m - kBoxMarker) / 2);
+      const double side = (m - kBoxMarker) % 2 ? hi[axis] : lo[axis];
+      bool on = box;
+      for (const std::uint32_t v : face) on = on && mesh.kind[v] == VertexKind::kBox && p[v][axis] == side;
+      if (!on) off_box.add("face " + std::to_string(k));
+    } else {
+      marker.add("face " + std::to_string(k) + " has " + std::to_string(m) +
+                 ", neither a skin's nor a box side's");
+    }
+  }
+  not_surface.report(failures);
+  flipped.report(failures);
+  marker.report(failures);
+  off_box.report(failures);
+  if (skin_faces != surface.triangle_count()) {
+    failures.push_back("the mesh has " + std::to_string(skin_faces) + " skin faces where the surface has " +
+                       std::to_string(surface.triangle_count()) + " triangles");
+  }
+
+  // Volumes: region 1 is the body the surface encloses; with a box all of them fill it.
+  std::map<std::uint32_t, std::pair<std::size_t, double>> regions;  // tets, volume
+  double total = 0;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const auto& c = mesh.tets[t];
+    const double v = signed_volume(p[c[0]], p[c[1]], p[c[2]], p[c[3]]);
+    auto& r = regions[mesh.tet_region[t]];
+    ++r.first;
+    r.second += v;
+    total += v;
+  }
+  const double body = regions.count(kBodyRegion) ? regions[kBodyRegion].second : 0.0;
+  const double enclosed = mesh::orientation_volume(surface);
+  if (!near(body, enclosed, 1e-9)) {
+    failures.push_back("the body's tetrahedra have the volume " + shortest(body) +
+                       " where the surface encloses " + shortest(enclosed));
+  }
+  if (box) {
+    const double box_volume = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+    if (!near(total, box_volume, 1e-9)) {
+      failures.push_back("the tetrahedra have the volume " + shortest(total) +
+                         " where the box has " + shortest(box_volume));
+    }
+  }
+
+  // The report's numbers, measured again.
+  for (const RegionSummary& s : result.regions) {
+    const auto it = regions.find(s.region);
+    const std::size_t tets = it == regions.end() ? 0 : it->second.first;
+    const double volume = it == regions.end() ? 0.0 : it->second.second;
+    if (tets != s.tets || !near(volume, s.volume, 1e-9)) {
+      failures.push_back("the report gives region " + std::to_string(s.region) + " " +
+                         std::to_string(s.tets) + " tetrahedra of volume " + shortest(s.volume) +
+                         " where the mesh has " + std::to_string(tets) + " of volume " +
+                         shortest(volume));
+    }
+  }
+  for (const auto& [region, r] : regions) {
+    const bool listed = std::any_of(result.regions.begin(), result.regions.end(),
+                                    [&](const RegionSummary& s) { return s.region == region; });
+    if (!listed) failures.push_back("the report does not list region " + std::to_string(region));
+  }
+  const TetQuality q = measure(mesh, ratio, sliver_angle_deg);
+  const TetQuality& claim = result.final;
+  auto count_claim = [&](const char* what, std::size_t claimed, std::size_t found) {
+    if (claimed != found) {
+      failures.push_back(std::string("the report gives ") + std::to_string(claimed) + " " + what +
+                         " where the mesh has " + std::to_string(found));
+    }
+  };
+  auto measure_claim = [&](const char* what, double claimed, double found) {
+    if (!near(claimed, found, 1e-9)) {
+      failures.push_back(std::string("the report gives the ") + what + " " + shortest(claimed) +
+                         " where the mesh's is " + shortest(found));
+    }
+  };
+  count_claim("tetrahedra", claim.tets, q.tets);
+  count_claim("skinny tetrahedra", claim.skinny, q.skinny);
+  count_claim("slivers", claim.slivers, q.slivers);
+  count_claim("slivers left", result.stats.slivers_left, q.slivers);
+  if (claim.radius_edge_histogram != q.radius_edge_histogram) {
+    failures.push_back("the report's radius-edge histogram is not the mesh's");
+  }
+  if (claim.dihedral_histogram != q.dihedral_histogram) {
+    failures.push_back("the report's dihedral histogram is not the mesh's");
+  }
+  measure_claim("largest radius-edge ratio", claim.radius_edge_max, q.radius_edge_max);
+  measure_claim("smallest dihedral angle", claim.min_dihedral_deg, q.min_dihedral_deg);
+  measure_claim("largest dihedral angle", claim.max_dihedral_deg, q.max_dihedral_deg);
+  measure_claim("volume", claim.volume, q.volume);
+  if (q.skinny > result.stats.skinny_left) {
+    failures.push_back(std::to_string(q.skinny) + " tetrahedra have a radius-edge ratio above " +
+                       shortest(ratio) + ", more than the " +
+                       std::to_string(result.stats.skinny_left) +
+                       " the refinement left for their protected circumcentres");
+  }
+  return failures;
+}
+
+}  // namespace skinmesh::tet

@@ -1,0 +1,537 @@
+// SPDX-License-Identifier: MIT
+// skin-tet: a quality tetrahedral mesh of the skin body (thesis Chapter 5), and with --box of
+// the solvent around it, on the epsilon-sampling mesher's surface (skin-mesh's).
+//
+// Exit 0 only for a certified mesh (docs/design.md §5): the surface's certificate (skin-mesh's)
+// and the tetrahedra's (tet_certificate.hpp), both taken on the coordinates the file stores;
+// on any other exit no file is written.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "cli.hpp"
+#include "skinmesh/mesh/mesh_certificate.hpp"
+#include "skinmesh/mesh/mesh_quality.hpp"
+#include "skinmesh/mesh/sample_mesher.hpp"
+#include "skinmesh/mesh/size_estimate.hpp"
+#include "skinmesh/skin/local_frame.hpp"
+#include "skinmesh/skin/skin.hpp"
+#include "skinmesh/tet/tet_certificate.hpp"
+#if __has_include("skinmesh/tet/tet_io.hpp")
+#include "skinmesh/tet/tet_io.hpp"
+#else
+// TEMPORARY (removed when tet_io.hpp lands): its announced interface, writing nothing.
+#include <optional>
+namespace skinmesh::tet {
+enum class TetFormat { kMedit, kGmsh, kTetgen, kVtu, kMcsf };
+class TetWriteError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+inline std::optional<TetFormat> tet_format_from_path(const std::string& path) {
+  const std::string e = std::filesystem::path(path).extension().string();
+  if (e == ".mesh") return TetFormat::kMedit;
+  if (e == ".msh") return TetFormat::kGmsh;
+  if (e == ".node") return TetFormat::kTetgen;
+  if (e == ".vtu") return TetFormat::kVtu;
+  if (e == ".m") return TetFormat::kMcsf;
+  return std::nullopt;
+}
+inline std::string tet_format_names() { return ".mesh, .msh, .node, .vtu, .m"; }
+inline std::vector<std::string> tet_output_paths(const std::string& path, TetFormat f) {
+  if (f != TetFormat::kTetgen) return {path};
+  const std::string stem = path.substr(0, path.size() - 5);
+  return {stem + ".node", stem + ".ele", stem + ".face"};
+}
+inline void write_tet_mesh(const TetMesh&, const std::string&, TetFormat) {
+  throw TetWriteError("tet_io.hpp is not built yet");
+}
+inline void write_tet_mesh(const TetMesh&, std::ostream&, TetFormat) {
+  throw TetWriteError("tet_io.hpp is not built yet");
+}
+}  // namespace skinmesh::tet
+#endif
+#include "skinmesh/tet/tet_mesher.hpp"
+#include "skinmesh/tet/tet_quality.hpp"
+#include "sphere_input.hpp"
+
+namespace {
+
+constexpr const char* kTool = "skin-tet";
+
+constexpr const char* kUsage = R"(usage: skin-tet INPUT [-o FILE] [--ratio C] [--sliver-angle DEG] [--box M] [options]
+       skin-tet --random N [--seed S] [options]
+
+A tetrahedral mesh of the body the skin of the spheres bounds (the thesis's Chapter 5), whose
+boundary is skin-mesh's surface mesh triangle for triangle: the Delaunay tetrahedra of the
+surface's samples with their circumcentre inside (sculpture), refined at the circumcentres of
+tetrahedra with radius-edge ratio above C, farthest from the samples first, then freed of
+slivers by weighting their vertices (sliver exudation) and by random points near what is left.
+With --box M also the solvent between the skin and a box M beyond the spheres, each cavity a
+region of its own. The mesh is written only when it is certified: every tetrahedron positively
+oriented, the boundary exactly the surface mesh and the faces listed, the body's volume the
+surface's, every facet locally (weighted) Delaunay and the report's figures those of the file.
+
+)";
+
+constexpr const char* kOptions =
+    R"(-o FILE          write the mesh; the format follows the extension: .mesh (MEDIT), .msh
+                 (Gmsh 4.1 ASCII, physical groups), .node (TetGen: .node, .ele and .face),
+                 .vtu (VTK XML), .m (FETK MCSF); each with the regions and face markers.
+                 -o - writes a one-file format to standard output (then --output-format
+                 names it and the report goes to standard error)
+--output-format F  the format of -o -, by its extension without the dot
+--ratio C        the radius-edge bound, C > 1 (default 1.5): tetrahedra above it are refined
+--sliver-angle D a sliver has radius-edge at most C and a dihedral angle below D degrees,
+                 0 < D < 90 (default 5)
+--box M          also mesh the solvent in a box M (> 0) beyond the spheres' bounding box
+--no-exude       no sliver exudation (the refined mesh, Delaunay)
+--no-cleanup     no random points for the slivers exudation leaves
+--gamma G        the surface mesher's gamma-ball radius factor, 0 < G <= E/(1+E) (default 0.15)
+--epsilon E      the surface's sampling density, 0 < E < 0.279 (default 0.18)
+--termination T  cover (default) or epsilon: the surface mesher's stopping rule (skin-mesh)
+--cavities C     keep (default), remove or only: the skins of the voids of the dual complex
+--shrink S       the skin's shrink factor; 1/2 only (the default), as for skin-mesh
+--max-triangles N  refuse a run whose estimated surface exceeds N triangles (default 50000000;
+                 0: no limit)
+--local-frame    write and certify the vertices in the input's exact local frame (the input
+                 less the offset the report gives, scaled by 2^-exponent), as skin-mesh does
+--no-scaffold    the surface mesher without its scaffold (skin-mesh)
+--progress S     a progress line on standard error every S seconds (default 3), and the
+                 totals after a run that long
+--quiet          no progress lines on standard error
+--json           print one JSON object on stdout
+--version        the version and commit
+--help           this text
+
+Exit status: 0 a certified mesh (written when -o is given); 1 the algorithm failed or the mesh
+is not certified (the reason on standard error; nothing written); 2 bad input or usage, an
+estimate above --max-triangles, or an output that cannot be written (nothing written).
+)";
+
+// Exit 2 for a path that cannot be written, before any work (skin-mesh's rule): each file's
+// directory must exist and be writable, and the file must not be a directory.
+void check_writable(const std::vector<std::string>& targets) {
+  for (const std::string& t : targets) {
+    std::filesystem::path dir = std::filesystem::path(t).parent_path();
+    if (dir.empty()) dir = ".";
+    std::error_code ec;
+    std::string why;
+    if (!std::filesystem::is_directory(dir, ec)) {
+      why = "the directory " + dir.string() + " does not exist";
+    } else if (::access(dir.c_str(), W_OK) != 0) {
+      why = "the directory " + dir.string() + " is not writable";
+    } else if (std::filesystem::is_directory(t, ec)) {
+      why = "it is a directory";
+    }
+    if (!why.empty()) {
+      std::cerr << kTool << ": cannot write " << t << ": " << why << ".\n";
+      std::exit(2);
+    }
+  }
+}
+
+std::string counts_json(const std::array<std::size_t, 5>& bins) {
+  std::vector<std::string> items;
+  for (const std::size_t b : bins) items.push_back(skinmesh::cli::json_number(b));
+  return skinmesh::cli::json_array(items);
+}
+
+std::string quality_json(const skinmesh::tet::TetQuality& q) {
+  skinmesh::cli::JsonObject o;
+  o.number("tets", q.tets)
+      .number("radius_edge_max", q.radius_edge_max)
+      .add("radius_edge_histogram", counts_json(q.radius_edge_histogram))
+      .number("min_dihedral_deg", q.min_dihedral_deg)
+      .number("max_dihedral_deg", q.max_dihedral_deg)
+      .add("dihedral_histogram", counts_json(q.dihedral_histogram))
+      .number("skinny", q.skinny)
+      .number("slivers", q.slivers)
+      .number("volume", q.volume);
+  return o.text();
+}
+
+std::string region_name(const skinmesh::tet::RegionSummary& r) {
+  using namespace skinmesh::tet;
+  if (r.region == kBodyRegion) return "body";
+  if (r.region == kSolventRegion) return "solvent";
+  return "cavity " + std::to_string(r.region - kFirstCavityRegion);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace skinmesh;
+  cli::SphereInput in;
+  bool json = false, quiet = false, local_output = false;
+  double progress_seconds = 3;
+  double shrink = 0.5;
+  double max_triangles = 5e7;
+  std::string output, output_format;
+  mesh::SampleOptions opt;
+  tet::TetOptions topt;
+  cli::parse_options(
+      argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
+      [&](const std::string& a, auto&& value) {
+        if (a == "--json") {
+          json = true;
+        } else if (a == "--quiet") {
+          quiet = true;
+        } else if (a == "--progress") {
+          progress_seconds = cli::parse_finite(kTool, a, value());
+          if (!(progress_seconds > 0)) {
+            cli::usage_error(kTool, "--progress needs a positive number of seconds, got " +
+                                        cli::json_number(progress_seconds) + ".");
+          }
+        } else if (a == "--local-frame") {
+          local_output = true;
+        } else if (a == "-o" || a == "--output") {
+          output = value();
+          if (output != "-" && !tet::tet_format_from_path(output)) {
+            cli::usage_error(kTool, "unknown tetrahedral mesh format of " + output + " (" +
+                                        tet::tet_format_names() + ")");
+          }
+        } else if (a == "--output-format") {
+          output_format = value();
+        } else if (a == "--ratio") {
+          topt.ratio = cli::parse_finite(kTool, a, value());
+        } else if (a == "--sliver-angle") {
+          topt.sliver_angle_deg = cli::parse_finite(kTool, a, value());
+        } else if (a == "--box") {
+          topt.box_margin = cli::parse_finite(kTool, a, value());
+          if (!(topt.box_margin > 0)) {
+            cli::usage_error(kTool, "--box needs a positive margin, got " +
+                                        cli::json_number(topt.box_margin) + ".");
+          }
+        } else if (a == "--no-exude") {
+          topt.exude = false;
+        } else if (a == "--no-cleanup") {
+          topt.cleanup = false;
+        } else if (a == "--gamma") {
+          opt.gamma = cli::parse_finite(kTool, a, value());
+        } else if (a == "--epsilon") {
+          opt.epsilon = cli::parse_finite(kTool, a, value());
+        } else if (a == "--shrink") {
+          shrink = cli::parse_finite(kTool, a, value());
+          if (!(shrink > 0 && shrink < 1)) {
+            cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1, got " +
+                                        cli::json_number(shrink) + ".");
+          }
+        } else if (a == "--max-triangles") {
+          max_triangles = static_cast<double>(cli::parse_count(kTool, a, value()));
+        } else if (a == "--termination") {
+          const std::string v = value();
+          if (v == "cover") {
+            opt.termination = mesh::Termination::kCover;
+          } else if (v == "epsilon") {
+            opt.termination = mesh::Termination::kEpsilon;
+          } else {
+            cli::usage_error(kTool, "--termination needs cover or epsilon, got '" + v + "'.");
+          }
+        } else if (a == "--no-scaffold") {
+          opt.scaffold = false;
+        } else if (a == "--cavities") {
+          const std::string v = value();
+          if (v == "keep") {
+            opt.cavities = mesh::Cavities::kKeep;
+          } else if (v == "remove") {
+            opt.cavities = mesh::Cavities::kRemove;
+          } else if (v == "only") {
+            opt.cavities = mesh::Cavities::kOnly;
+          } else {
+            cli::usage_error(kTool, "--cavities needs keep, remove or only, got '" + v + "'.");
+          }
+        } else {
+          return in.parse(kTool, a, value);
+        }
+        return true;
+      });
+  if (const std::string why = mesh::check_parameters(opt.gamma, opt.epsilon); !why.empty()) {
+    cli::usage_error(kTool, why);
+  }
+  if (const std::string why = mesh::check_shrink(shrink); !why.empty()) {
+    cli::usage_error(kTool, "--shrink: " + why);
+  }
+  if (const std::string why = tet::check_options(topt); !why.empty()) cli::usage_error(kTool, why);
+  tet::TetFormat format{};
+  if (output == "-") {
+    if (output_format.empty()) cli::usage_error(kTool, "-o - needs --output-format.");
+    const auto f = tet::tet_format_from_path("stdout." + output_format);
+    if (!f) {
+      cli::usage_error(kTool, "--output-format needs one of " + tet::tet_format_names() +
+                                  ", got '" + output_format + "'");
+    }
+    format = *f;
+    if (tet::tet_output_paths("stdout." + output_format, format).size() != 1) {
+      cli::usage_error(kTool, "the " + output_format +
+                                  " format is several files and cannot go to standard output.");
+    }
+  } else if (!output_format.empty()) {
+    cli::usage_error(kTool, "--output-format names the format of -o - only.");
+  } else if (!output.empty()) {
+    format = *tet::tet_format_from_path(output);
+    check_writable(tet::tet_output_paths(output, format));
+  }
+  std::ostream& report = output == "-" ? std::cerr : std::cout;
+
+  const std::vector<WeightedPoint> spheres = in.load(kTool);
+  opt.progress_seconds = quiet ? 0 : progress_seconds;
+  topt.progress_seconds = opt.progress_seconds;
+
+  using clock = std::chrono::steady_clock;
+  auto secs = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const auto t0 = clock::now();
+  // The skin, the surface and the tetrahedra in the exact local frame (skin/local_frame.hpp),
+  // as skin-mesh builds its surface; the vertices go back to the input's coordinates before
+  // the certificates, which are taken on them.
+  const skin::LocalFrame frame = skin::local_frame(spheres);
+  const skin::Skin sk(frame.spheres, {shrink});
+  if (!sk.singular_points().empty()) {
+    const skin::MixedCell c = sk.singular_points().front();
+    const Point3 z = frame.to_input(sk.centre(c));
+    std::cerr << kTool << ": the skin is singular at " << sk.singular_points().size()
+              << " point(s), the first at (" << z.x << ", " << z.y << ", " << z.z
+              << ") (tangent or zero-radius balls); it is no smooth surface and cannot be "
+                 "meshed with the guarantees.\n";
+    return 1;
+  }
+  const auto& betti = sk.dual_topology().betti;
+  if (sk.components().size() != static_cast<std::size_t>(betti[0] + betti[2])) {
+    std::cerr << kTool << ": found " << sk.components().size() << " skin components where the "
+              << "dual complex has " << betti[0] + betti[2] << " (b0 + b2); nothing was meshed.\n";
+    return 1;
+  }
+  const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);
+  if (max_triangles > 0 && estimate.triangles > max_triangles) {
+    std::ostringstream about;
+    about << std::fixed << std::setprecision(0) << estimate.triangles;
+    std::cerr << kTool << ": the surface would have about " << about.str()
+              << " triangles, more than --max-triangles " << static_cast<long long>(max_triangles)
+              << "; raise --gamma or --max-triangles.\n";
+    return 2;
+  }
+  mesh::SampleResult r;
+  try {
+    r = mesh::sample_mesh(sk, opt);
+  } catch (const std::exception& e) {
+    std::cerr << kTool << ": the surface mesher failed: " << e.what() << "; nothing was written.\n";
+    return 1;
+  }
+  const auto t1 = clock::now();
+  tet::TetResult tr;
+  try {
+    tr = tet::tet_mesh(sk, r, opt, topt);
+  } catch (const std::exception& e) {  // a step that cannot be carried out: exit 1
+    std::cerr << kTool << ": the tetrahedral mesher failed: " << e.what()
+              << "; nothing was written.\n";
+    return 1;
+  }
+  const auto t2 = clock::now();
+  if (!local_output && (frame.exponent != 0 || !(frame.offset == Vec3{}))) {
+    for (Point3& p : r.mesh.positions) p = frame.to_input(p);
+    for (double& rho : r.mesh.rho) rho = frame.length_to_input(rho);
+    for (Point3& p : tr.mesh.positions) p = frame.to_input(p);
+    for (double& w : tr.mesh.weights) w = frame.area_to_input(w);  // squared lengths
+    for (tet::TetQuality* q : {&tr.t0, &tr.refined, &tr.final}) {
+      q->volume = frame.volume_to_input(q->volume);
+    }
+    for (tet::RegionSummary& s : tr.regions) s.volume = frame.volume_to_input(s.volume);
+  }
+
+  // The certificates: the surface's as skin-mesh takes it, then the tetrahedra's.
+  const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
+  mesh::MeshClaims claims;
+  claims.components = expected;
+  if (opt.cavities == mesh::Cavities::kKeep) claims.euler = sk.euler();
+  claims.angle_bound_deg = r.angle_bound_deg;
+  const mesh::MeshCertificate cert = mesh::certify(r.mesh, claims, &r.topology);
+  std::vector<std::string> failures;
+  for (const std::string& f : cert.failures) failures.push_back("the surface: " + f);
+  for (const std::string& f :
+       tet::certify_tets(tr.mesh, r.mesh, tr, topt.ratio, topt.sliver_angle_deg)) {
+    failures.push_back(f);
+  }
+  const bool ok = failures.empty();
+  const auto t3 = clock::now();
+
+  bool wrote = false;
+  if (ok && !output.empty()) {
+    try {
+      if (output == "-") {
+        tet::write_tet_mesh(tr.mesh, std::cout, format);
+        std::cout.flush();
+        if (!std::cout) throw std::runtime_error("standard output refused the mesh");
+      } else {
+        tet::write_tet_mesh(tr.mesh, output, format);
+      }
+      wrote = true;
+    } catch (const std::exception& e) {
+      std::cerr << kTool << ": " << e.what() << "\n";
+      return 2;
+    }
+  }
+  const auto t4 = clock::now();
+  const tet::TetStats& st = tr.stats;
+  const tet::TetQuality& q = tr.final;
+  double surface_area = 0, surface_volume = 0;
+  for (const mesh::Measures& m : cert.measures) {
+    surface_area += m.area;
+    surface_volume += m.volume;
+  }
+
+  if (json) {
+    cli::JsonObject o;
+    std::vector<std::string> regions, fails, notes;
+    for (const tet::RegionSummary& s : tr.regions) {
+      regions.push_back(cli::JsonObject{}
+                            .number("region", s.region)
+                            .string("name", region_name(s))
+                            .number("tets", s.tets)
+                            .number("volume", s.volume)
+                            .text());
+    }
+    for (const std::string& f : failures) fails.push_back(cli::JsonObject::str(f));
+    for (const std::string& n : st.sculpture_notes) notes.push_back(cli::JsonObject::str(n));
+    std::vector<std::string> angle_bins;
+    for (const std::size_t b : cert.histogram.bins) angle_bins.push_back(cli::json_number(b));
+    o.string("version", std::string(cli::kVersion) + " (commit " + cli::kCommit + ")");
+    in.add_json(o);
+    o.number("spheres", spheres.size())
+        .number("vertices", tr.mesh.vertex_count())
+        .number("tets", tr.mesh.tet_count())
+        .number("faces", tr.mesh.faces.size())
+        .number("radius_edge_max", q.radius_edge_max)
+        .add("radius_edge_histogram", counts_json(q.radius_edge_histogram))
+        .number("min_dihedral_deg", q.min_dihedral_deg)
+        .number("max_dihedral_deg", q.max_dihedral_deg)
+        .add("dihedral_histogram", counts_json(q.dihedral_histogram))
+        .number("skinny", q.skinny)
+        .number("slivers", q.slivers)
+        .number("volume", q.volume)
+        .add("t0", quality_json(tr.t0))
+        .add("refined", quality_json(tr.refined))
+        .add("final", quality_json(tr.final))
+        .add("regions", cli::json_array(regions))
+        .number("ratio", topt.ratio)
+        .number("sliver_angle_deg", topt.sliver_angle_deg)
+        .add("box", topt.box_margin > 0 ? cli::json_number(topt.box_margin) : "null")
+        .boolean("exude", topt.exude)
+        .boolean("cleanup", topt.cleanup)
+        .number("theorem_bound", st.theorem_bound)
+        .number("steiner_points", st.steiner_points)
+        .number("protected_skips", st.protected_skips)
+        .number("outside_skips", st.outside_skips)
+        .number("veto_skips", st.veto_skips)
+        .number("skinny_left", st.skinny_left)
+        .number("sculpture_mismatches", st.sculpture_mismatches)
+        .number("sculpture_flat_surface_mismatches", st.sculpture_flat_surface_mismatches)
+        .add("sculpture_notes", cli::json_array(notes))
+        .number("slivers_refined", st.slivers_refined)
+        .number("slivers_surface", st.slivers_surface)
+        .number("pumped_vertices", st.pumped_vertices)
+        .number("pump_flips", st.pump_flips)
+        .number("slivers_after_pumping", st.slivers_after_pumping)
+        .number("cleanup_points", st.cleanup_points)
+        .number("slivers_left", st.slivers_left)
+        .number("slivers_left_surface", st.slivers_left_surface)
+        .number("box_vertices", st.box_vertices)
+        .number("box_triangles", st.box_triangles)
+        .boolean("certified", ok)
+        .add("failures", cli::json_array(fails))
+        .add("surface", cli::JsonObject{}
+                            .number("vertices", r.mesh.vertex_count())
+                            .number("triangles", r.mesh.triangle_count())
+                            .number("components", cert.topology.components)
+                            .number("euler", cert.topology.euler)
+                            .number("skin_euler", sk.euler())
+                            .number("min_angle_deg", cert.min_angle_deg)
+                            .number("angle_bound_deg", r.angle_bound_deg)
+                            .add("angle_histogram", cli::json_array(angle_bins))
+                            .number("area", surface_area)
+                            .number("volume", surface_volume)
+                            .boolean("certified", cert.holds())
+                            .number("samples", r.stats.samples)
+                            .text())
+        .number("estimated_triangles", estimate.triangles)
+        .add("local_frame",
+             cli::JsonObject{}
+                 .add("offset", cli::json_array({cli::json_number(frame.offset.x),
+                                                 cli::json_number(frame.offset.y),
+                                                 cli::json_number(frame.offset.z)}))
+                 .number("exponent", frame.exponent)
+                 .boolean("output", local_output)
+                 .text())
+        .number("gamma", opt.gamma)
+        .number("epsilon", opt.epsilon)
+        .number("shrink", shrink)
+        .string("termination", opt.termination == mesh::Termination::kCover ? "cover" : "epsilon")
+        .string("cavities", opt.cavities == mesh::Cavities::kKeep
+                                ? "keep"
+                                : (opt.cavities == mesh::Cavities::kRemove ? "remove" : "only"))
+        .add("output", wrote ? cli::JsonObject::str(output) : "null")
+        .number("seconds_surface", secs(t0, t1))
+        .number("seconds_sculpture", st.seconds_sculpture)
+        .number("seconds_refinement", st.seconds_refinement)
+        .number("seconds_exudation", st.seconds_exudation)
+        .number("seconds_cleanup", st.seconds_cleanup)
+        .number("seconds_tets", secs(t1, t2))
+        .number("seconds_certificate", secs(t2, t3))
+        .number("seconds_write", secs(t3, t4))
+        .number("tets_per_second",
+                static_cast<double>(tr.mesh.tet_count()) / std::max(secs(t0, t4), 1e-9))
+        .number("seconds", secs(t0, t4));
+    report << o.text() << "\n";
+  } else {
+    if (!in.random) {
+      report << "input            " << (in.path == "-" ? "standard input" : in.path) << ": "
+             << in.report.atoms_read() << " read, " << in.report.atoms_skipped() << " skipped\n";
+    }
+    report << "spheres          " << spheres.size() << "\n"
+           << "surface          " << r.mesh.vertex_count() << " vertices, "
+           << r.mesh.triangle_count() << " triangles, min angle " << cert.min_angle_deg
+           << " degrees (bound " << r.angle_bound_deg << ")\n"
+           << "mesh             " << tr.mesh.vertex_count() << " vertices, " << q.tets
+           << " tetrahedra (" << st.steiner_points << " Steiner points, " << st.cleanup_points
+           << " for slivers)\n"
+           << "radius-edge      max " << q.radius_edge_max << " (c " << topt.ratio
+           << ", Theorem 5.3.1's bound " << st.theorem_bound << "); " << st.skinny_left
+           << " skinny left protected\n"
+           << "dihedral         " << q.min_dihedral_deg << " to " << q.max_dihedral_deg
+           << " degrees; " << q.slivers << " slivers (below " << topt.sliver_angle_deg << ")\n";
+    for (const tet::RegionSummary& s : tr.regions) {
+      report << "  region " << s.region << " (" << region_name(s) << "): " << s.tets
+             << " tetrahedra, volume " << s.volume << "\n";
+    }
+    report << "certified        " << (ok ? "yes" : "no") << "\n";
+    if (local_output) {
+      report << "local frame      the vertices less (" << frame.offset.x << ", " << frame.offset.y
+             << ", " << frame.offset.z << "), scaled by 2^" << -frame.exponent << "\n";
+    }
+    if (wrote) report << "written          " << output << "\n";
+    report << "seconds          " << secs(t0, t4) << " (surface " << secs(t0, t1)
+           << ", sculpture " << st.seconds_sculpture << ", refinement " << st.seconds_refinement
+           << ", exudation " << st.seconds_exudation << ", cleanup " << st.seconds_cleanup
+           << ", certificate " << secs(t2, t3) << ", write " << secs(t3, t4) << ")\n";
+  }
+  if (!ok) {
+    std::string why;
+    for (std::size_t i = 0; i < failures.size(); ++i) why += (i ? "; " : "") + failures[i];
+    std::cerr << kTool << ": the mesh is not certified: " << why << "."
+              << (output.empty() ? "" : " Nothing was written.") << "\n";
+    return 1;
+  }
+  if (!quiet && secs(t0, t4) >= progress_seconds) {
+    std::cerr << kTool << ": done: " << q.tets << " tetrahedra, " << tr.mesh.vertex_count()
+              << " vertices in " << secs(t0, t4) << " s\n";
+  }
+  return 0;
+}
