@@ -25,39 +25,7 @@
 #include "skinmesh/skin/local_frame.hpp"
 #include "skinmesh/skin/skin.hpp"
 #include "skinmesh/tet/tet_certificate.hpp"
-#if __has_include("skinmesh/tet/tet_io.hpp")
 #include "skinmesh/tet/tet_io.hpp"
-#else
-// TEMPORARY (removed when tet_io.hpp lands): its announced interface, writing nothing.
-#include <optional>
-namespace skinmesh::tet {
-enum class TetFormat { kMedit, kGmsh, kTetgen, kVtu, kMcsf };
-class TetWriteError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-inline std::optional<TetFormat> tet_format_from_path(const std::string& path) {
-  const std::string e = std::filesystem::path(path).extension().string();
-  if (e == ".mesh") return TetFormat::kMedit;
-  if (e == ".msh") return TetFormat::kGmsh;
-  if (e == ".node") return TetFormat::kTetgen;
-  if (e == ".vtu") return TetFormat::kVtu;
-  if (e == ".m") return TetFormat::kMcsf;
-  return std::nullopt;
-}
-inline std::string tet_format_names() { return ".mesh, .msh, .node, .vtu, .m"; }
-inline std::vector<std::string> tet_output_paths(const std::string& path, TetFormat f) {
-  if (f != TetFormat::kTetgen) return {path};
-  const std::string stem = path.substr(0, path.size() - 5);
-  return {stem + ".node", stem + ".ele", stem + ".face"};
-}
-inline void write_tet_mesh(const TetMesh&, const std::string&, TetFormat) {
-  throw TetWriteError("tet_io.hpp is not built yet");
-}
-inline void write_tet_mesh(const TetMesh&, std::ostream&, TetFormat) {
-  throw TetWriteError("tet_io.hpp is not built yet");
-}
-}  // namespace skinmesh::tet
-#endif
 #include "skinmesh/tet/tet_mesher.hpp"
 #include "skinmesh/tet/tet_quality.hpp"
 #include "sphere_input.hpp"
