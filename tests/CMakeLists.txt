@@ -109,3 +109,5 @@ target_link_libraries(mesh_convert PRIVATE skinmesh::mesh skinmesh::options)
 add_test(NAME tools.mesh_formats
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mesh_formats.sh
                  $<TARGET_FILE:skin-mesh> $<TARGET_FILE:mesh_convert>)
+add_test(NAME tools.skin_tet
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_tet.sh $<TARGET_FILE:skin-tet>)
