@@ -304,16 +304,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto t2 = clock::now();
-  if (!local_output && (frame.exponent != 0 || !(frame.offset == Vec3{}))) {
+  // The mesh as written: the built one in the input's coordinates (TetResult keeps it as
+  // built, which the certificate reads too), unless --local-frame.
+  const bool moved = !local_output && (frame.exponent != 0 || !(frame.offset == Vec3{}));
+  tet::TetMesh moved_mesh;
+  if (moved) {
     for (Point3& p : r.mesh.positions) p = frame.to_input(p);
     for (double& rho : r.mesh.rho) rho = frame.length_to_input(rho);
-    for (Point3& p : tr.mesh.positions) p = frame.to_input(p);
-    for (double& w : tr.mesh.weights) w = frame.area_to_input(w);  // squared lengths
-    for (tet::TetQuality* q : {&tr.t0, &tr.refined, &tr.final}) {
-      q->volume = frame.volume_to_input(q->volume);
-    }
-    for (tet::RegionSummary& s : tr.regions) s.volume = frame.volume_to_input(s.volume);
+    moved_mesh = tr.mesh;
+    for (Point3& p : moved_mesh.positions) p = frame.to_input(p);
+    for (double& w : moved_mesh.weights) w = frame.area_to_input(w);  // squared lengths
   }
+  const tet::TetMesh& written = moved ? moved_mesh : tr.mesh;
+  auto volume = [&](double v) { return local_output ? v : frame.volume_to_input(v); };
 
   // The certificates: the surface's as skin-mesh takes it, then the tetrahedra's.
   const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
@@ -325,7 +328,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> failures;
   for (const std::string& f : cert.failures) failures.push_back("the surface: " + f);
   for (const std::string& f :
-       tet::certify_tets(tr.mesh, r.mesh, tr, topt.ratio, topt.sliver_angle_deg)) {
+       tet::certify_tets(written, r.mesh, tr, topt.ratio, topt.sliver_angle_deg)) {
     failures.push_back(f);
   }
   const bool ok = failures.empty();
@@ -335,11 +338,11 @@ int main(int argc, char** argv) {
   if (ok && !output.empty()) {
     try {
       if (output == "-") {
-        tet::write_tet_mesh(tr.mesh, std::cout, format);
+        tet::write_tet_mesh(written, std::cout, format);
         std::cout.flush();
         if (!std::cout) throw std::runtime_error("standard output refused the mesh");
       } else {
-        tet::write_tet_mesh(tr.mesh, output, format);
+        tet::write_tet_mesh(written, output, format);
       }
       wrote = true;
     } catch (const std::exception& e) {
@@ -349,7 +352,10 @@ int main(int argc, char** argv) {
   }
   const auto t4 = clock::now();
   const tet::TetStats& st = tr.stats;
-  const tet::TetQuality& q = tr.final;
+  // The report's figures in the written mesh's units (ratios and angles do not scale).
+  tet::TetQuality stage[3] = {tr.t0, tr.refined, tr.final};
+  for (tet::TetQuality& s : stage) s.volume = volume(s.volume);
+  const tet::TetQuality& q = stage[2];
   double surface_area = 0, surface_volume = 0;
   for (const mesh::Measures& m : cert.measures) {
     surface_area += m.area;
@@ -364,7 +370,7 @@ int main(int argc, char** argv) {
                             .number("region", s.region)
                             .string("name", region_name(s))
                             .number("tets", s.tets)
-                            .number("volume", s.volume)
+                            .number("volume", volume(s.volume))
                             .text());
     }
     for (const std::string& f : failures) fails.push_back(cli::JsonObject::str(f));
@@ -385,9 +391,9 @@ int main(int argc, char** argv) {
         .number("skinny", q.skinny)
         .number("slivers", q.slivers)
         .number("volume", q.volume)
-        .add("t0", quality_json(tr.t0))
-        .add("refined", quality_json(tr.refined))
-        .add("final", quality_json(tr.final))
+        .add("t0", quality_json(stage[0]))
+        .add("refined", quality_json(stage[1]))
+        .add("final", quality_json(stage[2]))
         .add("regions", cli::json_array(regions))
         .number("ratio", topt.ratio)
         .number("sliver_angle_deg", topt.sliver_angle_deg)
@@ -477,7 +483,7 @@ int main(int argc, char** argv) {
            << " degrees; " << q.slivers << " slivers (below " << topt.sliver_angle_deg << ")\n";
     for (const tet::RegionSummary& s : tr.regions) {
       report << "  region " << s.region << " (" << region_name(s) << "): " << s.tets
-             << " tetrahedra, volume " << s.volume << "\n";
+             << " tetrahedra, volume " << volume(s.volume) << "\n";
     }
     report << "certified        " << (ok ? "yes" : "no") << "\n";
     if (local_output) {

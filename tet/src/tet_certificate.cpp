@@ -80,16 +80,26 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
                                       const TetResult& result, double ratio,
                                       double sliver_angle_deg) {
   std::vector<std::string> failures;
+  const TetMesh& built = result.mesh;
   try {
     mesh.validate();
+    built.validate();
     surface.validate();
   } catch (const std::invalid_argument& e) {
     failures.push_back(e.what());
     return failures;  // the rest would index out of range
   }
+  // The written mesh is the built one, its vertices (and weights) moved and scaled.
+  if (mesh.vertex_count() != built.vertex_count() || mesh.kind != built.kind ||
+      mesh.weights.size() != built.weights.size() || mesh.tets != built.tets ||
+      mesh.tet_region != built.tet_region || mesh.faces != built.faces ||
+      mesh.face_marker != built.face_marker) {
+    failures.push_back("the mesh is not the one the mesher built, its vertices moved");
+    return failures;
+  }
   const std::vector<Point3>& p = mesh.positions;
-  auto wp = [&](std::uint32_t v) {
-    return WeightedPoint{p[v], mesh.weights.empty() ? 0.0 : mesh.weights[v]};
+  auto wp = [&](std::uint32_t v) {  // as built: the predicates decided on these
+    return WeightedPoint{built.positions[v], built.weights.empty() ? 0.0 : built.weights[v]};
   };
 
   // Orientation, exact.
@@ -172,6 +182,9 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
       const Facet& g = facets[i + 1];
       const Tri reversed{g.outward[0], g.outward[2], g.outward[1]};
       if (!same_orientation(f.outward, reversed)) same_side.add(tri_text(f.key));
+      // Local regularity is decided on the mesh as built: moving it to the input's
+      // coordinates rounds each coordinate once, which may tip a facet of nearly co-spherical
+      // vertices (the surface's samples of one sphere) either way.
       const auto& c = mesh.tets[f.tet];
       if (kernel::power_test(wp(c[0]), wp(c[1]), wp(c[2]), wp(c[3]), wp(g.apex)) ==
           Sign::kPositive) {
@@ -302,7 +315,15 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
     }
   }
 
-  // The report's numbers, measured again.
+  // The report's numbers, measured again on the mesh as built (in its units).
+  regions.clear();
+  for (std::size_t t = 0; t < built.tets.size(); ++t) {
+    const auto& c = built.tets[t];
+    auto& r = regions[built.tet_region[t]];
+    ++r.first;
+    r.second += signed_volume(built.positions[c[0]], built.positions[c[1]],
+                              built.positions[c[2]], built.positions[c[3]]);
+  }
   for (const RegionSummary& s : result.regions) {
     const auto it = regions.find(s.region);
     const std::size_t tets = it == regions.end() ? 0 : it->second.first;
@@ -319,7 +340,7 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
                                     [&](const RegionSummary& s) { return s.region == region; });
     if (!listed) failures.push_back("the report does not list region " + std::to_string(region));
   }
-  const TetQuality q = measure(mesh, ratio, sliver_angle_deg);
+  const TetQuality q = measure(built, ratio, sliver_angle_deg);
   const TetQuality& claim = result.final;
   auto count_claim = [&](const char* what, std::size_t claimed, std::size_t found) {
     if (claimed != found) {
