@@ -111,3 +111,11 @@ add_test(NAME tools.mesh_formats
                  $<TARGET_FILE:skin-mesh> $<TARGET_FILE:mesh_convert>)
 add_test(NAME tools.skin_tet
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_skin_tet.sh $<TARGET_FILE:skin-tet>)
+
+# Volume meshes (tet/). The writers' suite; the mesher's tests join this suite (add their
+# files to the list below).
+skinmesh_add_test_suite(test_tet
+  tet/test_tet_io.cpp)
+target_link_libraries(test_tet PRIVATE skinmesh::tet)
+# tests/tools/tet_meshio_read.py, run by the suite where /usr/bin/python3 has meshio.
+target_compile_definitions(test_tet PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
