@@ -58,7 +58,9 @@ constexpr const char* kOptions =
 --output-format F  the format of -o -, by its extension without the dot
 --ratio C        the radius-edge bound, C > 1 (default 1.5): tetrahedra above it are refined
 --sliver-angle D a sliver has radius-edge at most C and a dihedral angle below D degrees,
-                 0 < D < 90 (default 5)
+                 0 < D < 70.5 (default 5)
+--improve-angle D  exudation and clean-up also work on every tetrahedron (not skinny) with a
+                 dihedral angle below D degrees, 0 <= D < 70.5 (default 15; beyond the thesis)
 --box M          also mesh the solvent in a box M (> 0) beyond the spheres' bounding box
 --no-exude       no sliver exudation (the refined mesh, Delaunay)
 --no-cleanup     no random points for the slivers exudation leaves
@@ -172,6 +174,8 @@ int main(int argc, char** argv) {
           topt.ratio = cli::parse_finite(kTool, a, value());
         } else if (a == "--sliver-angle") {
           topt.sliver_angle_deg = cli::parse_finite(kTool, a, value());
+        } else if (a == "--improve-angle") {
+          topt.improve_angle_deg = cli::parse_finite(kTool, a, value());
         } else if (a == "--box") {
           topt.box_margin = cli::parse_finite(kTool, a, value());
           if (!(topt.box_margin > 0)) {
@@ -331,6 +335,9 @@ int main(int argc, char** argv) {
        tet::certify_tets(written, r.mesh, tr, topt.ratio, topt.sliver_angle_deg)) {
     failures.push_back(f);
   }
+  if (topt.box_margin > 0 && tr.stats.box_vertices == 0) {
+    failures.push_back("--box was asked for, and the mesh has no box");
+  }
   const bool ok = failures.empty();
   const auto t3 = clock::now();
 
@@ -397,6 +404,7 @@ int main(int argc, char** argv) {
         .add("regions", cli::json_array(regions))
         .number("ratio", topt.ratio)
         .number("sliver_angle_deg", topt.sliver_angle_deg)
+        .number("improve_angle_deg", topt.improve_angle_deg)
         .add("box", topt.box_margin > 0 ? cli::json_number(topt.box_margin) : "null")
         .boolean("exude", topt.exude)
         .boolean("cleanup", topt.cleanup)

@@ -36,8 +36,9 @@ jrun box 'sorted(r["name"] for r in j["regions"]) == ["body", "solvent"]' 'j["bo
 json_checks "$(dirname "$0")/contract_skin_tet.py"
 
 # Usage errors: exit 2 with the option named, nothing written.
-for bad_args in "--ratio 0.5:ratio" "--ratio abc:--ratio" "--sliver-angle 100:angle" \
-                "--sliver-angle 0:angle" "--box -1:--box" "--fast:unknown option" \
+for bad_args in "--ratio 0.5:radius-edge bound must be a number above 1" "--ratio abc:--ratio" \
+                "--sliver-angle 100:sliver angle must be between" "--sliver-angle 0:sliver angle" \
+                "--improve-angle 80:angle to improve to" "--box -1:--box" "--fast:unknown option" \
                 "--gamma 0.2:gamma" "--cavities some:--cavities" "--termination all:--termination"; do
   args=${bad_args%%:*} msg=${bad_args#*:}
   # shellcheck disable=SC2086
@@ -59,7 +60,25 @@ check option_equals_no_value 2 "--quiet takes no value" -- "$dir/one.xyzr" --qui
   bad "--version: $("$tool" --version)"
 
 # Every format, on one sphere and on two, written whole and read back by meshio with the
-# tetrahedra, regions and markers the report gives (tet_meshio_read.py).
+# tetrahedra, regions and markers the report gives (tet_meshio_read.py, which also wants every
+# tetrahedron positively oriented in the coordinates read). expect JSON: the reader's arguments
+# from the report: the counts, the regions, the markers (1 + k for skin component k, 101..106
+# for the box's sides) and, for a format that stores them (not .msh or .m), the vertex kinds
+# (0 interior, 1 skin, 2 box).
+expect() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+ext = sys.argv[2]
+s = j["surface"]
+markers = list(range(1, s["components"] + 1)) + (list(range(101, 107)) if j["box_vertices"] else [])
+kinds = ([0] if j["vertices"] > s["vertices"] + j["box_vertices"] else []) + [1] + ([2] if j["box_vertices"] else [])
+print(" ".join(["--vertices", str(j["vertices"]), "--tets", str(j["tets"]), "--faces", str(j["faces"]),
+                "--regions", ",".join(str(r["region"]) for r in j["regions"]),
+                "--markers", ",".join(map(str, markers))] +
+               ([] if ext in ("msh", "m") else ["--kinds", ",".join(map(str, kinds))])))
+PY
+}
 for set in one two; do
   for ext in mesh msh node vtu m; do
     name="${set}_$ext"
@@ -70,10 +89,9 @@ for set in one two; do
     [ "$ext" = node ] && { [ -s "$dir/$name.ele" ] && [ -s "$dir/$name.face" ] && ok || bad "$name: .ele and .face"; }
     if [ ! -r "$reader" ] || [ -z "$py" ]; then
       echo "skip $name read-back: no $reader or no meshio"
-    elif [ "$ext" = m ]; then
-      :  # meshio reads no MCSF
     else
-      "$py" "$reader" "$dir/$name.$ext" "$dir/$name.json" >"$dir/$name.read" 2>&1 && ok ||
+      # shellcheck disable=SC2046
+      "$py" "$reader" "$dir/$name.$ext" $(expect "$dir/$name.json" "$ext") >"$dir/$name.read" 2>&1 && ok ||
         { bad "$name: meshio's reading"; cat "$dir/$name.read"; }
     fi
   done
@@ -87,7 +105,7 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 cp "$dir/two_mesh.mesh" "$dir/good.mesh"
 check failed_run_keeps_file 1 "the skin is singular" -- "$dir/tangent.xyzr" -o "$dir/good.mesh"
 cmp -s "$dir/good.mesh" "$dir/two_mesh.mesh" && ok || bad "failed_run_keeps_file: the existing file changed"
-check usage_keeps_file 2 "ratio" -- "$dir/two.xyzr" --ratio 0.5 -o "$dir/good.mesh"
+check usage_keeps_file 2 "radius-edge bound" -- "$dir/two.xyzr" --ratio 0.5 -o "$dir/good.mesh"
 cmp -s "$dir/good.mesh" "$dir/two_mesh.mesh" && ok || bad "usage_keeps_file: the existing file changed"
 check refused_json 1 "the skin is singular" -- "$dir/tangent.xyzr" --json
 [ ! -s "$dir/out" ] && ok || bad "refused_json: a report was printed for a refused input"
@@ -109,7 +127,7 @@ fi
   bad "determinism: two --box runs differ"
 if [ -r "$reader" ] && [ -n "$py" ]; then
   "$tool" "$dir/two.xyzr" --box 3 -o "$dir/box.vtu" --json >"$dir/box.json" 2>"$dir/box.err" &&
-    "$py" "$reader" "$dir/box.vtu" "$dir/box.json" >"$dir/box.read" 2>&1 && ok ||
+    "$py" "$reader" "$dir/box.vtu" $(expect "$dir/box.json" vtu) >"$dir/box.read" 2>&1 && ok ||
     { bad "box: meshio's reading of the .vtu"; cat "$dir/box.err" "$dir/box.read"; }
 fi
 

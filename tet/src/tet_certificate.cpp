@@ -98,8 +98,13 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
     return failures;
   }
   const std::vector<Point3>& p = mesh.positions;
-  auto wp = [&](std::uint32_t v) {  // as built: the predicates decided on these
-    return WeightedPoint{built.positions[v], built.weights.empty() ? 0.0 : built.weights[v]};
+  const bool rounded = &mesh != &built && (mesh.positions != built.positions || mesh.weights != built.weights);
+  auto wp = [](const TetMesh& m, std::uint32_t v) {
+    return WeightedPoint{m.positions[v], m.weights.empty() ? 0.0 : m.weights[v]};
+  };
+  auto regular = [&](const TetMesh& m, const std::array<std::uint32_t, 4>& c, std::uint32_t e) {
+    return kernel::power_test(wp(m, c[0]), wp(m, c[1]), wp(m, c[2]), wp(m, c[3]), wp(m, e)) !=
+           Sign::kPositive;
   };
 
   // Orientation, exact.
@@ -163,6 +168,10 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   Tally inner("a face lies inside one region", "faces lie inside one region");
   Tally irregular("a triangle between two tetrahedra is not locally regular (exact power test)",
                   "triangles between two tetrahedra are not locally regular (exact power test)");
+  Tally tipped("a triangle between two tetrahedra is locally regular as built but not in the "
+               "written coordinates (--local-frame writes the mesh as built)",
+               "triangles between two tetrahedra are locally regular as built but not in the "
+               "written coordinates (--local-frame writes the mesh as built)");
   Tally skin_side("a skin face is not counter-clockwise seen from outside region 1",
                   "skin faces are not counter-clockwise seen from outside region 1");
   Tally box_side("a box face is not a boundary triangle counter-clockwise seen from outside",
@@ -182,13 +191,14 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
       const Facet& g = facets[i + 1];
       const Tri reversed{g.outward[0], g.outward[2], g.outward[1]};
       if (!same_orientation(f.outward, reversed)) same_side.add(tri_text(f.key));
-      // Local regularity is decided on the mesh as built: moving it to the input's
-      // coordinates rounds each coordinate once, which may tip a facet of nearly co-spherical
-      // vertices (the surface's samples of one sphere) either way.
+      // On the mesh as built (the mesher's claim) and as written (the file's): the move to
+      // the input's coordinates rounds each coordinate once, which may tip a facet of nearly
+      // co-spherical vertices either way.
       const auto& c = mesh.tets[f.tet];
-      if (kernel::power_test(wp(c[0]), wp(c[1]), wp(c[2]), wp(c[3]), wp(g.apex)) ==
-          Sign::kPositive) {
+      if (!regular(built, c, g.apex)) {
         irregular.add(tri_text(f.key));
+      } else if (rounded && !regular(mesh, c, g.apex)) {
+        tipped.add(tri_text(f.key));
       }
       const bool interface = mesh.tet_region[f.tet] != mesh.tet_region[g.tet];
       if (interface && !is_face) unlisted.add(tri_text(f.key));
@@ -220,6 +230,7 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   unlisted.report(failures);
   inner.report(failures);
   irregular.report(failures);
+  tipped.report(failures);
   skin_side.report(failures);
   box_side.report(failures);
   Tally stray("a face is no triangle of a tetrahedron", "faces are no triangles of a tetrahedron");

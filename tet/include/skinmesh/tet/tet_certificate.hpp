@@ -18,13 +18,16 @@
 //     its side of the box, counter-clockwise seen from outside;
 //   * the volume of region 1 equals the surface's enclosed volume (orientation_volume) to 1e-9
 //     relative, and with a box the tetrahedra fill the box's volume.
-// Checked on the mesh as built (TetResult::mesh, the local frame the predicates decided in):
+// Checked on the mesh as written and on the mesh as built (TetResult::mesh, the local frame
+// the predicates decided in):
 //   * every triangle between two tetrahedra is locally regular for the weights: the exact power
 //     test of one's fourth vertex against the other's orthosphere is not positive (thesis
 //     §5.3.3: the exuded mesh is weighted Delaunay; with zero weights the refined mesh is
-//     Delaunay). Not on the written mesh: rounding may tip a facet of nearly co-spherical
-//     vertices (the surface's samples of a sphere) either way, and no file can prevent that;
-//     --local-frame writes the mesh as built;
+//     Delaunay). As built it is the mesher's claim; as written, the file's: rounding the
+//     vertices once may tip a facet of nearly co-spherical vertices, which is then a failure of
+//     its own (--local-frame writes the mesh as built). Local regularity of every facet
+//     between two tetrahedra is what a part of a weighted Delaunay triangulation has.
+// Checked on the mesh as built:
 //   * the report's numbers for the output (TetResult::final: counts, histograms, radius-edge
 //     maximum, dihedral range, volume; the regions' counts and volumes; the slivers left) are
 //     those measured again, counts exactly, measures to 1e-9 relative, and no more
