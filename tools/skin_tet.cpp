@@ -352,7 +352,10 @@ int main(int argc, char** argv) {
         tet::write_tet_mesh(written, output, format);
       }
       wrote = true;
-    } catch (const std::exception& e) {
+    } catch (const std::invalid_argument& e) {  // a mesh no format can hold: the mesher's fault
+      std::cerr << kTool << ": the mesh cannot be written: " << e.what() << "; nothing was written.\n";
+      return 1;
+    } catch (const std::exception& e) {  // the file system or the stream refused it
       std::cerr << kTool << ": " << e.what() << "\n";
       return 2;
     }
