@@ -17,12 +17,17 @@ done
 printf '1 2 3 1.5\n' >"$dir/one.xyzr"
 printf '0 0 0 1\n1.5 0 0 1\n' >"$dir/two.xyzr"
 printf '0 0 0 1\n2 0 0 1\n' >"$dir/tangent.xyzr"
+# The cube corners: an outer skin and a cavity's (skin-mesh's test).
+for x in 0 1; do for y in 0 1; do for z in 0 1; do echo "$x $y $z 0.75"; done; done; done >"$dir/cube.xyzr"
 
 jrun one 'j["regions"][0]["name"] == "body"' 'len(j["regions"]) == 1' 'j["surface"]["euler"] == 2' \
   'j["vertices"] > j["surface"]["vertices"]' 'j["protected_skips"] >= 0' \
   'abs(j["volume"] - 4 / 3 * math.pi * 1.125 ** 1.5) < 0.03 * j["volume"]' \
   'j["input"].endswith("one.xyzr")' 'j["output"] is None' -- "$dir/one.xyzr"
 jrun two 'len(j["regions"]) == 1' 'j["surface"]["components"] == 1' -- "$dir/two.xyzr"
+# Without a box the cavity is no region: the body lies between the two skins, and its volume
+# is the surface's enclosed volume, the cavity's counted negative (the contract).
+jrun cube 'j["surface"]["components"] == 2' 'len(j["regions"]) == 1' 'j["surface"]["euler"] == 4' -- "$dir/cube.xyzr"
 jrun no_exude 'not j["exude"]' 'j["pumped_vertices"] == 0' -- "$dir/two.xyzr" --no-exude
 jrun no_cleanup 'not j["cleanup"]' 'j["cleanup_points"] == 0' -- "$dir/two.xyzr" --no-cleanup
 jrun ratio 'j["ratio"] == 2' 'j["skinny_left"] > 0 or j["radius_edge_max"] <= 2' -- "$dir/two.xyzr" --ratio 2
@@ -44,6 +49,7 @@ for bad_args in "--ratio 0.5:radius-edge bound must be a number above 1" "--rati
   # shellcheck disable=SC2086
   check "usage $args" 2 "$msg" -- "$dir/one.xyzr" $args -o "$dir/usage.mesh"
 done
+check cavities_only 1 "nothing was written" -- "$dir/cube.xyzr" --cavities only -o "$dir/usage.mesh"
 check missing 2 "nope.xyzr" -- "$dir/nope.xyzr" -o "$dir/usage.mesh"
 check no_input 2 "give either an INPUT file or --random N" -- -o "$dir/usage.mesh"
 check extension 2 "unknown tetrahedral mesh format" -- "$dir/one.xyzr" -o "$dir/m.off"
