@@ -100,6 +100,8 @@ struct VolumeState {
   std::uint32_t boundary_vertices = 0;  // spheres 0 .. boundary_vertices-1: skin, then box
   std::vector<std::array<std::uint32_t, 3>> box_faces;   // output faces of the box (indices)
   std::vector<std::uint32_t> box_markers;
+  bool box = false;
+  Point3 box_lo, box_hi;  // the box, with box
   TetStats stats;
 
   explicit VolumeState(const delaunay::TriangulationOptions& o) : dt(o) {}
@@ -133,7 +135,11 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points);
 // Step 2 (tet_refinement.cpp): Algorithm 5.1.
 void refine(VolumeState& s);
 // Steps 3 and 4 (tet_exudation.cpp): Algorithms 5.2 and 5.3, then the random insertions.
-void exude(VolumeState& s);
+// `first`: the pass over T_n (its slivers counted in the report); later passes pump the
+// vertices of what the clean-up left, its own points included.
+void exude(VolumeState& s, bool first);
 void clean_up(VolumeState& s);
+// The cells steps 3 and 4 work on that are left (not skinny, below the target angle).
+std::size_t poor_cells(const VolumeState& s);
 
 }  // namespace skinmesh::tet::detail
