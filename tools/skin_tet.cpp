@@ -7,6 +7,7 @@
 // on any other exit no file is written.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -362,6 +363,10 @@ int main(int argc, char** argv) {
   }
   const auto t4 = clock::now();
   const tet::TetStats& st = tr.stats;
+  // The box's triangles as the mesh has them (the faces with a box marker).
+  const auto box_faces = static_cast<std::size_t>(std::count_if(
+      written.face_marker.begin(), written.face_marker.end(),
+      [](std::uint32_t m) { return m >= tet::kBoxMarker; }));
   // The report's figures in the written mesh's units (ratios and angles do not scale).
   tet::TetQuality stage[3] = {tr.t0, tr.refined, tr.final};
   for (tet::TetQuality& s : stage) s.volume = volume(s.volume);
@@ -429,7 +434,7 @@ int main(int argc, char** argv) {
         .number("slivers_left", st.slivers_left)
         .number("slivers_left_surface", st.slivers_left_surface)
         .number("box_vertices", st.box_vertices)
-        .number("box_triangles", st.box_triangles)
+        .number("box_triangles", box_faces)
         .boolean("certified", ok)
         .add("failures", cli::json_array(fails))
         .add("surface", cli::JsonObject{}

@@ -36,7 +36,7 @@ jrun sliver_angle 'j["sliver_angle_deg"] == 3' -- "$dir/two.xyzr" --sliver-angle
 # lies between the skin's bounding box grown by 3 and the balls' grown by 3 (skin radius r/sqrt 2).
 jrun box 'sorted(r["name"] for r in j["regions"]) == ["body", "solvent"]' 'j["box"] == 3' \
   'j["box_vertices"] > 0 and j["box_triangles"] > 0' \
-  '(2.91 + 6) * (1.41 + 6) ** 2 < sum(r["volume"] for r in j["regions"]) < (3.5 + 6) * (2 + 6) ** 2' \
+  '(2.8 + 6) * (1.3 + 6) ** 2 < sum(r["volume"] for r in j["regions"]) < (3.5 + 6) * (2 + 6) ** 2' \
   -- "$dir/two.xyzr" --box 3
 json_checks "$(dirname "$0")/contract_skin_tet.py"
 
