@@ -102,6 +102,22 @@ for set in one two; do
     fi
   done
 done
+# Gmsh itself, where it is installed (Debian's gmsh, the second reader; not a requirement):
+# it reads the .msh and checks it (-check: coherence, duplicate nodes, a warning for each
+# tetrahedron of negative or zero volume), with nothing but Info and every element counted.
+gmsh_check() {  # FILE JSON
+  local want log
+  want=$(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["tets"] + j["faces"])' "$2")
+  log=$(cd "$dir" && HOME="$dir" gmsh "$1" -check -nt 1 2>&1)
+  if [ $? -eq 0 ] && ! grep -qE 'Error|Warning' <<<"$log" && grep -q "^Info    : $want elements$" <<<"$log"; then ok
+  else bad "gmsh -check $1 (want $want elements):"; echo "$log" | grep -vE '^Info' | head -5; fi
+}
+if command -v gmsh >/dev/null 2>&1; then
+  gmsh_check "$dir/one_msh.msh" "$dir/one_msh.json"
+  gmsh_check "$dir/two_msh.msh" "$dir/two_msh.json"
+else
+  echo "skip gmsh -check: no gmsh on the PATH"
+fi
 head -n 1 "$dir/one_mesh.mesh" | grep -q MeshVersionFormatted && ok || bad "MEDIT header"
 grep -q '^\$MeshFormat' "$dir/one_msh.msh" && grep -q '^4.1 0 8' "$dir/one_msh.msh" && ok || bad "Gmsh 4.1 ASCII header"
 ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
@@ -128,9 +144,10 @@ fi
 # Deterministic: two runs write the same bytes (the two-sphere file was written above).
 "$tool" "$dir/two.xyzr" -o "$dir/again.mesh" >/dev/null 2>&1 && cmp -s "$dir/again.mesh" "$dir/two_mesh.mesh" && ok ||
   bad "determinism: two runs differ"
-"$tool" "$dir/two.xyzr" --box 3 -o "$dir/box1.msh" >/dev/null 2>&1 &&
+"$tool" "$dir/two.xyzr" --box 3 -o "$dir/box1.msh" --json >"$dir/box1.json" 2>/dev/null &&
   "$tool" "$dir/two.xyzr" --box 3 -o "$dir/box2.msh" >/dev/null 2>&1 && cmp -s "$dir/box1.msh" "$dir/box2.msh" && ok ||
   bad "determinism: two --box runs differ"
+command -v gmsh >/dev/null 2>&1 && gmsh_check "$dir/box1.msh" "$dir/box1.json"
 if [ -r "$reader" ] && [ -n "$py" ]; then
   "$tool" "$dir/two.xyzr" --box 3 -o "$dir/box.vtu" --json >"$dir/box.json" 2>"$dir/box.err" &&
     "$py" "$reader" "$dir/box.vtu" $(expect "$dir/box.json" vtu) >"$dir/box.read" 2>&1 && ok ||
