@@ -35,7 +35,8 @@ namespace {
 
 constexpr const char* kTool = "skin-tet";
 
-constexpr const char* kUsage = R"(usage: skin-tet INPUT [-o FILE] [--ratio C] [--sliver-angle DEG] [--box M] [options]
+constexpr const char* kUsage =
+    R"(usage: skin-tet INPUT [-o FILE] [--ratio C] [--sliver-angle DEG] [--box M] [options]
        skin-tet --random N [--seed S] [options]
 
 A tetrahedral mesh of the body the skin of the spheres bounds (the thesis's Chapter 5), whose
@@ -354,7 +355,8 @@ int main(int argc, char** argv) {
       }
       wrote = true;
     } catch (const std::invalid_argument& e) {  // a mesh no format can hold: the mesher's fault
-      std::cerr << kTool << ": the mesh cannot be written: " << e.what() << "; nothing was written.\n";
+      std::cerr << kTool << ": the mesh cannot be written: " << e.what()
+                << "; nothing was written.\n";
       return 1;
     } catch (const std::exception& e) {  // the file system or the stream refused it
       std::cerr << kTool << ": " << e.what() << "\n";
@@ -364,9 +366,9 @@ int main(int argc, char** argv) {
   const auto t4 = clock::now();
   const tet::TetStats& st = tr.stats;
   // The box's triangles as the mesh has them (the faces with a box marker).
-  const auto box_faces = static_cast<std::size_t>(std::count_if(
-      written.face_marker.begin(), written.face_marker.end(),
-      [](std::uint32_t m) { return m >= tet::kBoxMarker; }));
+  const auto box_faces =
+      static_cast<std::size_t>(std::count_if(written.face_marker.begin(), written.face_marker.end(),
+                                             [](std::uint32_t m) { return m >= tet::kBoxMarker; }));
   // The report's figures in the written mesh's units (ratios and angles do not scale).
   tet::TetQuality stage[3] = {tr.t0, tr.refined, tr.final};
   for (tet::TetQuality& s : stage) s.volume = volume(s.volume);
@@ -452,14 +454,13 @@ int main(int argc, char** argv) {
                             .number("samples", r.stats.samples)
                             .text())
         .number("estimated_triangles", estimate.triangles)
-        .add("local_frame",
-             cli::JsonObject{}
-                 .add("offset", cli::json_array({cli::json_number(frame.offset.x),
-                                                 cli::json_number(frame.offset.y),
-                                                 cli::json_number(frame.offset.z)}))
-                 .number("exponent", frame.exponent)
-                 .boolean("output", local_output)
-                 .text())
+        .add("local_frame", cli::JsonObject{}
+                                .add("offset", cli::json_array({cli::json_number(frame.offset.x),
+                                                                cli::json_number(frame.offset.y),
+                                                                cli::json_number(frame.offset.z)}))
+                                .number("exponent", frame.exponent)
+                                .boolean("output", local_output)
+                                .text())
         .number("gamma", opt.gamma)
         .number("epsilon", opt.epsilon)
         .number("shrink", shrink)
@@ -507,10 +508,10 @@ int main(int argc, char** argv) {
              << ", " << frame.offset.z << "), scaled by 2^" << -frame.exponent << "\n";
     }
     if (wrote) report << "written          " << output << "\n";
-    report << "seconds          " << secs(t0, t4) << " (surface " << secs(t0, t1)
-           << ", sculpture " << st.seconds_sculpture << ", refinement " << st.seconds_refinement
-           << ", exudation " << st.seconds_exudation << ", cleanup " << st.seconds_cleanup
-           << ", certificate " << secs(t2, t3) << ", write " << secs(t3, t4) << ")\n";
+    report << "seconds          " << secs(t0, t4) << " (surface " << secs(t0, t1) << ", sculpture "
+           << st.seconds_sculpture << ", refinement " << st.seconds_refinement << ", exudation "
+           << st.seconds_exudation << ", cleanup " << st.seconds_cleanup << ", certificate "
+           << secs(t2, t3) << ", write " << secs(t3, t4) << ")\n";
   }
   if (!ok) {
     std::string why;

@@ -40,7 +40,8 @@ def quality(q, name):
     for h in ("radius_edge_histogram", "dihedral_histogram"):
         if not counts(q[h], 5) or sum(q[h]) != q["tets"]:
             out.append("%s's %s does not count its %r tetrahedra" % (name, h, q["tets"]))
-    if not (is_int(q["skinny"]) and is_int(q["slivers"]) and q["skinny"] + q["slivers"] <= q["tets"]):
+    if not (is_int(q["skinny"]) and is_int(q["slivers"]) and
+            q["skinny"] + q["slivers"] <= q["tets"]):
         out.append("%s's skinny and sliver counts" % name)
     if q["tets"] > 0 and not (0 < q["min_dihedral_deg"] <= q["max_dihedral_deg"] < 180):
         out.append("%s's dihedral range" % name)
@@ -107,7 +108,8 @@ def contract(j):
         problems.append("the body's volume is not the surface's")
     if (j["box"] is None) != (j["box_vertices"] == 0) or \
             (j["box"] is None and any(r["region"] != 1 for r in regions)):
-        problems.append("box %r with %r box vertices and regions %r" % (j["box"], j["box_vertices"], ids))
+        problems.append("box %r with %r box vertices and regions %r"
+                        % (j["box"], j["box_vertices"], ids))
     if not isinstance(j["version"], str) or not j["version"]:
         problems.append("no version")
     return problems

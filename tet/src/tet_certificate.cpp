@@ -68,7 +68,7 @@ double signed_volume(const Point3& a, const Point3& b, const Point3& c, const Po
 
 // A triangle of a tetrahedron, oriented counter-clockwise seen from outside it.
 struct Facet {
-  Tri key;       // sorted
+  Tri key;  // sorted
   Tri outward;
   std::uint32_t tet = 0;
   std::uint32_t apex = 0;  // the tetrahedron's fourth vertex
@@ -98,7 +98,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
     return failures;
   }
   const std::vector<Point3>& p = mesh.positions;
-  const bool rounded = &mesh != &built && (mesh.positions != built.positions || mesh.weights != built.weights);
+  const bool rounded =
+      &mesh != &built && (mesh.positions != built.positions || mesh.weights != built.weights);
   auto wp = [](const TetMesh& m, std::uint32_t v) {
     return WeightedPoint{m.positions[v], m.weights.empty() ? 0.0 : m.weights[v]};
   };
@@ -108,7 +109,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   };
 
   // Orientation, exact.
-  Tally inverted("a tetrahedron is not positively oriented", "tetrahedra are not positively oriented");
+  Tally inverted("a tetrahedron is not positively oriented",
+                 "tetrahedra are not positively oriented");
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
     const auto& c = mesh.tets[t];
     if (kernel::orient3d(p[c[0]], p[c[1]], p[c[2]], p[c[3]]) != Sign::kPositive) {
@@ -130,8 +132,9 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
     if (i < ns && !(p[i] == surface.positions[i])) moved.add("vertex " + std::to_string(i));
     if ((i < ns) != (mesh.kind[i] == VertexKind::kSkin)) {
-      kinds.add("vertex " + std::to_string(i) + (i < ns ? " is the surface's but not of kind skin"
-                                                        : " is of kind skin but not the surface's"));
+      kinds.add("vertex " + std::to_string(i) +
+                (i < ns ? " is the surface's but not of kind skin"
+                        : " is of kind skin but not the surface's"));
     }
   }
   moved.report(failures);
@@ -156,11 +159,13 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   std::map<Tri, std::size_t> face_of;
   Tally repeated("a face is listed twice", "faces are listed more than once");
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!face_of.emplace(sorted(mesh.faces[f]), f).second) repeated.add("face " + std::to_string(f));
+    if (!face_of.emplace(sorted(mesh.faces[f]), f).second)
+      repeated.add("face " + std::to_string(f));
   }
   repeated.report(failures);
 
-  Tally crowded("a triangle lies in more than two tetrahedra", "triangles lie in more than two tetrahedra");
+  Tally crowded("a triangle lies in more than two tetrahedra",
+                "triangles lie in more than two tetrahedra");
   Tally same_side("two tetrahedra lie on the same side of their common triangle",
                   "pairs of tetrahedra lie on the same side of their common triangle");
   Tally unlisted("a boundary or interface triangle is not among the faces",
@@ -168,10 +173,11 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   Tally inner("a face lies inside one region", "faces lie inside one region");
   Tally irregular("a triangle between two tetrahedra is not locally regular (exact power test)",
                   "triangles between two tetrahedra are not locally regular (exact power test)");
-  Tally tipped("a triangle between two tetrahedra is locally regular as built but not in the "
-               "written coordinates (--local-frame writes the mesh as built)",
-               "triangles between two tetrahedra are locally regular as built but not in the "
-               "written coordinates (--local-frame writes the mesh as built)");
+  Tally tipped(
+      "a triangle between two tetrahedra is locally regular as built but not in the "
+      "written coordinates (--local-frame writes the mesh as built)",
+      "triangles between two tetrahedra are locally regular as built but not in the "
+      "written coordinates (--local-frame writes the mesh as built)");
   Tally skin_side("a skin face is not counter-clockwise seen from outside region 1",
                   "skin faces are not counter-clockwise seen from outside region 1");
   Tally box_side("a box face is not a boundary triangle counter-clockwise seen from outside",
@@ -275,17 +281,20 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
       if (!same_orientation(face, surface.triangles[it->second])) {
         flipped.add("face " + std::to_string(k));
       }
-      const std::uint32_t want = surface.has_component() ? skin_marker(surface.component[face[0]])
-                                                         : skin_marker(0);
+      const std::uint32_t want =
+          surface.has_component() ? skin_marker(surface.component[face[0]]) : skin_marker(0);
       if (m != want) {
-        marker.add("face " + std::to_string(k) + " has " + std::to_string(m) + " where its skin "
-                   "component's is " + std::to_string(want));
+        marker.add("face " + std::to_string(k) + " has " + std::to_string(m) +
+                   " where its skin "
+                   "component's is " +
+                   std::to_string(want));
       }
     } else if (m < kBoxMarker + 6) {
       const int axis = static_cast<int>((m - kBoxMarker) / 2);
       const double side = (m - kBoxMarker) % 2 ? hi[axis] : lo[axis];
       bool on = box;
-      for (const std::uint32_t v : face) on = on && mesh.kind[v] == VertexKind::kBox && p[v][axis] == side;
+      for (const std::uint32_t v : face)
+        on = on && mesh.kind[v] == VertexKind::kBox && p[v][axis] == side;
       if (!on) off_box.add("face " + std::to_string(k));
     } else {
       marker.add("face " + std::to_string(k) + " has " + std::to_string(m) +
@@ -297,7 +306,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   marker.report(failures);
   off_box.report(failures);
   if (skin_faces != surface.triangle_count()) {
-    failures.push_back("the mesh has " + std::to_string(skin_faces) + " skin faces where the surface has " +
+    failures.push_back("the mesh has " + std::to_string(skin_faces) +
+                       " skin faces where the surface has " +
                        std::to_string(surface.triangle_count()) + " triangles");
   }
 
@@ -332,8 +342,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
     const auto& c = built.tets[t];
     auto& r = regions[built.tet_region[t]];
     ++r.first;
-    r.second += signed_volume(built.positions[c[0]], built.positions[c[1]],
-                              built.positions[c[2]], built.positions[c[3]]);
+    r.second += signed_volume(built.positions[c[0]], built.positions[c[1]], built.positions[c[2]],
+                              built.positions[c[3]]);
   }
   for (const RegionSummary& s : result.regions) {
     const auto it = regions.find(s.region);
