@@ -28,6 +28,13 @@ jrun two 'len(j["regions"]) == 1' 'j["surface"]["components"] == 1' -- "$dir/two
 # Without a box the cavity is no region: the body lies between the two skins, and its volume
 # is the surface's enclosed volume, the cavity's counted negative (the contract).
 jrun cube 'j["surface"]["components"] == 2' 'len(j["regions"]) == 1' 'j["surface"]["euler"] == 4' -- "$dir/cube.xyzr"
+# A molecule (pymol-data's, a required package of the set-up): its radii from the table.
+pept=/usr/share/pymol/data/demo/pept.pdb
+if [ -r "$pept" ]; then
+  jrun pept 'j["format"] == "pdb"' 'j["probe"] == 1.4' 'j["atoms_read"] == 107' 'j["skinny_left"] == 0' -- "$pept"
+else
+  bad "pept: $pept is missing (install pymol-data)"
+fi
 jrun no_exude 'not j["exude"]' 'j["pumped_vertices"] == 0' -- "$dir/two.xyzr" --no-exude
 jrun no_cleanup 'not j["cleanup"]' 'j["cleanup_points"] == 0' -- "$dir/two.xyzr" --no-cleanup
 jrun ratio 'j["ratio"] == 2' 'j["skinny_left"] > 0 or j["radius_edge_max"] <= 2' -- "$dir/two.xyzr" --ratio 2
