@@ -2,6 +2,7 @@
 # skinmesh_tet: tetrahedral meshes of the skin body and the solvent (thesis Chapter 5).
 add_library(skinmesh_tet STATIC
   src/spatial_index.cpp
+  src/tet_certificate.cpp
   src/tet_exudation.cpp
   src/tet_mesh.cpp
   src/tet_mesher.cpp
