@@ -257,6 +257,7 @@ int main(int argc, char** argv) {
 
   const std::vector<WeightedPoint> spheres = in.load(kTool);
   opt.progress_seconds = quiet ? 0 : progress_seconds;
+  opt.progress_label = kTool;
   topt.progress_seconds = opt.progress_seconds;
 
   using clock = std::chrono::steady_clock;
@@ -420,6 +421,7 @@ int main(int argc, char** argv) {
         .boolean("cleanup", topt.cleanup)
         .number("theorem_bound", st.theorem_bound)
         .number("steiner_points", st.steiner_points)
+        .number("box_points", st.box_points)
         .number("protected_skips", st.protected_skips)
         .number("outside_skips", st.outside_skips)
         .number("veto_skips", st.veto_skips)

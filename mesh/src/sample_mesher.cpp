@@ -122,7 +122,7 @@ SampleResult run(const skin::Skin& sk, const SampleOptions& opt) {
     RestrictedDelaunay rd(sk, par, samples, tri);
     detail::FrontEdges front;
     detail::CandidateTriangles candidates(par, samples, tri, rd, front);
-    detail::SamplePlacement placement(sk, par, opt.progress_seconds, samples, tri, candidates, front);
+    detail::SamplePlacement placement(sk, par, opt.progress_seconds, opt.progress_label, samples, tri, candidates, front);
 
     // Per component, a seed patch, then the front until no edge is left (Algorithm 4.2, with
     // Algorithm 4.3 on each new sample's star): an even eps-sampling (Theorem 4.2.2).

@@ -3,6 +3,7 @@
 #include "sample_placement.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -39,7 +40,8 @@ double grid_cell(const skin::Skin& sk, double gamma) {
 }  // namespace
 
 SamplePlacement::SamplePlacement(const skin::Skin& skin, const SamplingParameters& parameters,
-                                 double progress_seconds, SampleSet& samples,
+                                 double progress_seconds, std::string progress_label,
+                                 SampleSet& samples,
                                  SampleTriangulation& triangulation, CandidateTriangles& candidates,
                                  FrontEdges& front)
     : sk_(skin),
@@ -48,7 +50,8 @@ SamplePlacement::SamplePlacement(const skin::Skin& skin, const SamplingParameter
       tri_(triangulation),
       candidates_(candidates),
       front_(front),
-      progress_seconds_(progress_seconds) {
+      progress_seconds_(progress_seconds),
+      progress_label_(std::move(progress_label)) {
   grid_.reset(grid_cell(skin, parameters.gamma));
 }
 
@@ -228,7 +231,7 @@ void SamplePlacement::progress() {
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_progress_).count() < progress_seconds_) return;
   last_progress_ = now;
-  std::cerr << "skin-mesh: " << samples_.size() << " samples, " << candidates_.size()
+  std::cerr << progress_label_ << ": " << samples_.size() << " samples, " << candidates_.size()
             << " candidate triangles, front " << front_.size() << "\n";
 }
 

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "candidate_triangles.hpp"
@@ -27,6 +28,7 @@ namespace skinmesh::mesh::detail {
 class SamplePlacement {
  public:
   SamplePlacement(const skin::Skin& skin, const SamplingParameters& parameters, double progress_seconds,
+                  std::string progress_label,
                   SampleSet& samples, SampleTriangulation& triangulation,
                   CandidateTriangles& candidates, FrontEdges& front);
 
@@ -63,6 +65,7 @@ class SamplePlacement {
   std::vector<SampleTriangle> tris_;  // process()'s candidates at the edge
   std::size_t inserted_ = 0, rejected_ = 0, front_edges_ = 0, hole_points_ = 0;
   double progress_seconds_;
+  std::string progress_label_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
 

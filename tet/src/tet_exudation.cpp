@@ -138,7 +138,6 @@ void pump(VolumeState& s, std::uint32_t x) {
     dt.undo(changes.back());
     changes.pop_back();
   }
-  if (best_steps > 0) ++s.stats.pumped_vertices;
 }
 
 }  // namespace

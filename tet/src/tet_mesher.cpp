@@ -245,6 +245,13 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
     }
   }
   result.stats.slivers_left_surface = flat;
+  // Counted on the output: a vertex may be pumped in both passes, or a box point added.
+  result.stats.box_vertices = result.stats.box_triangles = result.stats.pumped_vertices = 0;
+  for (std::size_t v = 0; v < result.mesh.vertex_count(); ++v) {
+    result.stats.box_vertices += result.mesh.kind[v] == VertexKind::kBox;
+    result.stats.pumped_vertices += !result.mesh.weights.empty() && result.mesh.weights[v] > 0;
+  }
+  for (const std::uint32_t k : result.mesh.face_marker) result.stats.box_triangles += k >= kBoxMarker;
   return result;
 }
 

@@ -123,8 +123,8 @@ void refine(VolumeState& s) {
     if (s.keeper.broke)
       throw std::logic_error("refinement: an insertion joined two regions");
     s.kind.push_back(on_box ? VertexKind::kBox : VertexKind::kInterior);
-    ++s.stats.steiner_points;
-    if (static_cast<double>(s.stats.steiner_points) > limit)
+    ++(on_box ? s.stats.box_points : s.stats.steiner_points);
+    if (static_cast<double>(s.stats.steiner_points + s.stats.box_points) > limit)
       throw std::runtime_error("the refinement inserted more than " +
                                std::to_string(static_cast<long long>(limit)) +
                                " points (the safety bound; Theorem 5.3.1 proves termination)");

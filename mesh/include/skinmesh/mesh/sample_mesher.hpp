@@ -70,6 +70,7 @@ struct SampleOptions {
   Termination termination = Termination::kCover;
   // Seconds between progress lines on stderr (samples, candidates, the front); 0: none.
   double progress_seconds = 0;
+  std::string progress_label = "skin-mesh";  // the tool's name that begins each progress line
   // Insert the centres of the larger spheres (radius at least 3/4 of the largest near them)
   // into the samples' Delaunay triangulation before the first sample: they lie deep inside
   // the body (at least 3/4 of the nearby shrunk radii from the skin), where their Voronoi cells

@@ -82,13 +82,14 @@ std::string check_options(const TetOptions& options);
 
 struct TetStats {
   std::size_t surface_vertices = 0, surface_triangles = 0;
-  std::size_t box_vertices = 0, box_triangles = 0;
+  std::size_t box_vertices = 0, box_triangles = 0;  // in the output (the grid's and those added)
   // Sculpture: tetrahedra whose circumcentre's side (F) disagrees with their region, and why.
   std::size_t sculpture_mismatches = 0;
   std::size_t sculpture_flat_surface_mismatches = 0;  // of them: four surface vertices
   std::vector<std::string> sculpture_notes;           // the first few, one sentence each
   // Refinement.
-  std::size_t steiner_points = 0;      // circumcentres inserted
+  std::size_t steiner_points = 0;      // circumcentres inserted inside
+  std::size_t box_points = 0;          // circumcentres beyond the box, inserted on it
   std::size_t protected_skips = 0;     // circumcentres in the protecting region
   std::size_t outside_skips = 0;       // circumcentres outside the meshed regions
   std::size_t veto_skips = 0;          // insertions that would have removed a protected facet
@@ -97,7 +98,7 @@ struct TetStats {
   // Exudation.
   std::size_t slivers_refined = 0;           // slivers of T_n
   std::size_t slivers_surface = 0;           // of them with four surface vertices
-  std::size_t pumped_vertices = 0;           // vertices given a weight > 0
+  std::size_t pumped_vertices = 0;           // output vertices with a weight > 0
   std::size_t pump_flips = 0;                // weight changes tried
   std::size_t slivers_after_pumping = 0;
   std::size_t cleanup_points = 0;            // points inserted by step 4
