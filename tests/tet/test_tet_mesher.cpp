@@ -223,6 +223,10 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
       ++skinny;
     } else if (dh < o.sliver_angle_deg) {
       ++slivers;
+      std::cerr << "  sliver left: r/l " << static_cast<double>(re) << ", dihedral "
+                << static_cast<double>(dh) << ", vertex kinds";
+      for (const std::uint32_t v : c) std::cerr << " " << static_cast<int>(m.kind[v]);
+      std::cerr << "\n";
       slivers_surface += std::none_of(c.begin(), c.end(), [&](std::uint32_t v) {
         return m.kind[v] == tet::VertexKind::kInterior;
       });
