@@ -155,10 +155,8 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
     if (w > 0) {
       ++pumped;
       EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " pumped";
-      // Step 4 inserts points after the pumping, so N(x) may shrink afterwards: then the
-      // bound is checked at the pumping (PumpedWeightsWithinTheBound), and below only that
-      // the spheres stay disjoint.
-      if (o.cleanup) continue;
+      // Step 4 inserts points after the pumping, but none nearer a pumped vertex x than
+      // sqrt(w_x)/omega, so the bound holds on the final points too.
       const double bound = o.pump_omega * shortest[v];
       EXPECT_LE(w, bound * bound * (1 + 1e-12))
           << "vertex " << v << " pumped beyond (omega N)^2: its nearest vertex " << nearest[v]

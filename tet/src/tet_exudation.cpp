@@ -273,9 +273,18 @@ void clean_up(VolumeState& s) {
         for (const auto& st : change.states)
           if (st.first != index) ok = false;
         if (ok) {
-          const auto star = tds.incident_cells(RegularTriangulation::vertex_of(index));
+          const VertexId vq = RegularTriangulation::vertex_of(index);
+          const auto star = tds.incident_cells(vq);
           for (const CellId b : star)
             if (tds.is_infinite(b) || !s.is_meshed(b)) ok = false;
+          // Pumping's bound must hold on the final points: no new point nearer a pumped
+          // vertex x than sqrt(w_x)/omega (else w_x > (omega N(x))^2 afterwards).
+          const double omega2 = s.options.pump_omega * s.options.pump_omega;
+          for (const VertexId u : tds.adjacent_vertices(vq)) {
+            if (!ok || !s.is_finite_sphere_vertex(u)) continue;
+            const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
+            if (w > 0 && !(omega2 * squared_distance(q, s.point(u)) > w)) ok = false;
+          }
           if (ok) {
             const StarScore score = score_cells(s, star);
             ok = score.skinny == 0 && score.slivers == 0;

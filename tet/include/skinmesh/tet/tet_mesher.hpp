@@ -93,7 +93,8 @@ struct TetStats {
   std::size_t protected_skips = 0;     // circumcentres in the protecting region
   std::size_t outside_skips = 0;       // circumcentres outside the meshed regions
   std::size_t veto_skips = 0;          // insertions that would have removed a protected facet
-  std::size_t skinny_left = 0;         // skinny tetrahedra left (their circumcentre protected)
+  std::size_t skinny_left = 0;         // skinny tetrahedra in the output (the refinement left
+                                       // them, their circumcentre protected; step 4 failed too)
   double theorem_bound = 0;            // 2 eps / (gamma (1 - eps)), Theorem 5.3.1
   // Exudation.
   std::size_t slivers_refined = 0;           // slivers of T_n
