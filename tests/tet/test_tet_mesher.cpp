@@ -155,9 +155,10 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
     if (w > 0) {
       ++pumped;
       EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " pumped";
-      // Step 4 inserts points after the pumping, but none nearer a pumped vertex x than
-      // sqrt(w_x)/omega, so the bound holds on the final points too.
-      const double bound = o.pump_omega * shortest[v];
+      // Step 4 inserts points after the pumping, none within 2 sqrt(w_x) of a pumped vertex
+      // x: without it the bound is omega's, with it Cheng et al.'s limit 1/2 on the final
+      // points (PumpedWeightsWithinTheBound checks omega's at the pumping).
+      const double bound = (o.cleanup ? 0.5 : o.pump_omega) * shortest[v];
       EXPECT_LE(w, bound * bound * (1 + 1e-12))
           << "vertex " << v << " pumped beyond (omega N)^2: its nearest vertex " << nearest[v]
           << " of " << m.vertex_count() << " (" << r.stats.cleanup_points

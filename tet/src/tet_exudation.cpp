@@ -142,16 +142,19 @@ void pump(VolumeState& s, std::uint32_t x) {
 
 }  // namespace
 
+void count_refined_slivers(VolumeState& s) {
+  for (const CellId c : s.meshed_cells()) {
+    if (!is_sliver(s, c)) continue;
+    ++s.stats.slivers_refined;
+    if (s.boundary_corners(c) == 4) ++s.stats.slivers_surface;
+  }
+}
+
 void exude(VolumeState& s, bool first) {
   const Tds3& tds = s.dt.tds();
   std::vector<std::array<VertexId, 4>> slivers;
-  for (const CellId c : s.meshed_cells()) {
-    if (first && is_sliver(s, c)) {
-      ++s.stats.slivers_refined;
-      if (s.boundary_corners(c) == 4) ++s.stats.slivers_surface;
-    }
+  for (const CellId c : s.meshed_cells())
     if (is_poor(s, c)) slivers.push_back(tds.cell(c).v);
-  }
   if (!s.options.exude) return;
   std::vector<bool> pumped(s.dt.size(), false);
   for (const auto& v : slivers) {
@@ -180,7 +183,7 @@ std::size_t poor_cells(const VolumeState& s) {
   return n;
 }
 
-void clean_up(VolumeState& s) {
+void clean_up(VolumeState& s, bool against_skin_only) {
   if (!s.options.cleanup) return;
   RegularTriangulation& dt = s.dt;
   const Tds3& tds = dt.tds();
@@ -202,6 +205,10 @@ void clean_up(VolumeState& s) {
   };
   constexpr int kTries = 60;
   constexpr double kDelta = 0.35;  // the picking ball's radius, in circumradii
+  // Against the skin: four surface corners (nothing to pump) or a protected circumcentre.
+  auto is_against_skin = [&](CellId c, const Point3& o) {
+    return s.boundary_corners(c) == 4 || s.protecting.contains(o);
+  };
   for (int round = 0; round < 5; ++round) {
     std::vector<std::array<VertexId, 4>> slivers;
     for (const CellId c : s.meshed_cells())
@@ -213,12 +220,13 @@ void clean_up(VolumeState& s) {
       const auto p = s.corners(c);
       const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
       const double r = std::sqrt(squared_distance(o, p[0]));
+      if (against_skin_only && !is_against_skin(c, o)) continue;
       // A sliver of four surface vertices lies against the skin with its circumcentre near
       // it (Lemma 5.3.1): only the half of the ball on its own region's side can help (the
       // body's, against the skin's outward normal; the solvent's or a cavity's, along it).
       // The side is read off the sliver's protected faces (the surface triangles it rests
       // on): their normals turned away from the sliver point out of its region.
-      const bool against_skin = s.boundary_corners(c) == 4 || s.protecting.contains(o);
+      const bool against_skin = is_against_skin(c, o);
       Vec3 outward{};
       if (against_skin) {
         for (int i = 0; i < 4; ++i) {
@@ -277,9 +285,12 @@ void clean_up(VolumeState& s) {
           const auto star = tds.incident_cells(vq);
           for (const CellId b : star)
             if (tds.is_infinite(b) || !s.is_meshed(b)) ok = false;
-          // Pumping's bound must hold on the final points: no new point nearer a pumped
-          // vertex x than sqrt(w_x)/omega (else w_x > (omega N(x))^2 afterwards).
-          const double omega2 = s.options.pump_omega * s.options.pump_omega;
+          // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point
+          // may come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks on
+          // the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
+          // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
+          // bound) stay disjoint.
+          const double omega2 = 0.25;
           for (const VertexId u : tds.adjacent_vertices(vq)) {
             if (!ok || !s.is_finite_sphere_vertex(u)) continue;
             const double w = dt.sphere(RegularTriangulation::index_of(u)).w;

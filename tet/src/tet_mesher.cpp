@@ -210,15 +210,20 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
   s.stats.seconds_refinement = seconds_since(t);
   result.refined = s.quality();
 
-  // Pumping, then the clean-up; what the clean-up leaves (its points' stars included) is
-  // pumped and cleaned once more.
+  // The clean-up of what no pumping can help (the cells against the skin) first, while no
+  // vertex has a weight; then pumping and the clean-up of the rest; what is left (the
+  // clean-up's points' stars included) is pumped and cleaned once more.
+  detail::count_refined_slivers(s);
+  t = Clock::now();
+  detail::clean_up(s, true);
+  s.stats.seconds_cleanup += seconds_since(t);
   for (int pass = 0; pass < 2; ++pass) {
     if (pass > 0 && detail::poor_cells(s) == 0) break;
     t = Clock::now();
     detail::exude(s, pass == 0);
     s.stats.seconds_exudation += seconds_since(t);
     t = Clock::now();
-    detail::clean_up(s);
+    detail::clean_up(s, false);
     s.stats.seconds_cleanup += seconds_since(t);
   }
 

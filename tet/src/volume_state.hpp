@@ -135,10 +135,15 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points);
 // Step 2 (tet_refinement.cpp): Algorithm 5.1.
 void refine(VolumeState& s);
 // Steps 3 and 4 (tet_exudation.cpp): Algorithms 5.2 and 5.3, then the random insertions.
-// `first`: the pass over T_n (its slivers counted in the report); later passes pump the
-// vertices of what the clean-up left, its own points included.
+// T_n's slivers, for the report.
+void count_refined_slivers(VolumeState& s);
+// `first`: the first pass (what it leaves is reported); later passes pump the vertices of
+// what the clean-up left, its own points included.
 void exude(VolumeState& s, bool first);
-void clean_up(VolumeState& s);
+// `against_skin_only`: only the cells no pumping can help (four surface corners, or a
+// protected circumcentre), done before the pumping so that its points need not keep clear of
+// pumped vertices.
+void clean_up(VolumeState& s, bool against_skin_only);
 // The cells steps 3 and 4 work on that are left (not skinny, below the target angle).
 std::size_t poor_cells(const VolumeState& s);
 

@@ -35,12 +35,15 @@
 //     sphere closer than orthogonal to a protecting sphere (then every protected facet stays
 //     regular). Slivers with four surface vertices (Lemma 5.3.1's) have no vertex to pump:
 //     counted apart.
-//  4. Beyond the thesis: slivers left with an interior vertex are removed by inserting a point
-//     chosen at random in a small ball around the sliver's circumcentre (Li and Teng,
-//     "Generating well-shaped Delaunay meshes in 3D", SODA 2001: a random point of the
-//     "picking region" kills the sliver without making a new small one), accepted only when
-//     its star has no sliver and no skinny tetrahedron and it keeps every protected facet; the
-//     triangulation stays weighted Delaunay.
+//  4. Beyond the thesis: the slivers left (and every tetrahedron below improve_angle_deg, and
+//     the skinny ones step 2 had to leave) are removed by inserting a point chosen at random in
+//     a small ball around the circumcentre (Li and Teng, "Generating well-shaped Delaunay
+//     meshes in 3D", SODA 2001: a random point of the "picking region" kills the sliver
+//     without making a new small one), accepted only when its star has no poor and no skinny
+//     tetrahedron, it keeps every protected facet and it stays 2 sqrt(w) away from every
+//     pumped vertex; the triangulation stays weighted Delaunay. The cells against the skin,
+//     which no pumping can help, are cleaned before step 3; the rest after it, and what is
+//     left is pumped and cleaned once more (docs/thesis.md).
 //
 // With a box (BoxOptions), the samples of the box's faces (box_sampling.hpp) join P, the box is
 // the hull of the triangulation, its triangles are protected too, and every region is meshed.
