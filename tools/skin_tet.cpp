@@ -69,7 +69,8 @@ constexpr const char* kOptions =
 --gamma G        the surface mesher's gamma-ball radius factor, 0 < G <= E/(1+E) (default 0.15)
 --epsilon E      the surface's sampling density, 0 < E < 0.279 (default 0.18)
 --termination T  cover (default) or epsilon: the surface mesher's stopping rule (skin-mesh)
---cavities C     keep (default), remove or only: the skins of the voids of the dual complex
+--cavities C     keep (default) or remove (the voids filled: part of the body); only is
+                 refused (the voids alone bound no body)
 --shrink S       the skin's shrink factor; 1/2 only (the default), as for skin-mesh
 --max-triangles N  refuse a run whose estimated surface exceeds N triangles (default 50000000;
                  0: no limit)
@@ -218,9 +219,12 @@ int main(int argc, char** argv) {
           } else if (v == "remove") {
             opt.cavities = mesh::Cavities::kRemove;
           } else if (v == "only") {
-            opt.cavities = mesh::Cavities::kOnly;
+            // A usage error, before any work: the cavities' skins alone bound no body.
+            cli::usage_error(kTool,
+                             "--cavities only has no body to mesh (the volume mesh needs the outer "
+                             "skin); use keep, or remove to fill the voids.");
           } else {
-            cli::usage_error(kTool, "--cavities needs keep, remove or only, got '" + v + "'.");
+            cli::usage_error(kTool, "--cavities needs keep or remove, got '" + v + "'.");
           }
         } else {
           return in.parse(kTool, a, value);
@@ -428,6 +432,7 @@ int main(int argc, char** argv) {
         .number("skinny_left", st.skinny_left)
         .number("sculpture_mismatches", st.sculpture_mismatches)
         .number("sculpture_flat_surface_mismatches", st.sculpture_flat_surface_mismatches)
+        .number("sculpture_filled", st.sculpture_filled)
         .add("sculpture_notes", cli::json_array(notes))
         .number("slivers_refined", st.slivers_refined)
         .number("slivers_surface", st.slivers_surface)

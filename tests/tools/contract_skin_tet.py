@@ -11,9 +11,9 @@ KEYS = ("version", "input", "format", "atoms_read", "atoms_skipped", "probe", "r
         "spheres", "vertices", "tets", "faces", "radius_edge_max", "radius_edge_histogram",
         "min_dihedral_deg", "max_dihedral_deg", "dihedral_histogram", "skinny", "slivers",
         "volume", "t0", "refined", "final", "regions", "ratio", "sliver_angle_deg", "box",
-        "exude", "cleanup", "theorem_bound", "steiner_points", "protected_skips",
+        "exude", "cleanup", "theorem_bound", "steiner_points", "box_points", "protected_skips",
         "outside_skips", "veto_skips", "skinny_left", "sculpture_mismatches",
-        "sculpture_flat_surface_mismatches", "sculpture_notes", "slivers_refined",
+        "sculpture_flat_surface_mismatches", "sculpture_filled", "sculpture_notes", "slivers_refined",
         "slivers_surface", "pumped_vertices", "pump_flips", "slivers_after_pumping",
         "cleanup_points", "slivers_left", "slivers_left_surface", "box_vertices",
         "box_triangles", "certified", "failures", "surface", "estimated_triangles",
@@ -23,7 +23,8 @@ KEYS = ("version", "input", "format", "atoms_read", "atoms_skipped", "probe", "r
         "tets_per_second", "seconds")
 SURFACE = ("vertices", "triangles", "components", "euler", "skin_euler", "min_angle_deg",
            "angle_bound_deg", "angle_histogram", "area", "volume", "certified", "samples")
-COUNTS = ("vertices", "tets", "faces", "skinny", "slivers", "steiner_points", "protected_skips",
+COUNTS = ("vertices", "tets", "faces", "skinny", "slivers", "steiner_points", "box_points",
+          "sculpture_filled", "protected_skips",
           "outside_skips", "veto_skips", "skinny_left", "sculpture_mismatches",
           "sculpture_flat_surface_mismatches", "slivers_refined", "slivers_surface",
           "pumped_vertices", "pump_flips", "slivers_after_pumping", "cleanup_points",

@@ -28,6 +28,11 @@ jrun two 'len(j["regions"]) == 1' 'j["surface"]["components"] == 1' -- "$dir/two
 # Without a box the cavity is no region: the body lies between the two skins, and its volume
 # is the surface's enclosed volume, the cavity's counted negative (the contract).
 jrun cube 'j["surface"]["components"] == 2' 'len(j["regions"]) == 1' 'j["surface"]["euler"] == 4' -- "$dir/cube.xyzr"
+# --cavities remove fills the void: one skin, one region, and the void's cells (circumcentres
+# outside the skin, in the body's region) counted as filled, not as sculpture mismatches.
+jrun cube_filled 'j["surface"]["components"] == 1' 'len(j["regions"]) == 1' \
+  'j["sculpture_mismatches"] == 0' 'j["sculpture_filled"] > 0' 'j["cavities"] == "remove"' \
+  -- "$dir/cube.xyzr" --cavities remove
 # A molecule (pymol-data's, a required package of the set-up): its radii from the table.
 pept=/usr/share/pymol/data/demo/pept.pdb
 if [ -r "$pept" ]; then
@@ -56,7 +61,7 @@ for bad_args in "--ratio 0.5:radius-edge bound must be a number above 1" "--rati
   # shellcheck disable=SC2086
   check "usage $args" 2 "$msg" -- "$dir/one.xyzr" $args -o "$dir/usage.mesh"
 done
-check cavities_only 1 "nothing was written" -- "$dir/cube.xyzr" --cavities only -o "$dir/usage.mesh"
+check cavities_only 2 "has no body to mesh" -- "$dir/cube.xyzr" --cavities only -o "$dir/usage.mesh"
 check missing 2 "nope.xyzr" -- "$dir/nope.xyzr" -o "$dir/usage.mesh"
 check no_input 2 "give either an INPUT file or --random N" -- -o "$dir/usage.mesh"
 check extension 2 "unknown tetrahedral mesh format" -- "$dir/one.xyzr" -o "$dir/m.off"

@@ -73,6 +73,7 @@ CellId find_cell(const Tds3& tds, const std::array<VertexId, 4>& v) {
 }
 
 // Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
+constexpr std::size_t kPatience = 8;
 void pump(VolumeState& s, std::uint32_t x) {
   RegularTriangulation& dt = s.dt;
   const Tds3& tds = dt.tds();
@@ -107,7 +108,8 @@ void pump(VolumeState& s, std::uint32_t x) {
       const int i = tds.index_of(c, vx);
       const CellId d = tds.neighbour(c, i);
       if (tds.is_infinite(d)) continue;
-      if (s.protected_facets.count(facet_key_of(tds, c, i))) continue;
+      if (s.boundary_corners(c) == 3 && s.protected_facets.count(facet_key_of(tds, c, i)))
+        continue;  // (a protected facet has three surface corners; x is interior)
       const kernel::Orthosphere o = dt.orthosphere(d);
       const double critical = squared_distance(px, o.centre) - o.weight;
       if (critical > w && critical < next) next = critical;
@@ -133,6 +135,10 @@ void pump(VolumeState& s, std::uint32_t x) {
       best = now;
       best_steps = changes.size();
     }
+    // Algorithm 5.3 walks every critical weight below the cap; past a few flips without a
+    // better star the weight is large and the best seldom changes (a bound on the work:
+    // each step is a weight change to undo).
+    if (changes.size() - best_steps >= kPatience) break;
   }
   while (changes.size() > best_steps) {
     dt.undo(changes.back());
@@ -209,16 +215,19 @@ void clean_up(VolumeState& s, bool against_skin_only) {
   auto is_against_skin = [&](CellId c, const Point3& o) {
     return s.boundary_corners(c) == 4 || s.protecting.contains(o);
   };
-  for (int round = 0; round < 5; ++round) {
-    std::vector<std::array<VertexId, 4>> slivers;
-    for (const CellId c : s.meshed_cells())
-      if (needs_cleanup(s, c)) slivers.push_back(tds.cell(c).v);
-    if (slivers.empty()) break;
+  // One scan: an accepted point's star has no cell that needs the clean-up, and nothing else
+  // changes here, so each round's cells are the previous round's that are left.
+  std::vector<std::array<VertexId, 4>> slivers;
+  for (const CellId c : s.meshed_cells())
+    if (needs_cleanup(s, c)) slivers.push_back(tds.cell(c).v);
+  for (int round = 0; round < 5 && !slivers.empty(); ++round) {
+    std::vector<std::array<VertexId, 4>> left;
     for (const auto& v : slivers) {
       const CellId c = find_cell(tds, v);
       if (c == delaunay::kNoCell || !needs_cleanup(s, c)) continue;
+      left.push_back(v);
       const auto p = s.corners(c);
-      const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+      const Point3 o = tet_circumcentre(p[0], p[1], p[2], p[3]);
       const double r = std::sqrt(squared_distance(o, p[0]));
       if (against_skin_only && !is_against_skin(c, o)) continue;
       // A sliver of four surface vertices lies against the skin with its circumcentre near
@@ -311,6 +320,7 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         }
       }
     }
+    slivers.swap(left);
   }
 }
 

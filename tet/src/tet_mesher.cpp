@@ -178,6 +178,7 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
   s.skin = &skin;
   s.surface = &surface.mesh;
   s.options = options;
+  s.voids_filled = surface_options.cavities == mesh::Cavities::kRemove;
   const double g = surface_options.gamma, e = surface_options.epsilon;
   s.stats.theorem_bound = 2 * e / (g * (1 - e));
 

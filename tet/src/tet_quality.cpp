@@ -21,8 +21,20 @@ std::size_t bin_of(double x, const std::array<double, 5>& lower) {
 
 }  // namespace
 
+Point3 tet_circumcentre(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  // o - a = (|u|^2 (v x w) + |v|^2 (w x u) + |w|^2 (u x v)) / (2 u . (v x w)).
+  const Vec3 u = b - a, v = c - a, w = d - a;
+  const Vec3 vw = cross(v, w), wu = cross(w, u), uv = cross(u, v);
+  const double det = 2 * dot(u, vw);
+  const Vec3 n = squared_norm(u) * vw + squared_norm(v) * wu + squared_norm(w) * uv;
+  const Point3 o = a + n / det;
+  if (std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z)) return o;
+  if (!(det != 0)) return o;  // flat: no circumcentre
+  return kernel::circumcentre(a, b, c, d);
+}
+
 double radius_edge_ratio(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
-  const Point3 o = kernel::circumcentre(a, b, c, d);
+  const Point3 o = tet_circumcentre(a, b, c, d);
   const double r = norm(sub(o, a));
   const Point3* p[4] = {&a, &b, &c, &d};
   double shortest = std::numeric_limits<double>::infinity();

@@ -34,7 +34,7 @@ void refine(VolumeState& s) {
   auto consider = [&](CellId c) {
     if (tds.is_infinite(c) || !s.is_meshed(c)) return;
     const auto p = s.corners(c);
-    const Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    const Point3 t = tet_circumcentre(p[0], p[1], p[2], p[3]);
     // r/l > c, with the circumcentre computed once.
     const double r2 = squared_distance(t, p[0]);
     double l2 = squared_distance(p[0], p[1]);
@@ -89,7 +89,7 @@ void refine(VolumeState& s) {
     const CellId c{e.cell};
     if (!tds.is_live(c) || tds.cell(c).v != e.v) continue;  // stale
     const auto p = s.corners(c);
-    Point3 t = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    Point3 t = tet_circumcentre(p[0], p[1], p[2], p[3]);
     if (s.protecting.contains(t)) {
       ++s.stats.protected_skips;
       continue;

@@ -263,11 +263,17 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     const CellId c{k};
     if (!tds.is_live(c) || tds.is_infinite(c)) continue;
     const auto p = s.corners(c);
-    const Point3 o = kernel::circumcentre(p[0], p[1], p[2], p[3]);
+    const Point3 o = tet_circumcentre(p[0], p[1], p[2], p[3]);
     const double f = s.skin->value(o);
     const bool inside = f < 0;
     const bool body = s.keeper.region[k] == kBodyRegion;
     if (inside == body) continue;
+    if (s.voids_filled && body) {
+      // With the voids filled (Cavities::kRemove) the body's region holds them: their cells
+      // have F > 0 and are not compared (a real mismatch of that kind is not seen then).
+      ++s.stats.sculpture_filled;
+      continue;
+    }
     ++s.stats.sculpture_mismatches;
     const int on_surface = s.boundary_corners(c);
     const DihedralRange d = dihedral_range_deg(p[0], p[1], p[2], p[3]);
@@ -283,7 +289,7 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
                          (body ? "inside" : "outside") +
                          " the surface mesh; its least dihedral angle is " + fmt(d.min_deg) +
                          " degrees";
-      note += on_surface == 4
+      note += on_surface == 4 && d.min_deg < s.options.sliver_angle_deg
                   ? " and its four vertices are samples: the flat tetrahedron between surface "
                     "triangles and the skin of Lemma 5.3.1"
                   : "";

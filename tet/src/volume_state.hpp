@@ -101,6 +101,7 @@ struct VolumeState {
   std::vector<std::array<std::uint32_t, 3>> box_faces;   // output faces of the box (indices)
   std::vector<std::uint32_t> box_markers;
   bool box = false;
+  bool voids_filled = false;  // Cavities::kRemove: the voids are part of the body
   Point3 box_lo, box_hi;  // the box, with box
   TetStats stats;
 

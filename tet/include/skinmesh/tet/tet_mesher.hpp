@@ -90,6 +90,9 @@ struct TetStats {
   std::size_t sculpture_mismatches = 0;
   std::size_t sculpture_flat_surface_mismatches = 0;  // of them: four surface vertices
   std::vector<std::string> sculpture_notes;           // the first few, one sentence each
+  // With the voids filled (Cavities::kRemove): the body's cells whose circumcentre lies
+  // outside the skin, in the voids (not compared).
+  std::size_t sculpture_filled = 0;
   // Refinement.
   std::size_t steiner_points = 0;      // circumcentres inserted inside
   std::size_t box_points = 0;          // circumcentres beyond the box, inserted on it

@@ -17,6 +17,10 @@
 
 namespace skinmesh::tet {
 
+// The circumcentre in double by the closed form on the offsets from a (cheap: the measures and
+// the refinement's insertion points need no more), or the kernel's scaled construction when
+// that overflows; not finite for a flat tetrahedron.
+Point3 tet_circumcentre(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 // Circumradius over shortest edge; infinity for a degenerate (flat) tetrahedron.
 double radius_edge_ratio(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 // The six dihedral angles in degrees, at edges ab, ac, ad, bc, bd, cd.
