@@ -18,6 +18,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "surface_options.hpp"
 #include "skinmesh/base/atomic_file.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
 #include "skinmesh/mesh/mesh_io.hpp"
@@ -87,8 +88,8 @@ reason on standard error; nothing written); 2 bad input or usage, an estimate ab
 --max-triangles, or an output that cannot be written (nothing written).
 )";
 
-// Exit 2 for a path that cannot be written, before any work: the directory must exist and be
-// writable (the file is written at the end, through a temporary file beside it).
+// Exit 2 for a path that cannot be written, before any work (cli::check_writable), MSMS's two
+// files both.
 void check_writable(const std::string& path) {
   if (path == "-") return;
   std::vector<std::string> targets{path};
@@ -97,25 +98,7 @@ void check_writable(const std::string& path) {
     const std::filesystem::path stem = p.parent_path() / p.stem();
     targets = {stem.string() + ".vert", stem.string() + ".face"};
   }
-  for (const std::string& t : targets) {
-    std::filesystem::path dir = std::filesystem::path(t).parent_path();
-    if (dir.empty()) dir = ".";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-      std::cerr << kTool << ": cannot write " << t << ": the directory " << dir.string()
-                << " does not exist.\n";
-      std::exit(2);
-    }
-    if (::access(dir.c_str(), W_OK) != 0) {
-      std::cerr << kTool << ": cannot write " << t << ": the directory " << dir.string()
-                << " is not writable.\n";
-      std::exit(2);
-    }
-    if (std::filesystem::is_directory(t, ec)) {
-      std::cerr << kTool << ": cannot write " << t << ": it is a directory.\n";
-      std::exit(2);
-    }
-  }
+  skinmesh::cli::check_writable(kTool, targets);
 }
 
 
@@ -129,28 +112,22 @@ int main(int argc, char** argv) {
   getrusage(RUSAGE_SELF, &at_start);
   const double start_bytes = static_cast<double>(at_start.ru_maxrss) * 1024.0;
   cli::SphereInput in;
-  bool json = false, quiet = false, local_output = false;
-  double progress_seconds = 3;
-  double shrink = 0.5;
-  double max_triangles = 5e7;
+  bool json = false;
+  cli::SurfaceOptions so;
+  bool& quiet = so.quiet;
+  bool& local_output = so.local_frame;
+  double& progress_seconds = so.progress_seconds;
+  double& shrink = so.shrink;
+  double& max_triangles = so.max_triangles;
   std::string output, output_format;
-  mesh::SampleOptions opt;
+  mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
   cli::parse_options(
       argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
       [&](const std::string& a, auto&& value) {
+        if (so.parse(kTool, a, value)) return true;
         if (a == "--json") {
           json = true;
-        } else if (a == "--quiet") {
-          quiet = true;
-        } else if (a == "--progress") {
-          progress_seconds = cli::parse_finite(kTool, a, value());
-          if (!(progress_seconds > 0)) {
-            cli::usage_error(kTool, "--progress needs a positive number of seconds, got " +
-                                        cli::json_number(progress_seconds) + ".");
-          }
-        } else if (a == "--local-frame") {
-          local_output = true;
         } else if (a == "--algorithm") {
           const std::string v = value();
           if (v == "sweep") {
@@ -173,53 +150,12 @@ int main(int argc, char** argv) {
           write_options.ascii = true;
         } else if (a == "--output-format") {
           output_format = value();
-        } else if (a == "--gamma") {
-          opt.gamma = cli::parse_finite(kTool, a, value());
-        } else if (a == "--epsilon") {
-          opt.epsilon = cli::parse_finite(kTool, a, value());
-        } else if (a == "--shrink") {
-          shrink = cli::parse_finite(kTool, a, value());
-          if (!(shrink > 0 && shrink < 1)) {
-            cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1, got " +
-                                        cli::json_number(shrink) + ".");
-          }
-        } else if (a == "--max-triangles") {
-          max_triangles = static_cast<double>(cli::parse_count(kTool, a, value()));
-        } else if (a == "--termination") {
-          const std::string v = value();
-          if (v == "cover") {
-            opt.termination = mesh::Termination::kCover;
-          } else if (v == "epsilon") {
-            opt.termination = mesh::Termination::kEpsilon;
-          } else {
-            cli::usage_error(kTool, "--termination needs cover or epsilon, got '" + v + "'.");
-          }
-        } else if (a == "--no-scaffold") {
-          opt.scaffold = false;
-        } else if (a == "--cavities") {
-          const std::string v = value();
-          if (v == "keep") {
-            opt.cavities = mesh::Cavities::kKeep;
-          } else if (v == "remove") {
-            opt.cavities = mesh::Cavities::kRemove;
-          } else if (v == "only") {
-            opt.cavities = mesh::Cavities::kOnly;
-          } else {
-            cli::usage_error(kTool, "--cavities needs keep, remove or only, got '" + v + "'.");
-          }
         } else {
           return in.parse(kTool, a, value);
         }
         return true;
       });
-  if (const std::string why = mesh::check_parameters(opt.gamma, opt.epsilon); !why.empty()) {
-    cli::usage_error(kTool, why);
-  }
-  // Chapter 4's guarantees rest on rho being 1-Lipschitz and on the homeomorphism theorem
-  // for skins with s = 1/2 (Theorem 4.2.1); for other s neither holds (docs/thesis.md).
-  if (const std::string why = mesh::check_shrink(shrink); !why.empty()) {
-    cli::usage_error(kTool, "--shrink: " + why);
-  }
+  so.check(kTool);
   mesh::MeshFormat format = mesh::MeshFormat::kOff;
   if (output == "-") {
     if (output_format.empty()) cli::usage_error(kTool, "-o - needs --output-format.");
@@ -248,7 +184,6 @@ int main(int argc, char** argv) {
 
   const std::vector<WeightedPoint> spheres = in.load(kTool);
 
-  opt.progress_seconds = quiet ? 0 : progress_seconds;
 
   using clock = std::chrono::steady_clock;
   auto secs = [](clock::time_point a, clock::time_point b) {

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "surface_options.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
@@ -89,27 +90,6 @@ is not certified (the reason on standard error; nothing written); 2 bad input or
 estimate above --max-triangles, or an output that cannot be written (nothing written).
 )";
 
-// Exit 2 for a path that cannot be written, before any work (skin-mesh's rule): each file's
-// directory must exist and be writable, and the file must not be a directory.
-void check_writable(const std::vector<std::string>& targets) {
-  for (const std::string& t : targets) {
-    std::filesystem::path dir = std::filesystem::path(t).parent_path();
-    if (dir.empty()) dir = ".";
-    std::error_code ec;
-    std::string why;
-    if (!std::filesystem::is_directory(dir, ec)) {
-      why = "the directory " + dir.string() + " does not exist";
-    } else if (::access(dir.c_str(), W_OK) != 0) {
-      why = "the directory " + dir.string() + " is not writable";
-    } else if (std::filesystem::is_directory(t, ec)) {
-      why = "it is a directory";
-    }
-    if (!why.empty()) {
-      std::cerr << kTool << ": cannot write " << t << ": " << why << ".\n";
-      std::exit(2);
-    }
-  }
-}
 
 std::string counts_json(const std::array<std::size_t, 5>& bins) {
   std::vector<std::string> items;
@@ -143,28 +123,26 @@ std::string region_name(const skinmesh::tet::RegionSummary& r) {
 int main(int argc, char** argv) {
   using namespace skinmesh;
   cli::SphereInput in;
-  bool json = false, quiet = false, local_output = false;
-  double progress_seconds = 3;
-  double shrink = 0.5;
-  double max_triangles = 5e7;
+  bool json = false;
+  cli::SurfaceOptions so;
+  // A usage error, before any work: the cavities' skins alone bound no body.
+  so.cavities_only_refused =
+      "--cavities only has no body to mesh (the volume mesh needs the outer skin); use keep, or "
+      "remove to fill the voids.";
+  bool& quiet = so.quiet;
+  bool& local_output = so.local_frame;
+  double& progress_seconds = so.progress_seconds;
+  double& shrink = so.shrink;
+  double& max_triangles = so.max_triangles;
   std::string output, output_format;
-  mesh::SampleOptions opt;
+  mesh::SampleOptions& opt = so.sample;
   tet::TetOptions topt;
   cli::parse_options(
       argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
       [&](const std::string& a, auto&& value) {
+        if (so.parse(kTool, a, value)) return true;
         if (a == "--json") {
           json = true;
-        } else if (a == "--quiet") {
-          quiet = true;
-        } else if (a == "--progress") {
-          progress_seconds = cli::parse_finite(kTool, a, value());
-          if (!(progress_seconds > 0)) {
-            cli::usage_error(kTool, "--progress needs a positive number of seconds, got " +
-                                        cli::json_number(progress_seconds) + ".");
-          }
-        } else if (a == "--local-frame") {
-          local_output = true;
         } else if (a == "-o" || a == "--output") {
           output = value();
           if (output != "-" && !tet::tet_format_from_path(output)) {
@@ -189,54 +167,12 @@ int main(int argc, char** argv) {
           topt.exude = false;
         } else if (a == "--no-cleanup") {
           topt.cleanup = false;
-        } else if (a == "--gamma") {
-          opt.gamma = cli::parse_finite(kTool, a, value());
-        } else if (a == "--epsilon") {
-          opt.epsilon = cli::parse_finite(kTool, a, value());
-        } else if (a == "--shrink") {
-          shrink = cli::parse_finite(kTool, a, value());
-          if (!(shrink > 0 && shrink < 1)) {
-            cli::usage_error(kTool, "--shrink needs a number strictly between 0 and 1, got " +
-                                        cli::json_number(shrink) + ".");
-          }
-        } else if (a == "--max-triangles") {
-          max_triangles = static_cast<double>(cli::parse_count(kTool, a, value()));
-        } else if (a == "--termination") {
-          const std::string v = value();
-          if (v == "cover") {
-            opt.termination = mesh::Termination::kCover;
-          } else if (v == "epsilon") {
-            opt.termination = mesh::Termination::kEpsilon;
-          } else {
-            cli::usage_error(kTool, "--termination needs cover or epsilon, got '" + v + "'.");
-          }
-        } else if (a == "--no-scaffold") {
-          opt.scaffold = false;
-        } else if (a == "--cavities") {
-          const std::string v = value();
-          if (v == "keep") {
-            opt.cavities = mesh::Cavities::kKeep;
-          } else if (v == "remove") {
-            opt.cavities = mesh::Cavities::kRemove;
-          } else if (v == "only") {
-            // A usage error, before any work: the cavities' skins alone bound no body.
-            cli::usage_error(kTool,
-                             "--cavities only has no body to mesh (the volume mesh needs the outer "
-                             "skin); use keep, or remove to fill the voids.");
-          } else {
-            cli::usage_error(kTool, "--cavities needs keep or remove, got '" + v + "'.");
-          }
         } else {
           return in.parse(kTool, a, value);
         }
         return true;
       });
-  if (const std::string why = mesh::check_parameters(opt.gamma, opt.epsilon); !why.empty()) {
-    cli::usage_error(kTool, why);
-  }
-  if (const std::string why = mesh::check_shrink(shrink); !why.empty()) {
-    cli::usage_error(kTool, "--shrink: " + why);
-  }
+  so.check(kTool);
   if (const std::string why = tet::check_options(topt); !why.empty()) cli::usage_error(kTool, why);
   tet::TetFormat format{};
   if (output == "-") {
@@ -255,13 +191,11 @@ int main(int argc, char** argv) {
     cli::usage_error(kTool, "--output-format names the format of -o - only.");
   } else if (!output.empty()) {
     format = *tet::tet_format_from_path(output);
-    check_writable(tet::tet_output_paths(output, format));
+    cli::check_writable(kTool, tet::tet_output_paths(output, format));
   }
   std::ostream& report = output == "-" ? std::cerr : std::cout;
 
   const std::vector<WeightedPoint> spheres = in.load(kTool);
-  opt.progress_seconds = quiet ? 0 : progress_seconds;
-  opt.progress_label = kTool;
   topt.progress_seconds = opt.progress_seconds;
 
   using clock = std::chrono::steady_clock;
