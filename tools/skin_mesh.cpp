@@ -118,7 +118,6 @@ int main(int argc, char** argv) {
   bool& local_output = so.local_frame;
   double& progress_seconds = so.progress_seconds;
   double& shrink = so.shrink;
-  double& max_triangles = so.max_triangles;
   std::string output, output_format;
   mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
@@ -195,36 +194,8 @@ int main(int argc, char** argv) {
   // before the certificate, which is taken on them.
   const skin::LocalFrame frame = skin::local_frame(spheres);
   const skin::Skin sk(frame.spheres, {shrink});
-  // A singular skin (tangent balls, a zero radius) is no smooth surface: the mesher's theory
-  // does not apply, so say so before meshing rather than after.
-  if (!sk.singular_points().empty()) {
-    const skin::MixedCell c = sk.singular_points().front();
-    const Point3 z = frame.to_input(sk.centre(c));
-    std::cerr << kTool << ": the skin is singular at " << sk.singular_points().size()
-              << " point(s), the first at (" << z.x << ", " << z.y << ", " << z.z
-              << ") (the centre of a mixed cell of dimension " << int{c.dim}
-              << " whose weight is zero: tangent or zero-radius balls); it is no smooth "
-                 "surface and cannot be meshed with the guarantees.\n";
-    return 1;
-  }
-  // Each skin component is a component or a bounded void of the dual complex (b0 + b2 of
-  // them); one that was not found would be missing from the mesh and from its certificate.
-  const auto& betti = sk.dual_topology().betti;
-  if (sk.components().size() != static_cast<std::size_t>(betti[0] + betti[2])) {
-    std::cerr << kTool << ": found " << sk.components().size() << " skin components where the "
-              << "dual complex has " << betti[0] + betti[2] << " (b0 + b2); nothing was meshed.\n";
-    return 1;
-  }
-  const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);
-  if (max_triangles > 0 && estimate.triangles > max_triangles) {
-    std::ostringstream about;  // "inf" beyond the doubles, where an integer cast is undefined
-    about << std::fixed << std::setprecision(0) << estimate.triangles;
-    std::cerr << kTool << ": the mesh would have about " << about.str() << " triangles ("
-              << estimate.solid_angle / (4 * M_PI) << " spheres' worth of sphere patches at gamma " << opt.gamma
-              << "), more than --max-triangles " << static_cast<long long>(max_triangles)
-              << "; raise --gamma or --max-triangles.\n";
-    return 2;
-  }
+  if (const int status = cli::refuse_skin(kTool, sk, frame, so); status != 0) return status;
+  const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);  // for the report
   const auto t1 = clock::now();
   mesh::SampleResult r;
   try {

@@ -133,7 +133,6 @@ int main(int argc, char** argv) {
   bool& local_output = so.local_frame;
   double& progress_seconds = so.progress_seconds;
   double& shrink = so.shrink;
-  double& max_triangles = so.max_triangles;
   std::string output, output_format;
   mesh::SampleOptions& opt = so.sample;
   tet::TetOptions topt;
@@ -208,30 +207,8 @@ int main(int argc, char** argv) {
   // the certificates, which are taken on them.
   const skin::LocalFrame frame = skin::local_frame(spheres);
   const skin::Skin sk(frame.spheres, {shrink});
-  if (!sk.singular_points().empty()) {
-    const skin::MixedCell c = sk.singular_points().front();
-    const Point3 z = frame.to_input(sk.centre(c));
-    std::cerr << kTool << ": the skin is singular at " << sk.singular_points().size()
-              << " point(s), the first at (" << z.x << ", " << z.y << ", " << z.z
-              << ") (tangent or zero-radius balls); it is no smooth surface and cannot be "
-                 "meshed with the guarantees.\n";
-    return 1;
-  }
-  const auto& betti = sk.dual_topology().betti;
-  if (sk.components().size() != static_cast<std::size_t>(betti[0] + betti[2])) {
-    std::cerr << kTool << ": found " << sk.components().size() << " skin components where the "
-              << "dual complex has " << betti[0] + betti[2] << " (b0 + b2); nothing was meshed.\n";
-    return 1;
-  }
-  const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);
-  if (max_triangles > 0 && estimate.triangles > max_triangles) {
-    std::ostringstream about;
-    about << std::fixed << std::setprecision(0) << estimate.triangles;
-    std::cerr << kTool << ": the surface would have about " << about.str()
-              << " triangles, more than --max-triangles " << static_cast<long long>(max_triangles)
-              << "; raise --gamma or --max-triangles.\n";
-    return 2;
-  }
+  if (const int status = cli::refuse_skin(kTool, sk, frame, so); status != 0) return status;
+  const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);  // for the report
   mesh::SampleResult r;
   try {
     r = mesh::sample_mesh(sk, opt);

@@ -5,15 +5,21 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "cli.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
+#include "skinmesh/mesh/size_estimate.hpp"
+#include "skinmesh/skin/local_frame.hpp"
+#include "skinmesh/skin/skin.hpp"
 
 namespace skinmesh::cli {
 
@@ -124,6 +130,43 @@ inline void check_writable(const std::string& tool, const std::vector<std::strin
       std::exit(2);
     }
   }
+}
+
+// What refuses a skin before meshing, as an exit status (0: mesh it), the reason on stderr:
+// a singular skin (1: tangent balls or a zero radius make it no smooth surface, so the
+// mesher's theory does not apply, said before meshing rather than after); a skin component
+// not found (1: each is a component or a bounded void of the dual complex, b0 + b2 of them,
+// and one missing would be missing from the mesh and from its certificate); an estimated
+// surface above --max-triangles (2).
+inline int refuse_skin(const std::string& tool, const skin::Skin& sk,
+                       const skin::LocalFrame& frame, const SurfaceOptions& so) {
+  if (!sk.singular_points().empty()) {
+    const skin::MixedCell c = sk.singular_points().front();
+    const Point3 z = frame.to_input(sk.centre(c));
+    std::cerr << tool << ": the skin is singular at " << sk.singular_points().size()
+              << " point(s), the first at (" << z.x << ", " << z.y << ", " << z.z
+              << ") (the centre of a mixed cell of dimension " << int{c.dim}
+              << " whose weight is zero: tangent or zero-radius balls); it is no smooth "
+                 "surface and cannot be meshed with the guarantees.\n";
+    return 1;
+  }
+  const auto& betti = sk.dual_topology().betti;
+  if (sk.components().size() != static_cast<std::size_t>(betti[0] + betti[2])) {
+    std::cerr << tool << ": found " << sk.components().size() << " skin components where the "
+              << "dual complex has " << betti[0] + betti[2] << " (b0 + b2); nothing was meshed.\n";
+    return 1;
+  }
+  const mesh::SizeEstimate estimate = mesh::estimate_size(sk, so.sample.gamma);
+  if (so.max_triangles > 0 && estimate.triangles > so.max_triangles) {
+    std::ostringstream about;  // "inf" beyond the doubles, where an integer cast is undefined
+    about << std::fixed << std::setprecision(0) << estimate.triangles;
+    std::cerr << tool << ": the surface mesh would have about " << about.str() << " triangles ("
+              << estimate.solid_angle / (4 * M_PI) << " spheres' worth of sphere patches at gamma "
+              << so.sample.gamma << "), more than --max-triangles "
+              << static_cast<long long>(so.max_triangles) << "; raise --gamma or --max-triangles.\n";
+    return 2;
+  }
+  return 0;
 }
 
 }  // namespace skinmesh::cli
