@@ -13,23 +13,15 @@
 
 #include "mesh_io_read.hpp"
 #include "skinmesh/base/atomic_file.hpp"
+#include "skinmesh/base/text_fields.hpp"
 
 namespace skinmesh::mesh {
 namespace {
 
 // ---- names ----------------------------------------------------------------------------------
 
-std::string lower(std::string s) {
-  for (char& c : s) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return s;
-}
-
 // The extension with its dot, lower case ("" if none).
-std::string extension_of(const std::string& path) {
-  return lower(std::filesystem::path(path).extension().string());
-}
+std::string extension_of(const std::string& path) { return base::lower_extension(path); }
 
 constexpr const char* kWritable = ".off, .ply, .obj, .stl, .vtk, .vtu, .vert/.face (MSMS)";
 constexpr const char* kReadable = ".off, .ply, .obj";

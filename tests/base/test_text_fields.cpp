@@ -152,3 +152,13 @@ TEST(TextFields, ShownIsPrintableAndShort) {
 }
 
 }  // namespace
+
+// The format of a file is chosen by its extension whatever the case: only ASCII letters are
+// folded, the dot is kept, and a name without an extension (or a hidden file) has none.
+TEST(TextFields, LowerExtensionFoldsTheCaseOfTheLastExtensionOnly) {
+  EXPECT_EQ(skinmesh::base::lower_extension("a/B.MeSh"), ".mesh");
+  EXPECT_EQ(skinmesh::base::lower_extension("x.tar.GZ"), ".gz");
+  EXPECT_EQ(skinmesh::base::lower_extension("DIR.D/noext"), "");
+  EXPECT_EQ(skinmesh::base::lower_extension(".hidden"), "");
+  EXPECT_EQ(skinmesh::base::lower_extension("n.\xc3\x89"), ".\xc3\x89");  // UTF-8 left alone
+}

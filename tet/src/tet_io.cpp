@@ -14,22 +14,14 @@
 #include <vector>
 
 #include "skinmesh/base/atomic_file.hpp"
+#include "skinmesh/base/text_fields.hpp"
 #include "tet_io_write.hpp"
 
 namespace skinmesh::tet {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return s;
-}
-
 // The extension with its dot, lower case ("" if none).
-std::string extension_of(const std::string& path) {
-  return lower(std::filesystem::path(path).extension().string());
-}
+std::string extension_of(const std::string& path) { return base::lower_extension(path); }
 
 bool is_tetgen_extension(const std::string& ext) {
   return ext == ".node" || ext == ".ele" || ext == ".face";

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <system_error>
 
 namespace skinmesh::base {
@@ -85,6 +86,14 @@ ParseStatus parse_c_unsigned(const std::string& text, unsigned long long& x) {
   if (errno != 0) return ParseStatus::kOutOfRange;
   x = v;
   return ParseStatus::kOk;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return e;
 }
 
 std::string shortest(double x) {

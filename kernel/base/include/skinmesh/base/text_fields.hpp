@@ -37,6 +37,10 @@ std::string shown(std::string_view field, Cut cut = Cut::kMarked);
 // program has it ("0.001", not std::to_string's "0.001000"; "1e-300", not "0.000000").
 std::string shortest(double x);
 
+// A path's extension with its dot, ASCII letters in lower case ("" for none): the writers and
+// readers choose a format by it, whatever its case.
+std::string lower_extension(const std::string& path);
+
 // What is wrong with a field, as a message says it after the field's name: "is out of range",
 // "is not a number", "is not finite" (empty for kOk).
 const char* status_phrase(ParseStatus status);
