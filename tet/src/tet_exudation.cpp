@@ -72,6 +72,27 @@ CellId find_cell(const Tds3& tds, const std::array<VertexId, 4>& v) {
   return delaunay::kNoCell;
 }
 
+// The orthosphere of a finite cell by its closed form on the offsets from the first corner
+// (the kernel's scaled construction only when that overflows): the critical weights only
+// order the weight raises, whose flips the exact tests decide.
+kernel::Orthosphere orthosphere_of(const RegularTriangulation& dt, CellId c) {
+  const auto& v = dt.tds().cell(c).v;
+  const WeightedPoint& a = dt.sphere(RegularTriangulation::index_of(v[0]));
+  const WeightedPoint& b = dt.sphere(RegularTriangulation::index_of(v[1]));
+  const WeightedPoint& e = dt.sphere(RegularTriangulation::index_of(v[2]));
+  const WeightedPoint& f = dt.sphere(RegularTriangulation::index_of(v[3]));
+  // 2 (p_i - a).(o - a) = |p_i - a|^2 - (w_i - w_a) for the other three corners.
+  const Vec3 u = b.p - a.p, s = e.p - a.p, t = f.p - a.p;
+  const Vec3 st = cross(s, t), tu = cross(t, u), us = cross(u, s);
+  const double det = 2 * dot(u, st);
+  const Vec3 n = (squared_norm(u) - (b.w - a.w)) * st + (squared_norm(s) - (e.w - a.w)) * tu +
+                 (squared_norm(t) - (f.w - a.w)) * us;
+  const Vec3 offset = n / det;
+  const Point3 o = a.p + offset;
+  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.z)) return dt.orthosphere(c);
+  return {o, squared_norm(offset) - a.w};
+}
+
 // Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
 constexpr std::size_t kPatience = 8;
 void pump(VolumeState& s, std::uint32_t x) {
@@ -110,7 +131,7 @@ void pump(VolumeState& s, std::uint32_t x) {
       if (tds.is_infinite(d)) continue;
       if (s.boundary_corners(c) == 3 && s.protected_facets.count(facet_key_of(tds, c, i)))
         continue;  // (a protected facet has three surface corners; x is interior)
-      const kernel::Orthosphere o = dt.orthosphere(d);
+      const kernel::Orthosphere o = orthosphere_of(dt, d);
       const double critical = squared_distance(px, o.centre) - o.weight;
       if (critical > w && critical < next) next = critical;
     }
