@@ -234,7 +234,11 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
   EXPECT_LE(static_cast<double>(re_max), o.ratio * (1 + 1e-12)) << "a skinny tetrahedron";
   EXPECT_EQ(skinny, 0u);
   EXPECT_EQ(st.skinny_left, 0u);
-  EXPECT_EQ(r.refined.skinny, st.skinny_left);
+  // The skinny cells T_n keeps have a protected circumcentre; step 4 tries them too.
+  EXPECT_EQ(st.skinny_left, r.final.skinny);
+  if (!o.cleanup) {
+    EXPECT_EQ(r.refined.skinny, st.skinny_left);
+  }
   EXPECT_EQ(r.final.tets, m.tet_count());
   EXPECT_TRUE(near_rel(r.final.radius_edge_max, static_cast<double>(re_max), 1e-9))
       << r.final.radius_edge_max << " reported, " << static_cast<double>(re_max) << " recomputed";
@@ -468,6 +472,23 @@ TEST(TetMesher, BoxAroundTwoSpheres) {
   check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion});
   const TetResult b = tet::tet_mesh(sk, a.surface, so, o);
   expect_same_mesh(a.result.mesh, b.mesh);
+}
+
+// A box close to the skin: the clean-up's trial points near the box then fall beyond the
+// hull, where a hidden sphere conflicts with the hull's cells whatever its weight; it used to
+// enter as a vertex and abort the run ("a hidden sphere became a vertex").
+TEST(TetMesher, BoxCloseToTheSkin) {
+  for (const double margin : {0.2, 0.3}) {
+    for (const auto& spheres : {one_sphere(), two_spheres()}) {
+      TetOptions o;
+      o.box_margin = margin;
+      const Skin sk(spheres, {0.5});
+      const mesh::SampleOptions so;
+      const Meshed a = run(sk, o, so);
+      check_result(sk, a.surface, so, o, a.result);
+      check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion});
+    }
+  }
 }
 
 void check_box_with_cavity(const std::vector<WeightedPoint>& spheres) {

@@ -301,6 +301,15 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         // it is how the slivers with four surface vertices, whose circumcentres lie near the
         // skin (Lemma 5.3.1), are removed without touching the surface.
         const Point3 q = o + reach * r * d;
+        // A point beyond the hull conflicts with the hull's cells whatever its weight (their
+        // test is the side of the hull facet): it would enter as a vertex. The probe (always
+        // vetoed: nothing changes) sees a conflict only there, and the point is not tried.
+        bool beyond_hull = false;
+        (void)dt.insert_unless({q, hidden}, c, [&](std::span<const CellId>, std::uint32_t) {
+          beyond_hull = true;
+          return true;
+        });
+        if (beyond_hull) continue;
         const std::uint32_t index = dt.insert({q, hidden});
         s.kind.push_back(VertexKind::kInterior);
         if (dt.state(index) != RegularTriangulation::State::kRedundant)
