@@ -61,9 +61,9 @@ constexpr const char* kOptions =
 --output-format F  the format of -o -, by its extension without the dot
 --ratio C        the radius-edge bound, C > 1 (default 1.5): tetrahedra above it are refined
 --sliver-angle D a sliver has radius-edge at most C and a dihedral angle below D degrees,
-                 0 < D < 70.5 (default 5)
+                 0 < D <= 30 (default 5)
 --improve-angle D  exudation and clean-up also work on every tetrahedron (not skinny) with a
-                 dihedral angle below D degrees, 0 <= D < 70.5 (default 15; beyond the thesis)
+                 dihedral angle below D degrees, 0 <= D <= 30 (default 15; beyond the thesis)
 --box M          also mesh the solvent in a box M (> 0) beyond the spheres' bounding box
 --no-exude       no sliver exudation (the refined mesh, Delaunay)
 --no-cleanup     no random points for the slivers exudation leaves
@@ -220,6 +220,9 @@ int main(int argc, char** argv) {
   tet::TetResult tr;
   try {
     tr = tet::tet_mesh(sk, r, opt, topt);
+  } catch (const std::invalid_argument& e) {  // an option this molecule cannot take: exit 2
+    std::cerr << kTool << ": " << e.what() << "; nothing was written.\n";
+    return 2;
   } catch (const std::exception& e) {  // a step that cannot be carried out: exit 1
     std::cerr << kTool << ": the tetrahedral mesher failed: " << e.what()
               << "; nothing was written.\n";
@@ -351,6 +354,7 @@ int main(int argc, char** argv) {
         .number("pump_flips", st.pump_flips)
         .number("slivers_after_pumping", st.slivers_after_pumping)
         .number("cleanup_points", st.cleanup_points)
+        .number("cleanup_trials", st.cleanup_trials)
         .number("slivers_left", st.slivers_left)
         .number("slivers_left_surface", st.slivers_left_surface)
         .number("box_vertices", st.box_vertices)

@@ -476,18 +476,41 @@ TEST(TetMesher, BoxAroundTwoSpheres) {
 
 // A box close to the skin: the clean-up's trial points near the box then fall beyond the
 // hull, where a hidden sphere conflicts with the hull's cells whatever its weight; it used to
-// enter as a vertex and abort the run ("a hidden sphere became a vertex").
+// enter as a vertex and abort the run ("a hidden sphere became a vertex", at margins 0.2 and
+// 0.3 on two spheres). The closest box allowed is one longest surface edge away.
+double longest_edge(const mesh::SurfaceMesh& m) {
+  double l = 0;
+  for (const auto& t : m.triangles)
+    for (std::size_t i = 0; i < 3; ++i)
+      l = std::max(l, norm(m.positions[t[i]] - m.positions[t[(i + 1) % 3]]));
+  return l;
+}
+
 TEST(TetMesher, BoxCloseToTheSkin) {
-  for (const double margin : {0.2, 0.3}) {
-    for (const auto& spheres : {one_sphere(), two_spheres()}) {
+  for (const auto& spheres : {one_sphere(), two_spheres()}) {
+    const Skin sk(spheres, {0.5});
+    const mesh::SampleOptions so;
+    const mesh::SampleResult surface = mesh::sample_mesh(sk, so);
+    for (const double factor : {1.0, 1.5}) {
       TetOptions o;
-      o.box_margin = margin;
-      const Skin sk(spheres, {0.5});
-      const mesh::SampleOptions so;
+      o.box_margin = factor * longest_edge(surface.mesh);
       const Meshed a = run(sk, o, so);
       check_result(sk, a.surface, so, o, a.result);
       check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion});
     }
+  }
+}
+
+// Closer than that, or so far that the box's size squared leaves the range the predicates
+// square again, the option is refused before any work (invalid_argument: skin-tet's exit 2).
+TEST(TetMesher, BoxMarginsOutOfRangeAreRefused) {
+  const Skin sk(two_spheres(), {0.5});
+  const mesh::SampleOptions so;
+  const mesh::SampleResult surface = mesh::sample_mesh(sk, so);
+  for (const double margin : {1e-300, 0.5 * longest_edge(surface.mesh), 1e100, 1e300}) {
+    TetOptions o;
+    o.box_margin = margin;
+    EXPECT_THROW(tet::tet_mesh(sk, surface, so, o), std::invalid_argument) << margin;
   }
 }
 

@@ -117,7 +117,14 @@ double BallGrid::least_power(const Point3& x, double cap) const {
   // A ball with power below cap has |x - c| < sqrt(cap + r^2); the ball's cells cover its
   // extent, so the balls that reach within sqrt(cap) of x are in the cells that box meets.
   const double reach = std::sqrt(cap);
-  std::vector<std::uint32_t> seen;
+  // A reach of many cells (a vertex far out in a large box) would visit more cells than there
+  // are balls: then every ball is looked at once instead.
+  const double span = 2 * reach / cell_ + 2;
+  if (span * span * span > static_cast<double>(balls_.size())) {
+    for (const Ball& b : balls_)
+      best = std::min(best, skinmesh::squared_distance(x, b.centre) - b.squared_radius);
+    return best;
+  }
   visit({x.x - reach, x.y - reach, x.z - reach}, {x.x + reach, x.y + reach, x.z + reach},
         [&](std::int64_t k) {
           const auto it = cells_.find(k);

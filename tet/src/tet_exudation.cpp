@@ -231,6 +231,9 @@ void clean_up(VolumeState& s, bool against_skin_only) {
     return static_cast<double>(rng >> 11) * 0x1p-53;
   };
   constexpr int kTries = 60;
+  // A trial point replacing more cells is no local repair (its star would be large and seldom
+  // good), and its undo is costly.
+  constexpr std::size_t kMostReplaced = 160;
   constexpr double kDelta = 0.35;  // the picking ball's radius, in circumradii
   // Against the skin: four surface corners (nothing to pump) or a protected circumcentre.
   auto is_against_skin = [&](CellId c, const Point3& o) {
@@ -241,6 +244,9 @@ void clean_up(VolumeState& s, bool against_skin_only) {
   std::vector<std::array<VertexId, 4>> slivers;
   for (const CellId c : s.meshed_cells())
     if (needs_cleanup(s, c)) slivers.push_back(tds.cell(c).v);
+  // A bound on the trials (a small fraction of a normal run's; options that make most of T0
+  // poor, a huge --ratio for instance, would otherwise try to rebuild the whole mesh).
+  const std::size_t budget = s.stats.cleanup_trials + 4096 + 32 * slivers.size();
   for (int round = 0; round < 5 && !slivers.empty(); ++round) {
     std::vector<std::array<VertexId, 4>> left;
     for (const auto& v : slivers) {
@@ -277,7 +283,8 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         }
       }
       const int tries = against_skin && round >= 2 ? 4 * kTries : kTries;
-      for (int k = 0; k < tries; ++k) {
+      for (int k = 0; k < tries && s.stats.cleanup_trials < budget; ++k) {
+        ++s.stats.cleanup_trials;
         Vec3 d;
         if (against_skin && k < 4) {
           // First straight in from the circumcentre, at four depths (the apex of a good
@@ -301,15 +308,19 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         // it is how the slivers with four surface vertices, whose circumcentres lie near the
         // skin (Lemma 5.3.1), are removed without touching the surface.
         const Point3 q = o + reach * r * d;
-        // A point beyond the hull conflicts with the hull's cells whatever its weight (their
-        // test is the side of the hull facet): it would enter as a vertex. The probe (always
-        // vetoed: nothing changes) sees a conflict only there, and the point is not tried.
-        bool beyond_hull = false;
-        (void)dt.insert_unless({q, hidden}, c, [&](std::span<const CellId>, std::uint32_t) {
-          beyond_hull = true;
+        // The probe (always vetoed: nothing changes) shows the cells the point would replace,
+        // with the perturbation key it will have: beyond the hull (whose cells conflict with
+        // a point beyond them whatever its weight: hidden, it would enter as a vertex), in
+        // another region (a protected facet would go), or more than a local repair: not tried.
+        bool refuse = false;
+        const std::uint32_t home = s.region_of(c);
+        (void)dt.insert_unless({q, 0}, c, [&](std::span<const CellId> region, std::uint32_t) {
+          refuse = region.size() > kMostReplaced;
+          for (const CellId x : region)
+            refuse = refuse || tds.is_infinite(x) || s.region_of(x) != home;
           return true;
         });
-        if (beyond_hull) continue;
+        if (refuse) continue;
         const std::uint32_t index = dt.insert({q, hidden});
         s.kind.push_back(VertexKind::kInterior);
         if (dt.state(index) != RegularTriangulation::State::kRedundant)

@@ -146,13 +146,17 @@ std::string check_options(const TetOptions& o) {
   if (!(o.ratio > 1) || !std::isfinite(o.ratio))
     return "the radius-edge bound must be a number above 1 (got " + base::shortest(o.ratio) +
            "): Delaunay refinement ends only for c > 1 (thesis §5.2)";
-  if (!(o.sliver_angle_deg > 0 && o.sliver_angle_deg < 70.5))
-    return "the sliver angle must be between 0 and 70.5 degrees (got " +
+  // Above 30 degrees nearly every tetrahedron of a Delaunay mesh would be a sliver to remove
+  // (the thesis's last bin is [30, inf); the regular tetrahedron's angle is 70.5): steps 3
+  // and 4 would try to rebuild the whole mesh.
+  if (!(o.sliver_angle_deg > 0 && o.sliver_angle_deg <= 30))
+    return "the sliver angle must be between 0 and 30 degrees (got " +
            base::shortest(o.sliver_angle_deg) +
-           "); the regular tetrahedron's dihedral angle is 70.53 degrees";
-  if (!(o.improve_angle_deg >= 0 && o.improve_angle_deg < 70.5))
-    return "the angle to improve to must be between 0 and 70.5 degrees (got " +
-           base::shortest(o.improve_angle_deg) + ")";
+           "); above it nearly every tetrahedron of a Delaunay mesh would count as one";
+  if (!(o.improve_angle_deg >= 0 && o.improve_angle_deg <= 30))
+    return "the angle to improve to must be between 0 and 30 degrees (got " +
+           base::shortest(o.improve_angle_deg) +
+           "); above it nearly every tetrahedron of a Delaunay mesh would be poor";
   if (!(o.pump_omega > 0 && o.pump_omega < 0.5))
     return "the pumping bound omega must lie in (0, 1/2) (got " + base::shortest(o.pump_omega) +
            "): it keeps the pumped spheres disjoint (Cheng et al.)";
@@ -193,6 +197,26 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
     const double m = options.box_margin;
+    // The box's samples must stay clear of the skin's (a margin below the surface's longest
+    // edge puts them among the skin's Delaunay neighbours, and the surface triangles stop
+    // being Delaunay facets), and the box's squared size must be a double.
+    double longest = 0;
+    for (const auto& tri : surface.mesh.triangles) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        longest = std::max(longest, squared_distance(surface.mesh.positions[tri[i]],
+                                                     surface.mesh.positions[tri[(i + 1) % 3]]));
+      }
+    }
+    longest = std::sqrt(longest);
+    if (!(m >= longest))
+      throw std::invalid_argument("the box margin " + base::shortest(m) +
+                                  " is below the surface mesh's longest edge (" +
+                                  base::shortest(longest) +
+                                  "): the box would crowd the skin's samples; give at least that");
+    const Vec3 extent = (hi - lo) + Vec3{2 * m, 2 * m, 2 * m};
+    if (!std::isfinite(squared_norm(extent)) || !(squared_norm(extent) < 1e200))
+      throw std::invalid_argument("the box margin " + base::shortest(m) +
+                                  " makes a box whose size squared exceeds 1e200 (the predicates square it again)");
     s.box = true;
     s.box_lo = {lo.x - m, lo.y - m, lo.z - m};
     s.box_hi = {hi.x + m, hi.y + m, hi.z + m};

@@ -65,6 +65,8 @@ void refine(VolumeState& s) {
   std::uint32_t want = kNoRegion;
   bool outside = false;
   bool on_box = false;  // a point on the box's faces: the hull cells beyond it change too
+  Point3 point;             // the point offered
+  double shortest_new = 0;  // with a point moved onto the box: the least new edge allowed
   auto veto = [&](std::span<const CellId> region, std::uint32_t) {
     for (const CellId c : region) {
       if (tds.is_infinite(c)) {
@@ -77,6 +79,18 @@ void refine(VolumeState& s) {
         return true;
       }
       if (s.region_of(c) != want) return true;
+      // A point moved onto the box is not the circumcentre: its new edges (to the region's
+      // vertices) have no lower bound by the skinny cell's circumradius, and short ones would
+      // cascade along the box. It is kept only where they are not much shorter than that.
+      if (on_box) {
+        for (const VertexId v : tds.cell(c).v) {
+          if (!s.is_finite_sphere_vertex(v)) continue;
+          if (squared_distance(point, s.point(v)) < shortest_new) {
+            outside = true;
+            return true;
+          }
+        }
+      }
     }
     return false;
   };
@@ -111,6 +125,9 @@ void refine(VolumeState& s) {
     }
     want = s.region_of(c);
     outside = false;
+    point = t;
+    // Half the circumradius (squared): each new edge at least R/2.
+    shortest_new = 0.25 * squared_distance(kernel::circumcentre(p[0], p[1], p[2], p[3]), p[0]);
     const auto index = s.dt.insert_unless({t, 0}, c, veto);
     if (!index) {
       if (outside) {

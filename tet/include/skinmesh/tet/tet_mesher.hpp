@@ -109,6 +109,7 @@ struct TetStats {
   std::size_t pump_flips = 0;                // weight changes tried
   std::size_t slivers_after_pumping = 0;
   std::size_t cleanup_points = 0;            // points inserted by step 4
+  std::size_t cleanup_trials = 0;            // points step 4 tried (bounded)
   std::size_t slivers_left = 0;              // in the output
   std::size_t slivers_left_surface = 0;      // of them with four surface vertices
   double seconds_sculpture = 0, seconds_refinement = 0, seconds_exudation = 0,
