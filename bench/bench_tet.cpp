@@ -2,7 +2,7 @@
 // The volume mesher (Chapter 5) on molecules: tetrahedra per second end to end (the skin, the
 // surface and the volume, as skin-tet runs them without writing), and per phase.
 //   build/release/bench/bench_tet
-//   SKINMESH_MOLECULES=../shared/data/pdb build/release/bench/bench_tet --benchmark_filter=1crn
+//   SKINMESH_MOLECULES=DIR build/release/bench/bench_tet --benchmark_filter=1crn  (DIR: PDB files)
 // Each molecule four ways: the default (slivers pumped and cleaned up to 15 degrees), /thesis
 // (the thesis's steps: pumping of the 5-degree slivers only, no clean-up), /refine (steps 1
 // and 2 alone) and /box10 (the solvent in a box 10 Å beyond the molecule).

@@ -182,8 +182,7 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     }
     inner[k] = found_inner ? found : across;
     outer[k] = found_inner ? across : found;
-    const std::uint32_t component = surface.has_component() ? surface.component[t[0]] : 0;
-    s.protected_facets[facet_key(a, b, c)] = {k, skin_marker(component)};
+    s.protected_facets.insert(facet_key(a, b, c));
   }
 
   // Regions: flood fill across the facets that are not protected.
@@ -255,7 +254,6 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   s.meshed.assign(max_region + 1, box);
   s.meshed[kNoRegion] = false;
   s.meshed[kBodyRegion] = true;
-  s.keeper.protected_facets = &s.protected_facets;
   s.dt.set_observer(&s.keeper);
 
   // T0 (§5.3.1): the cells whose circumcentre lies inside the body, against the regions.

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "skinmesh/delaunay/cell_observer.hpp"
@@ -45,18 +46,13 @@ struct FacetKeyHash {
 FacetKey facet_key(VertexId a, VertexId b, VertexId c);
 FacetKey facet_key_of(const Tds3& tds, CellId c, int i);
 
-struct ProtectedFacet {
-  std::uint32_t face = 0;  // index into the output's face list (surface triangles first)
-  std::uint32_t marker = 0;
-};
-
-// Follows the cells: their region, and whether an operation removed a protected facet or
-// merged regions (which the steps then undo or refuse).
+// Follows the cells: their region, and whether an operation joined regions -- that is,
+// removed a protected facet, since only protected facets separate regions (the steps then
+// undo or refuse it).
 class RegionKeeper final : public delaunay::CellObserver {
  public:
   std::vector<std::uint32_t> region;  // per cell slot
-  const std::unordered_map<FacetKey, ProtectedFacet, FacetKeyHash>* protected_facets = nullptr;
-  bool broke = false;          // a protected facet died, or dying cells had several regions
+  bool broke = false;          // the dying cells had several regions
   std::vector<CellId> born;    // the cells of the last operation (for the queue)
   // While a tentative change may be undone (pumping, the clean-up's trials): the regions of
   // the cells that died, by vertex set, so that a cell an undo brings back gets its own
@@ -92,7 +88,7 @@ struct VolumeState {
   TetOptions options;
   RegularTriangulation dt;
   RegionKeeper keeper;
-  std::unordered_map<FacetKey, ProtectedFacet, FacetKeyHash> protected_facets;
+  std::unordered_set<FacetKey, FacetKeyHash> protected_facets;  // the surface triangles
   std::vector<VertexKind> kind;  // per sphere index
   std::vector<bool> meshed;      // per region id: meshed (tets output and refined)
   NearestPoints nearest;         // the samples (and the box's)
