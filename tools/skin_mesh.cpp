@@ -114,10 +114,6 @@ int main(int argc, char** argv) {
   cli::SphereInput in;
   bool json = false;
   cli::SurfaceOptions so;
-  bool& quiet = so.quiet;
-  bool& local_output = so.local_frame;
-  double& progress_seconds = so.progress_seconds;
-  double& shrink = so.shrink;
   std::string output, output_format;
   mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
@@ -193,7 +189,7 @@ int main(int argc, char** argv) {
   // changes neither the mesh nor the time; the vertices go back to the input's coordinates
   // before the certificate, which is taken on them.
   const skin::LocalFrame frame = skin::local_frame(spheres);
-  const skin::Skin sk(frame.spheres, {shrink});
+  const skin::Skin sk(frame.spheres, {so.shrink});
   if (const int status = cli::refuse_skin(kTool, sk, frame, so); status != 0) return status;
   const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);  // for the report
   const auto t1 = clock::now();
@@ -204,7 +200,7 @@ int main(int argc, char** argv) {
     std::cerr << kTool << ": the mesher failed: " << e.what() << "; nothing was written.\n";
     return 1;
   }
-  if (!local_output && (frame.exponent != 0 || !(frame.offset == Vec3{}))) {
+  if (!so.local_frame && (frame.exponent != 0 || !(frame.offset == Vec3{}))) {
     for (Point3& p : r.mesh.positions) p = frame.to_input(p);
     for (double& rho : r.mesh.rho) rho = frame.length_to_input(rho);
   }
@@ -320,11 +316,11 @@ int main(int argc, char** argv) {
                                                  cli::json_number(frame.offset.y),
                                                  cli::json_number(frame.offset.z)}))
                  .number("exponent", frame.exponent)
-                 .boolean("output", local_output)
+                 .boolean("output", so.local_frame)
                  .text())
         .number("gamma", opt.gamma)
         .number("epsilon", opt.epsilon)
-        .number("shrink", shrink)
+        .number("shrink", so.shrink)
         .number("samples", r.stats.samples)
         .number("rejected", r.stats.rejected)
         .string("termination", opt.termination == mesh::Termination::kCover ? "cover" : "epsilon")
@@ -381,7 +377,7 @@ int main(int argc, char** argv) {
                     "euler, angles)"
                   : "no")
            << "\n";
-    if (local_output) {
+    if (so.local_frame) {
       report << "local frame      the vertices less (" << frame.offset.x << ", " << frame.offset.y
              << ", " << frame.offset.z << "), scaled by 2^" << -frame.exponent << "\n";
     }
@@ -403,7 +399,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   // The totals close the progress lines, which a run this long has printed.
-  if (!quiet && secs(t0, t3) >= progress_seconds) {
+  if (!so.quiet && secs(t0, t3) >= so.progress_seconds) {
     std::cerr << kTool << ": done: " << written.triangle_count() << " triangles, "
               << written.vertex_count() << " vertices in " << secs(t0, t3) << " s\n";
   }

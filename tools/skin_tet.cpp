@@ -129,10 +129,6 @@ int main(int argc, char** argv) {
   so.cavities_only_refused =
       "--cavities only has no body to mesh (the volume mesh needs the outer skin); use keep, or "
       "remove to fill the voids.";
-  bool& quiet = so.quiet;
-  bool& local_output = so.local_frame;
-  double& progress_seconds = so.progress_seconds;
-  double& shrink = so.shrink;
   std::string output, output_format;
   mesh::SampleOptions& opt = so.sample;
   tet::TetOptions topt;
@@ -206,7 +202,7 @@ int main(int argc, char** argv) {
   // as skin-mesh builds its surface; the vertices go back to the input's coordinates before
   // the certificates, which are taken on them.
   const skin::LocalFrame frame = skin::local_frame(spheres);
-  const skin::Skin sk(frame.spheres, {shrink});
+  const skin::Skin sk(frame.spheres, {so.shrink});
   if (const int status = cli::refuse_skin(kTool, sk, frame, so); status != 0) return status;
   const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);  // for the report
   mesh::SampleResult r;
@@ -231,7 +227,7 @@ int main(int argc, char** argv) {
   const auto t2 = clock::now();
   // The mesh as written: the built one in the input's coordinates (TetResult keeps it as
   // built, which the certificate reads too), unless --local-frame.
-  const bool moved = !local_output && (frame.exponent != 0 || !(frame.offset == Vec3{}));
+  const bool moved = !so.local_frame && (frame.exponent != 0 || !(frame.offset == Vec3{}));
   tet::TetMesh moved_mesh;
   if (moved) {
     for (Point3& p : r.mesh.positions) p = frame.to_input(p);
@@ -241,7 +237,7 @@ int main(int argc, char** argv) {
     for (double& w : moved_mesh.weights) w = frame.area_to_input(w);  // squared lengths
   }
   const tet::TetMesh& written = moved ? moved_mesh : tr.mesh;
-  auto volume = [&](double v) { return local_output ? v : frame.volume_to_input(v); };
+  auto volume = [&](double v) { return so.local_frame ? v : frame.volume_to_input(v); };
 
   // The certificates: the surface's as skin-mesh takes it, then the tetrahedra's.
   const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
@@ -381,11 +377,11 @@ int main(int argc, char** argv) {
                                                                 cli::json_number(frame.offset.y),
                                                                 cli::json_number(frame.offset.z)}))
                                 .number("exponent", frame.exponent)
-                                .boolean("output", local_output)
+                                .boolean("output", so.local_frame)
                                 .text())
         .number("gamma", opt.gamma)
         .number("epsilon", opt.epsilon)
-        .number("shrink", shrink)
+        .number("shrink", so.shrink)
         .string("termination", opt.termination == mesh::Termination::kCover ? "cover" : "epsilon")
         .string("cavities", opt.cavities == mesh::Cavities::kKeep
                                 ? "keep"
@@ -425,7 +421,7 @@ int main(int argc, char** argv) {
              << " tetrahedra, volume " << volume(s.volume) << "\n";
     }
     report << "certified        " << (ok ? "yes" : "no") << "\n";
-    if (local_output) {
+    if (so.local_frame) {
       report << "local frame      the vertices less (" << frame.offset.x << ", " << frame.offset.y
              << ", " << frame.offset.z << "), scaled by 2^" << -frame.exponent << "\n";
     }
@@ -442,7 +438,7 @@ int main(int argc, char** argv) {
               << (output.empty() ? "" : " Nothing was written.") << "\n";
     return 1;
   }
-  if (!quiet && secs(t0, t4) >= progress_seconds) {
+  if (!so.quiet && secs(t0, t4) >= so.progress_seconds) {
     std::cerr << kTool << ": done: " << q.tets << " tetrahedra, " << tr.mesh.vertex_count()
               << " vertices in " << secs(t0, t4) << " s\n";
   }

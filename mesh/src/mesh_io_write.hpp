@@ -13,22 +13,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "skinmesh/base/text_fields.hpp"
+
 #include "skinmesh/mesh/mesh_io.hpp"
 
 namespace skinmesh::mesh::detail {
 
-// The shortest digits that read back to the same double (std::to_chars).
-inline void put_double(std::string& s, double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  s.append(buf, r.ptr);
-}
-
-inline void put_uint(std::string& s, unsigned long long x) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  s.append(buf, r.ptr);
-}
+// Numbers as text: the shortest digits that read back as the same double (base).
+using base::put_double;
+using base::put_uint;
 
 inline void put_point(std::string& s, double x, double y, double z) {
   put_double(s, x);

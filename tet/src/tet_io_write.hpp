@@ -9,22 +9,15 @@
 #include <cstdint>
 #include <string>
 
+#include "skinmesh/base/text_fields.hpp"
+
 #include "skinmesh/tet/tet_mesh.hpp"
 
 namespace skinmesh::tet::detail {
 
-// The shortest digits that read back as the same double (std::to_chars).
-inline void put_double(std::string& s, double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  s.append(buf, r.ptr);
-}
-
-inline void put_uint(std::string& s, unsigned long long x) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  s.append(buf, r.ptr);
-}
+// Numbers as text: the shortest digits that read back as the same double (base).
+using base::put_double;
+using base::put_uint;
 
 inline void put_point(std::string& s, const Point3& p) {
   put_double(s, p.x);

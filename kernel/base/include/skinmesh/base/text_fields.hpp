@@ -12,6 +12,7 @@
 //   leading blanks, '+', hexadecimal floats ("0x10" is 16) and a value that underflows to zero.
 #pragma once
 
+#include <charconv>
 #include <string>
 #include <string_view>
 
@@ -36,6 +37,18 @@ std::string shown(std::string_view field, Cut cut = Cut::kMarked);
 // The shortest text that reads back as x (std::to_chars): a number in a message as the
 // program has it ("0.001", not std::to_string's "0.001000"; "1e-300", not "0.000000").
 std::string shortest(double x);
+// The same appended to s (the writers' text formats: exact round trips), and an unsigned
+// integer's decimal digits.
+inline void put_double(std::string& s, double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  s.append(buf, r.ptr);
+}
+inline void put_uint(std::string& s, unsigned long long x) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  s.append(buf, r.ptr);
+}
 
 // A path's extension with its dot, ASCII letters in lower case ("" for none): the writers and
 // readers choose a format by it, whatever its case.
