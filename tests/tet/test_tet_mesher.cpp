@@ -65,11 +65,13 @@ std::vector<WeightedPoint> hollow_shell() {
   return test::ball_shell(5, 1.6, 300, {0.5, -0.25, 0.125});
 }
 
-std::string crambin_path() {
-  const std::string path = SKINMESH_SOURCE_DIR "/../shared/data/pdb/1crn.pdb";
+// A molecule of ../shared/data/pdb beside the checkout, or "" when it is not there.
+std::string shared_pdb_path(const std::string& name) {
+  const std::string path = SKINMESH_SOURCE_DIR "/../shared/data/pdb/" + name;
   std::error_code ec;
   return std::filesystem::exists(path, ec) ? path : std::string{};
 }
+std::string crambin_path() { return shared_pdb_path("1crn.pdb"); }
 std::string peptide_path() {
   const std::string path = "/usr/share/pymol/data/demo/pept.pdb";
   std::error_code ec;
@@ -384,10 +386,15 @@ Meshed run(const Skin& sk, const TetOptions& o, const mesh::SampleOptions& so = 
   return r;
 }
 
-// The whole check of one input; the mesh twice (deterministic) when asked.
-void check_input(const std::vector<WeightedPoint>& spheres, bool twice, TetOptions o = {}) {
+// The whole check of one input; the mesh twice (deterministic) when asked. Returns the
+// output's quality as the report has it (check_result has checked it against the mesh).
+tet::TetQuality check_input(const std::vector<WeightedPoint>& spheres, bool twice,
+                            TetOptions o = {}) {
   const Skin sk(spheres, {0.5});
-  ASSERT_TRUE(sk.singular_points().empty());
+  if (!sk.singular_points().empty()) {
+    ADD_FAILURE() << "the skin has singular points";
+    return {};
+  }
   const mesh::SampleOptions so;
   const Meshed a = run(sk, o, so);
   check_result(sk, a.surface, so, o, a.result);
@@ -400,7 +407,12 @@ void check_input(const std::vector<WeightedPoint>& spheres, bool twice, TetOptio
     const TetResult b = tet::tet_mesh(sk, a.surface, so, o);
     expect_same_mesh(a.result.mesh, b.mesh);
   }
+  return a.result.final;
 }
+
+// The target for the least dihedral angle on real molecules (the clean-up aims at
+// improve_angle_deg, 15 by default).
+constexpr double kLeastDihedralTarget = 10;
 
 TEST(TetMesher, OneSphere) { check_input(one_sphere(), true); }
 TEST(TetMesher, TwoSpheres) { check_input(two_spheres(), true); }
@@ -411,13 +423,24 @@ TEST(TetMesher, HollowShell) { check_input(hollow_shell(), false); }
 TEST(TetMesher, Peptide) {
   const std::string path = peptide_path();
   if (path.empty()) GTEST_SKIP() << "pymol-data is not installed";
-  check_input(skin::read_spheres_file(path, {}), false);
+  EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false).min_dihedral_deg,
+            kLeastDihedralTarget);
 }
 
 TEST(TetMesher, Crambin) {
   const std::string path = crambin_path();
   if (path.empty()) GTEST_SKIP() << "no ../shared/data/pdb/1crn.pdb beside the checkout";
-  check_input(skin::read_spheres_file(path, {}), false);
+  EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false).min_dihedral_deg,
+            kLeastDihedralTarget);
+}
+
+// Gramicidin's last poor cells (5.2 degrees before the clean-up refined around its points)
+// sit among cells twice their size: a point near the circumcentre alone leaves skinny cells.
+TEST(TetMesher, GramicidinReachesTheAngleTarget) {
+  const std::string path = shared_pdb_path("1grm.pdb");
+  if (path.empty()) GTEST_SKIP() << "no ../shared/data/pdb/1grm.pdb beside the checkout";
+  EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false).min_dihedral_deg,
+            kLeastDihedralTarget);
 }
 
 // Without exudation and clean-up the output is T_n: no weights, and Delaunay (the exact

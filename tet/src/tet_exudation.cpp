@@ -93,6 +93,12 @@ kernel::Orthosphere orthosphere_of(const RegularTriangulation& dt, CellId c) {
   return {o, squared_norm(offset) - a.w};
 }
 
+// A clean-up point replacing more cells is no local repair (its star would be large and
+// seldom good), and its undo is costly.
+constexpr std::size_t kMostReplaced = 160;
+// At most this many circumcentres follow a clean-up point (see clean_up).
+constexpr int kLocalRefinement = 6;
+
 // Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
 constexpr std::size_t kPatience = 8;
 void pump(VolumeState& s, std::uint32_t x) {
@@ -210,6 +216,119 @@ std::size_t poor_cells(const VolumeState& s) {
   return n;
 }
 
+namespace {
+
+// A clean-up trial: points inserted one by one with weight 0 (each first inserted hidden, so
+// that its weight raise is a record undo() reverses), kept or undone together.
+class Trial {
+ public:
+  std::vector<std::uint32_t> points;
+
+  Trial(VolumeState& s, double hidden) : s_(s), hidden_(hidden) {}
+
+  // Inserts q unless it would replace cells beyond the hull, of another region than `home` or
+  // more than a local repair, hide a sphere, join regions, or come too near a pumped vertex;
+  // false (and nothing changed) then.
+  bool place(const Point3& q, CellId hint, std::uint32_t home) {
+    RegularTriangulation& dt = s_.dt;
+    const Tds3& tds = dt.tds();
+    // The probe (always vetoed: nothing changes) shows the cells the point would replace, with
+    // the perturbation key it will have: beyond the hull (whose cells conflict with a point
+    // beyond them whatever its weight: hidden, it would enter as a vertex), in another region
+    // (a protected facet would go), or more than a local repair: not tried.
+    bool refuse = false;
+    (void)dt.insert_unless({q, 0}, hint, [&](std::span<const CellId> region, std::uint32_t) {
+      refuse = region.size() > kMostReplaced;
+      for (const CellId x : region)
+        refuse = refuse || tds.is_infinite(x) || s_.region_of(x) != home;
+      return true;
+    });
+    if (refuse) return false;
+    const std::uint32_t index = dt.insert({q, hidden_});
+    s_.kind.push_back(VertexKind::kInterior);
+    if (dt.state(index) != RegularTriangulation::State::kRedundant)
+      throw std::logic_error("clean-up: a hidden sphere became a vertex");
+    s_.keeper.remember = true;
+    auto change = dt.raise_weight(index, 0);
+    bool ok = change.created > 0 && !s_.keeper.broke;
+    for (const auto& st : change.states)
+      if (st.first != index) ok = false;
+    if (ok) {
+      const VertexId vq = RegularTriangulation::vertex_of(index);
+      for (const CellId b : tds.incident_cells(vq))
+        if (tds.is_infinite(b) || !s_.is_meshed(b)) ok = false;
+      // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point may
+      // come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks on the
+      // final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so w_x < (N(x)/2)^2
+      // still and any two spheres (the new one's too, pumped to its own bound) stay disjoint.
+      const double omega2 = 0.25;
+      for (const VertexId u : tds.adjacent_vertices(vq)) {
+        if (!ok || !s_.is_finite_sphere_vertex(u)) continue;
+        const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
+        if (w > 0 && !(omega2 * squared_distance(q, s_.point(u)) > w)) ok = false;
+      }
+    }
+    if (!ok) {
+      if (change.created > 0) dt.undo(change);
+      s_.keeper.broke = false;
+      return false;
+    }
+    points.push_back(index);
+    changes_.push_back(std::move(change));
+    return true;
+  }
+
+  // The cells of the points' stars (every cell the trial made and that is left).
+  std::vector<CellId> cells() const {
+    std::vector<CellId> out;
+    for (const std::uint32_t i : points) {
+      const auto star = s_.dt.tds().incident_cells(RegularTriangulation::vertex_of(i));
+      out.insert(out.end(), star.begin(), star.end());
+    }
+    std::sort(out.begin(), out.end(), [](CellId a, CellId b) { return a.value < b.value; });
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // No cell of the stars skinny or poor.
+  bool good() const {
+    const StarScore score = score_cells(s_, cells());
+    return score.skinny == 0 && score.slivers == 0;
+  }
+
+  // The stars' skinny cell of the largest circumradius (Algorithm 5.1 takes the largest
+  // distance to the samples; here all are near the same sliver), or kNoCell.
+  CellId worst_skinny() const {
+    CellId worst = delaunay::kNoCell;
+    double largest = -1;
+    for (const CellId c : cells()) {
+      if (!(s_.radius_edge(c) > s_.options.ratio)) continue;
+      const auto p = s_.corners(c);
+      const double r2 = squared_distance(tet_circumcentre(p[0], p[1], p[2], p[3]), p[0]);
+      if (r2 > largest) {
+        largest = r2;
+        worst = c;
+      }
+    }
+    return worst;
+  }
+
+  void undo() {
+    while (!changes_.empty()) {
+      s_.dt.undo(changes_.back());
+      changes_.pop_back();
+    }
+    points.clear();
+  }
+
+ private:
+  VolumeState& s_;
+  double hidden_;
+  std::vector<RegularTriangulation::WeightChange> changes_;
+};
+
+}  // namespace
+
 void clean_up(VolumeState& s, bool against_skin_only) {
   if (!s.options.cleanup) return;
   RegularTriangulation& dt = s.dt;
@@ -231,9 +350,6 @@ void clean_up(VolumeState& s, bool against_skin_only) {
     return static_cast<double>(rng >> 11) * 0x1p-53;
   };
   constexpr int kTries = 60;
-  // A trial point replacing more cells is no local repair (its star would be large and seldom
-  // good), and its undo is costly.
-  constexpr std::size_t kMostReplaced = 160;
   constexpr double kDelta = 0.35;  // the picking ball's radius, in circumradii
   // Against the skin: four surface corners (nothing to pump) or a protected circumcentre.
   auto is_against_skin = [&](CellId c, const Point3& o) {
@@ -247,7 +363,11 @@ void clean_up(VolumeState& s, bool against_skin_only) {
   // A bound on the trials (a small fraction of a normal run's; options that make most of T0
   // poor, a huge --ratio for instance, would otherwise try to rebuild the whole mesh).
   const std::size_t budget = s.stats.cleanup_trials + 4096 + 32 * slivers.size();
-  for (int round = 0; round < 5 && !slivers.empty(); ++round) {
+  // Rounds go on while they remove cells (the last few, each with its own neighbourhood,
+  // often need several), up to a bound.
+  constexpr int kRounds = 12, kIdleRounds = 3;
+  for (int round = 0, idle = 0; round < kRounds && idle < kIdleRounds && !slivers.empty();
+       ++round) {
     std::vector<std::array<VertexId, 4>> left;
     for (const auto& v : slivers) {
       const CellId c = find_cell(tds, v);
@@ -308,59 +428,37 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         // it is how the slivers with four surface vertices, whose circumcentres lie near the
         // skin (Lemma 5.3.1), are removed without touching the surface.
         const Point3 q = o + reach * r * d;
-        // The probe (always vetoed: nothing changes) shows the cells the point would replace,
-        // with the perturbation key it will have: beyond the hull (whose cells conflict with
-        // a point beyond them whatever its weight: hidden, it would enter as a vertex), in
-        // another region (a protected facet would go), or more than a local repair: not tried.
-        bool refuse = false;
         const std::uint32_t home = s.region_of(c);
-        (void)dt.insert_unless({q, 0}, c, [&](std::span<const CellId> region, std::uint32_t) {
-          refuse = region.size() > kMostReplaced;
-          for (const CellId x : region)
-            refuse = refuse || tds.is_infinite(x) || s.region_of(x) != home;
-          return true;
-        });
-        if (refuse) continue;
-        const std::uint32_t index = dt.insert({q, hidden});
-        s.kind.push_back(VertexKind::kInterior);
-        if (dt.state(index) != RegularTriangulation::State::kRedundant)
-          throw std::logic_error("clean-up: a hidden sphere became a vertex");
-        s.keeper.remember = true;
-        const auto change = dt.raise_weight(index, 0);
-        bool ok = change.created > 0 && !s.keeper.broke;
-        for (const auto& st : change.states)
-          if (st.first != index) ok = false;
-        if (ok) {
-          const VertexId vq = RegularTriangulation::vertex_of(index);
-          const auto star = tds.incident_cells(vq);
-          for (const CellId b : star)
-            if (tds.is_infinite(b) || !s.is_meshed(b)) ok = false;
-          // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point
-          // may come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks on
-          // the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
-          // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
-          // bound) stay disjoint.
-          const double omega2 = 0.25;
-          for (const VertexId u : tds.adjacent_vertices(vq)) {
-            if (!ok || !s.is_finite_sphere_vertex(u)) continue;
-            const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
-            if (w > 0 && !(omega2 * squared_distance(q, s.point(u)) > w)) ok = false;
-          }
-          if (ok) {
-            const StarScore score = score_cells(s, star);
-            ok = score.skinny == 0 && score.slivers == 0;
-          }
+        Trial trial(s, hidden);
+        if (!trial.place(q, c, home)) continue;
+        bool ok = trial.good();
+        // Li and Teng's point alone leaves skinny cells in its star where the sliver sits
+        // among cells much larger than itself (its star's cells reach twice its circumradius).
+        // In the late rounds, the few slivers that are left get Algorithm 5.1 locally: the
+        // skinny cells of the new stars are split at their circumcentres, a few times, and
+        // the points are kept together only when all their stars are good.
+        for (int extra = 0; !ok && round >= 2 && extra < kLocalRefinement; ++extra) {
+          const CellId b = trial.worst_skinny();
+          if (b == delaunay::kNoCell) break;  // poor but not skinny: no refinement helps
+          const auto pb = s.corners(b);
+          const Point3 ob = tet_circumcentre(pb[0], pb[1], pb[2], pb[3]);
+          if (!std::isfinite(ob.x) || !std::isfinite(ob.y) || !std::isfinite(ob.z) ||
+              s.protecting.contains(ob) || !trial.place(ob, b, home))
+            break;
+          ok = trial.good();
         }
-        if (!ok && change.created > 0) dt.undo(change);
+        s.stats.cleanup_trials += trial.points.size() > 1 ? trial.points.size() - 1 : 0;
+        if (!ok) trial.undo();
         s.keeper.remember = false;
         s.keeper.forget();
         s.keeper.broke = false;
         if (ok) {
-          ++s.stats.cleanup_points;
+          s.stats.cleanup_points += trial.points.size();
           break;
         }
       }
     }
+    idle = left.size() < slivers.size() ? 0 : idle + 1;
     slivers.swap(left);
   }
 }
