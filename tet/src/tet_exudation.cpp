@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "skinmesh/kernel/constructions.hpp"
@@ -63,11 +64,28 @@ bool needs_cleanup(const VolumeState& s, CellId c) {
   return s.radius_edge(c) > s.options.ratio || is_poor(s, c);
 }
 
-// The live cell with these four vertices, or kNoCell.
-CellId find_cell(const Tds3& tds, const std::array<VertexId, 4>& v) {
+// A cell remembered across changes: its vertices, and the slot it had (a cell an undo
+// brings back may have another).
+struct CellRef {
+  CellId slot;
+  std::array<VertexId, 4> v;
+};
+CellRef ref_of(const Tds3& tds, CellId c) { return {c, tds.cell(c).v}; }
+
+// The live cell with the remembered vertices (its slot updated), or kNoCell.
+CellId find_cell(const Tds3& tds, CellRef& ref) {
+  const auto& v = ref.v;
+  const auto has_all = [&](CellId c) {
+    return tds.has_vertex(c, v[0]) && tds.has_vertex(c, v[1]) && tds.has_vertex(c, v[2]) &&
+           tds.has_vertex(c, v[3]);
+  };
+  if (tds.is_live(ref.slot) && has_all(ref.slot)) return ref.slot;
   if (tds.incident_cell(v[0]) == delaunay::kNoCell) return delaunay::kNoCell;
   for (const CellId c : tds.incident_cells(v[0])) {
-    if (tds.has_vertex(c, v[1]) && tds.has_vertex(c, v[2]) && tds.has_vertex(c, v[3])) return c;
+    if (has_all(c)) {
+      ref.slot = c;
+      return c;
+    }
   }
   return delaunay::kNoCell;
 }
@@ -185,15 +203,18 @@ void count_refined_slivers(VolumeState& s) {
 
 void exude(VolumeState& s, bool first) {
   const Tds3& tds = s.dt.tds();
-  std::vector<std::array<VertexId, 4>> slivers;
+  // Algorithm 5.2 pumps the vertices of the slivers; the cells between the sliver angle and
+  // the improve angle are left to the clean-up, whose points cost less than the pumping of
+  // all their corners (on crambin, a quarter of the weight changes for the same final angle).
+  std::vector<CellRef> slivers;
   for (const CellId c : s.meshed_cells())
-    if (is_poor(s, c)) slivers.push_back(tds.cell(c).v);
+    if (is_sliver(s, c)) slivers.push_back(ref_of(tds, c));
   if (!s.options.exude) return;
   std::vector<bool> pumped(s.dt.size(), false);
-  for (const auto& v : slivers) {
-    const CellId c = find_cell(tds, v);
-    if (c == delaunay::kNoCell || !is_poor(s, c)) continue;  // gone already
-    for (const VertexId u : v) {
+  for (CellRef& ref : slivers) {
+    const CellId c = find_cell(tds, ref);
+    if (c == delaunay::kNoCell || !is_sliver(s, c)) continue;  // gone already
+    for (const VertexId u : ref.v) {
       const std::uint32_t x = RegularTriangulation::index_of(u);
       if (s.kind[x] != VertexKind::kInterior || pumped[x]) continue;  // Algorithm 5.2: interior vertices
       pumped[x] = true;
@@ -226,24 +247,69 @@ class Trial {
 
   Trial(VolumeState& s, double hidden) : s_(s), hidden_(hidden) {}
 
-  // Inserts q unless it would replace cells beyond the hull, of another region than `home` or
-  // more than a local repair, hide a sphere, join regions, or come too near a pumped vertex;
-  // false (and nothing changed) then.
+  // What inserting q with weight 0 would make, seen from its conflict region before anything
+  // changes (the probe: insert_unless, always vetoed, with the perturbation key q will have):
+  // nothing (refused) when the region reaches beyond the hull (whose cells conflict with a
+  // point beyond them whatever its weight: hidden, it would enter as a vertex), into another
+  // region than `home` (a protected facet would go), or past a local repair; else the score of
+  // the star it would have, the cone from q over the region's boundary, whose cells are
+  // measured on their corners. A star too near a pumped vertex counts as skinny.
+  std::optional<StarScore> predict(const Point3& q, CellId hint, std::uint32_t home) {
+    const RegularTriangulation& dt = s_.dt;
+    const Tds3& tds = dt.tds();
+    std::optional<StarScore> out;
+    (void)s_.dt.insert_unless({q, 0}, hint, [&](std::span<const CellId> region, std::uint32_t) {
+      if (region.size() > kMostReplaced) return true;
+      for (const CellId x : region)
+        if (tds.is_infinite(x) || s_.region_of(x) != home) return true;
+      region_.assign(region.begin(), region.end());
+      std::sort(region_.begin(), region_.end(),
+                [](CellId a, CellId b) { return a.value < b.value; });
+      const auto inside = [&](CellId x) {
+        return std::binary_search(region_.begin(), region_.end(), x,
+                                  [](CellId a, CellId b) { return a.value < b.value; });
+      };
+      StarScore score;
+      bool near_pumped = false;
+      for (const CellId x : region_) {
+        for (int i = 0; i < 4; ++i) {
+          if (inside(tds.neighbour(x, i))) continue;
+          const auto& f = delaunay::kFacetVertex[static_cast<std::size_t>(i)];
+          Point3 p[3];
+          for (std::size_t k = 0; k < 3; ++k) {
+            const VertexId u = tds.vertex(x, f[k]);
+            p[k] = s_.point(u);
+            // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point
+            // may come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks
+            // on the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
+            // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
+            // bound) stay disjoint.
+            const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
+            if (w > 0 && !(0.25 * squared_distance(q, p[k]) > w)) near_pumped = true;
+          }
+          const double ratio = radius_edge_ratio(q, p[0], p[1], p[2]);
+          const DihedralRange d = dihedral_range_deg(q, p[0], p[1], p[2]);
+          if (ratio > s_.options.ratio) {
+            ++score.skinny;
+          } else if (d.min_deg < target_angle(s_)) {
+            ++score.slivers;
+          }
+          score.min_dihedral = std::min(score.min_dihedral, d.min_deg);
+        }
+      }
+      if (near_pumped) ++score.skinny;
+      out = score;
+      return true;
+    });
+    return out;
+  }
+
+  // Inserts q unless predict() refuses it, it would hide a sphere, join regions, or come too
+  // near a pumped vertex; false (and nothing changed) then.
   bool place(const Point3& q, CellId hint, std::uint32_t home) {
     RegularTriangulation& dt = s_.dt;
     const Tds3& tds = dt.tds();
-    // The probe (always vetoed: nothing changes) shows the cells the point would replace, with
-    // the perturbation key it will have: beyond the hull (whose cells conflict with a point
-    // beyond them whatever its weight: hidden, it would enter as a vertex), in another region
-    // (a protected facet would go), or more than a local repair: not tried.
-    bool refuse = false;
-    (void)dt.insert_unless({q, 0}, hint, [&](std::span<const CellId> region, std::uint32_t) {
-      refuse = region.size() > kMostReplaced;
-      for (const CellId x : region)
-        refuse = refuse || tds.is_infinite(x) || s_.region_of(x) != home;
-      return true;
-    });
-    if (refuse) return false;
+    if (!predict(q, hint, home)) return false;
     const std::uint32_t index = dt.insert({q, hidden_});
     s_.kind.push_back(VertexKind::kInterior);
     if (dt.state(index) != RegularTriangulation::State::kRedundant)
@@ -257,15 +323,11 @@ class Trial {
       const VertexId vq = RegularTriangulation::vertex_of(index);
       for (const CellId b : tds.incident_cells(vq))
         if (tds.is_infinite(b) || !s_.is_meshed(b)) ok = false;
-      // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point may
-      // come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks on the
-      // final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so w_x < (N(x)/2)^2
-      // still and any two spheres (the new one's too, pumped to its own bound) stay disjoint.
-      const double omega2 = 0.25;
+      // The keep-out around the pumped vertices (see predict()), on the star as it is.
       for (const VertexId u : tds.adjacent_vertices(vq)) {
         if (!ok || !s_.is_finite_sphere_vertex(u)) continue;
         const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
-        if (w > 0 && !(omega2 * squared_distance(q, s_.point(u)) > w)) ok = false;
+        if (w > 0 && !(0.25 * squared_distance(q, s_.point(u)) > w)) ok = false;
       }
     }
     if (!ok) {
@@ -325,6 +387,7 @@ class Trial {
   VolumeState& s_;
   double hidden_;
   std::vector<RegularTriangulation::WeightChange> changes_;
+  std::vector<CellId> region_;
 };
 
 }  // namespace
@@ -357,9 +420,9 @@ void clean_up(VolumeState& s, bool against_skin_only) {
   };
   // One scan: an accepted point's star has no cell that needs the clean-up, and nothing else
   // changes here, so each round's cells are the previous round's that are left.
-  std::vector<std::array<VertexId, 4>> slivers;
+  std::vector<CellRef> slivers;
   for (const CellId c : s.meshed_cells())
-    if (needs_cleanup(s, c)) slivers.push_back(tds.cell(c).v);
+    if (needs_cleanup(s, c)) slivers.push_back(ref_of(tds, c));
   // A bound on the trials (a small fraction of a normal run's; options that make most of T0
   // poor, a huge --ratio for instance, would otherwise try to rebuild the whole mesh).
   const std::size_t budget = s.stats.cleanup_trials + 4096 + 32 * slivers.size();
@@ -368,11 +431,11 @@ void clean_up(VolumeState& s, bool against_skin_only) {
   constexpr int kRounds = 12, kIdleRounds = 3;
   for (int round = 0, idle = 0; round < kRounds && idle < kIdleRounds && !slivers.empty();
        ++round) {
-    std::vector<std::array<VertexId, 4>> left;
-    for (const auto& v : slivers) {
-      const CellId c = find_cell(tds, v);
+    std::vector<CellRef> left;
+    for (CellRef& ref : slivers) {
+      const CellId c = find_cell(tds, ref);
       if (c == delaunay::kNoCell || !needs_cleanup(s, c)) continue;
-      left.push_back(v);
+      left.push_back(ref);
       const auto p = s.corners(c);
       const Point3 o = tet_circumcentre(p[0], p[1], p[2], p[3]);
       const double r = std::sqrt(squared_distance(o, p[0]));
@@ -430,6 +493,11 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         const Point3 q = o + reach * r * d;
         const std::uint32_t home = s.region_of(c);
         Trial trial(s, hidden);
+        // Most trial points are refused; their star is judged before anything changes.
+        const std::optional<StarScore> predicted = trial.predict(q, c, home);
+        if (!predicted) continue;
+        const bool good_star = predicted->skinny == 0 && predicted->slivers == 0;
+        if (!good_star && round < 2) continue;
         if (!trial.place(q, c, home)) continue;
         bool ok = trial.good();
         // Li and Teng's point alone leaves skinny cells in its star where the sliver sits

@@ -254,7 +254,7 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
 
   if (s.box) box_faces(s);
   result.mesh = extract(s, &result.regions);
-  result.final = measure(result.mesh, options.ratio, options.sliver_angle_deg);
+  result.final = s.quality();  // (the certificate measures the output again)
   result.stats = s.stats;
   result.stats.skinny_left = result.final.skinny;
   result.stats.slivers_left = result.final.slivers;

@@ -91,39 +91,44 @@ DihedralRange dihedral_range_deg(const Point3& a, const Point3& b, const Point3&
   return {degrees_of(*hi), degrees_of(*lo)};
 }
 
+QualityTally::QualityTally(double ratio_bound, double sliver_angle_deg)
+    : ratio_bound_(ratio_bound), sliver_angle_deg_(sliver_angle_deg) {
+  q_.min_dihedral_deg = 180;
+  q_.max_dihedral_deg = 0;
+}
+
+void QualityTally::add(double ratio, const DihedralRange& range, const Point3& a,
+                       const Point3& b, const Point3& c, const Point3& d) {
+  ++q_.tets;
+  q_.radius_edge_max = std::max(q_.radius_edge_max, ratio);
+  q_.min_dihedral_deg = std::min(q_.min_dihedral_deg, range.min_deg);
+  q_.max_dihedral_deg = std::max(q_.max_dihedral_deg, range.max_deg);
+  ++q_.radius_edge_histogram[bin_of(ratio, kRadiusEdgeBins)];
+  ++q_.dihedral_histogram[bin_of(range.min_deg, kDihedralBins)];
+  if (ratio > ratio_bound_) {
+    ++q_.skinny;
+  } else if (range.min_deg < sliver_angle_deg_) {
+    ++q_.slivers;
+  }
+  const double v = dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0;
+  const double y = v - compensation_;
+  const double s = q_.volume + y;
+  compensation_ = (s - q_.volume) - y;
+  q_.volume = s;
+}
+
 TetQuality measure_tets(std::span<const Point3> positions,
                         std::span<const std::array<std::uint32_t, 4>> tets, double ratio_bound,
                         double sliver_angle_deg) {
-  TetQuality q;
-  q.tets = tets.size();
-  q.min_dihedral_deg = 180;
-  q.max_dihedral_deg = 0;
-  double volume = 0, compensation = 0;  // Kahan: the certificate compares to 1e-9
+  QualityTally tally(ratio_bound, sliver_angle_deg);
   for (const auto& t : tets) {
     const Point3& a = positions[t[0]];
     const Point3& b = positions[t[1]];
     const Point3& c = positions[t[2]];
     const Point3& d = positions[t[3]];
-    const double ratio = radius_edge_ratio(a, b, c, d);
-    const DihedralRange range = dihedral_range_deg(a, b, c, d);
-    q.radius_edge_max = std::max(q.radius_edge_max, ratio);
-    q.min_dihedral_deg = std::min(q.min_dihedral_deg, range.min_deg);
-    q.max_dihedral_deg = std::max(q.max_dihedral_deg, range.max_deg);
-    ++q.radius_edge_histogram[bin_of(ratio, kRadiusEdgeBins)];
-    ++q.dihedral_histogram[bin_of(range.min_deg, kDihedralBins)];
-    if (ratio > ratio_bound) {
-      ++q.skinny;
-    } else if (range.min_deg < sliver_angle_deg) {
-      ++q.slivers;
-    }
-    const double v = dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0;
-    const double y = v - compensation;
-    const double s = volume + y;
-    compensation = (s - volume) - y;
-    volume = s;
+    tally.add(radius_edge_ratio(a, b, c, d), dihedral_range_deg(a, b, c, d), a, b, c, d);
   }
-  q.volume = volume;
-  return q;
+  return tally.result();
 }
 
 }  // namespace skinmesh::tet

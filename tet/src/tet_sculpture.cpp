@@ -59,6 +59,11 @@ void RegionKeeper::cells_dying(const Tds3& tds, std::span<const CellId> dying) {
 
 void RegionKeeper::cells_born(const Tds3& tds, std::span<const CellId> cells) {
   if (region.size() < tds.cell_slots()) region.resize(tds.cell_slots(), kNoRegion);
+  if (shape_known.size() < tds.cell_slots()) {
+    shape_known.resize(tds.cell_slots(), 0);
+    shape.resize(tds.cell_slots());
+  }
+  for (const CellId c : cells) shape_known[c.value] = 0;
   for (const CellId c : cells) {
     std::uint32_t r = tds.is_infinite(c) ? kNoRegion : dying_region_;
     if (remember && !memo_.empty()) {
@@ -75,14 +80,20 @@ std::array<Point3, 4> VolumeState::corners(CellId c) const {
   return {point(v[0]), point(v[1]), point(v[2]), point(v[3])};
 }
 
-double VolumeState::radius_edge(CellId c) const {
-  const auto p = corners(c);
-  return radius_edge_ratio(p[0], p[1], p[2], p[3]);
-}
-
-DihedralRange VolumeState::dihedrals(CellId c) const {
-  const auto p = corners(c);
-  return dihedral_range_deg(p[0], p[1], p[2], p[3]);
+const RegionKeeper::Shape& VolumeState::shape(CellId c) const {
+  if (keeper.shape_known.size() <= c.value) {
+    const std::size_t slots = std::max<std::size_t>(dt.tds().cell_slots(), c.value + 1);
+    keeper.shape_known.resize(slots, 0);
+    keeper.shape.resize(slots);
+  }
+  RegionKeeper::Shape& sh = keeper.shape[c.value];
+  if (!keeper.shape_known[c.value]) {
+    const auto p = corners(c);
+    sh.ratio = radius_edge_ratio(p[0], p[1], p[2], p[3]);
+    sh.dihedral = dihedral_range_deg(p[0], p[1], p[2], p[3]);
+    keeper.shape_known[c.value] = 1;
+  }
+  return sh;
 }
 
 std::vector<CellId> VolumeState::meshed_cells() const {
@@ -96,19 +107,15 @@ std::vector<CellId> VolumeState::meshed_cells() const {
 }
 
 TetQuality VolumeState::quality() const {
-  std::vector<Point3> pts;
-  std::vector<std::array<std::uint32_t, 4>> tets;
-  const Tds3& tds = dt.tds();
+  // measure_tets's figures on the corners in cell order (the output's tetrahedra have them
+  // in the same order), with the shapes from the cache.
+  QualityTally tally(options.ratio, options.sliver_angle_deg);
   for (const CellId c : meshed_cells()) {
-    const auto& v = tds.cell(c).v;
-    std::array<std::uint32_t, 4> t{};
-    for (int i = 0; i < 4; ++i) {
-      t[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(pts.size());
-      pts.push_back(point(v[static_cast<std::size_t>(i)]));
-    }
-    tets.push_back(t);
+    const RegionKeeper::Shape& sh = shape(c);
+    const auto p = corners(c);
+    tally.add(sh.ratio, sh.dihedral, p[0], p[1], p[2], p[3]);
   }
-  return measure_tets(pts, tets, options.ratio, options.sliver_angle_deg);
+  return tally.result();
 }
 
 int VolumeState::boundary_corners(CellId c) const {
@@ -254,6 +261,7 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   s.meshed.assign(max_region + 1, box);
   s.meshed[kNoRegion] = false;
   s.meshed[kBodyRegion] = true;
+  s.keeper.forget_shapes();  // (any shape asked before the keeper saw the changes)
   s.dt.set_observer(&s.keeper);
 
   // T0 (§5.3.1): the cells whose circumcentre lies inside the body, against the regions.

@@ -19,6 +19,7 @@
 #include "skinmesh/skin/skin.hpp"
 #include "skinmesh/tet/tet_mesh.hpp"
 #include "skinmesh/tet/tet_mesher.hpp"
+#include "skinmesh/tet/tet_quality.hpp"
 #include "spatial_index.hpp"
 
 namespace skinmesh::tet::detail {
@@ -62,7 +63,10 @@ class RegionKeeper final : public delaunay::CellObserver {
 
   void cells_dying(const Tds3& tds, std::span<const CellId> dying) override;
   void cells_born(const Tds3& tds, std::span<const CellId> cells) override;
-  void cells_renamed(const Tds3&) override { broke = true; }
+  void cells_renamed(const Tds3&) override {
+    broke = true;
+    forget_shapes();
+  }
 
   struct QuadKey {
     std::uint32_t v[4];
@@ -76,6 +80,16 @@ class RegionKeeper final : public delaunay::CellObserver {
     }
   };
   static QuadKey quad_key(const Tds3& tds, CellId c);
+
+  // The shape of each cell, computed when first asked and forgotten when its slot is reborn
+  // (a cell's corners never move): the steps scan the mesh and score stars many times.
+  struct Shape {
+    double ratio = 0;
+    DihedralRange dihedral;
+  };
+  mutable std::vector<Shape> shape;
+  mutable std::vector<std::uint8_t> shape_known;
+  void forget_shapes() { shape_known.assign(shape_known.size(), 0); }
 
  private:
   std::uint32_t dying_region_ = kNoRegion;
@@ -116,8 +130,10 @@ struct VolumeState {
   }
   // The four corners of a finite cell.
   std::array<Point3, 4> corners(CellId c) const;
-  double radius_edge(CellId c) const;
-  DihedralRange dihedrals(CellId c) const;
+  // A finite cell's shape, from the keeper's cache.
+  const RegionKeeper::Shape& shape(CellId c) const;
+  double radius_edge(CellId c) const { return shape(c).ratio; }
+  const DihedralRange& dihedrals(CellId c) const { return shape(c).dihedral; }
   // Every live finite cell of a meshed region.
   std::vector<CellId> meshed_cells() const;
   // Quality of the meshed cells, as the output will have it.

@@ -47,6 +47,22 @@ struct TetQuality {
   double volume = 0;        // the sum of the tetrahedra's volumes
 };
 
+// The statistics gathered one tetrahedron at a time (measure_tets, and the volume mesher on
+// the shapes it keeps per cell): the same figures for the same tetrahedra in the same order.
+class QualityTally {
+ public:
+  QualityTally(double ratio_bound, double sliver_angle_deg);
+  // One tetrahedron: its radius-edge ratio, its dihedral range, its corners (for the volume).
+  void add(double ratio, const DihedralRange& range, const Point3& a, const Point3& b,
+           const Point3& c, const Point3& d);
+  const TetQuality& result() const { return q_; }
+
+ private:
+  TetQuality q_;
+  double ratio_bound_, sliver_angle_deg_;
+  double compensation_ = 0;  // Kahan: the certificate compares volumes to 1e-9
+};
+
 // The statistics of the tetrahedra given (by vertex ids into `positions`).
 TetQuality measure_tets(std::span<const Point3> positions,
                         std::span<const std::array<std::uint32_t, 4>> tets, double ratio_bound,
