@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "skinmesh/base/text_fields.hpp"
@@ -108,6 +110,124 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
            Sign::kPositive;
   };
 
+  // The conformity and regularity checks on the facets (most of the work) run on a thread of
+  // their own while the rest is checked here; their failures keep their place in the list.
+  auto facet_checks = [&](std::vector<std::string>& out) {
+    // The triangles of the tetrahedra, grouped by their vertex sets.
+    std::vector<Facet> facets;
+    facets.reserve(4 * mesh.tets.size());
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+      const auto& [a, b, c, d] = mesh.tets[t];
+      const auto tt = static_cast<std::uint32_t>(t);
+      // Outward for orient3d(a, b, c, d) > 0: each face seen from the side away from its apex.
+      for (const auto& [f, apex] : {std::pair{Tri{b, c, d}, a}, std::pair{Tri{a, d, c}, b},
+                                    std::pair{Tri{a, b, d}, c}, std::pair{Tri{a, c, b}, d}}) {
+        facets.push_back({sorted(f), f, tt, apex});
+      }
+    }
+    std::sort(facets.begin(), facets.end(), [](const Facet& x, const Facet& y) {
+      return x.key != y.key ? x.key < y.key : x.tet < y.tet;
+    });
+    // The faces list, by vertex set.
+    std::map<Tri, std::size_t> face_of;
+    Tally repeated("a face is listed twice", "faces are listed more than once");
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+      if (!face_of.emplace(sorted(mesh.faces[f]), f).second)
+        repeated.add("face " + std::to_string(f));
+    }
+    repeated.report(out);
+
+    Tally crowded("a triangle lies in more than two tetrahedra",
+                  "triangles lie in more than two tetrahedra");
+    Tally same_side("two tetrahedra lie on the same side of their common triangle",
+                    "pairs of tetrahedra lie on the same side of their common triangle");
+    Tally unlisted("a boundary or interface triangle is not among the faces",
+                   "boundary or interface triangles are not among the faces");
+    Tally inner("a face lies inside one region", "faces lie inside one region");
+    Tally irregular("a triangle between two tetrahedra is not locally regular (exact power test)",
+                    "triangles between two tetrahedra are not locally regular (exact power test)");
+    Tally tipped(
+        "a triangle between two tetrahedra is locally regular as built but not in the "
+        "written coordinates (--local-frame writes the mesh as built)",
+        "triangles between two tetrahedra are locally regular as built but not in the "
+        "written coordinates (--local-frame writes the mesh as built)");
+    Tally skin_side("a skin face is not counter-clockwise seen from outside region 1",
+                    "skin faces are not counter-clockwise seen from outside region 1");
+    Tally box_side("a box face is not a boundary triangle counter-clockwise seen from outside",
+                   "box faces are not boundary triangles counter-clockwise seen from outside");
+    std::vector<bool> face_seen(mesh.faces.size(), false);
+    for (std::size_t i = 0; i < facets.size();) {
+      std::size_t j = i;
+      while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+      const Facet& f = facets[i];
+      const std::size_t n = j - i;
+      const auto listed = face_of.find(f.key);
+      const bool is_face = listed != face_of.end();
+      if (is_face) face_seen[listed->second] = true;
+      if (n > 2) {
+        crowded.add(tri_text(f.key));
+      } else if (n == 2) {
+        const Facet& g = facets[i + 1];
+        const Tri reversed{g.outward[0], g.outward[2], g.outward[1]};
+        if (!same_orientation(f.outward, reversed)) same_side.add(tri_text(f.key));
+        // On the mesh as built (the mesher's claim) and as written (the file's): the move to
+        // the input's coordinates rounds each coordinate once, which may tip a facet of nearly
+        // co-spherical vertices either way.
+        const auto& c = mesh.tets[f.tet];
+        if (!regular(built, c, g.apex)) {
+          irregular.add(tri_text(f.key));
+        } else if (rounded && !regular(mesh, c, g.apex)) {
+          tipped.add(tri_text(f.key));
+        }
+        const bool interface = mesh.tet_region[f.tet] != mesh.tet_region[g.tet];
+        if (interface && !is_face) unlisted.add(tri_text(f.key));
+        if (!interface && is_face) inner.add("face " + std::to_string(listed->second));
+      } else if (!is_face) {
+        unlisted.add(tri_text(f.key));
+      }
+      if (is_face && n <= 2) {
+        const std::size_t k = listed->second;
+        const Tri& face = mesh.faces[k];
+        if (mesh.face_marker[k] < kBoxMarker) {
+          // Counter-clockwise seen from outside region 1: outward of a region-1 tetrahedron,
+          // inward of any other.
+          for (std::size_t m = i; m < j; ++m) {
+            const bool body = mesh.tet_region[facets[m].tet] == kBodyRegion;
+            if (same_orientation(face, facets[m].outward) != body) {
+              skin_side.add("face " + std::to_string(k));
+              break;
+            }
+          }
+        } else if (n != 1 || !same_orientation(face, f.outward)) {
+          box_side.add("face " + std::to_string(k));
+        }
+      }
+      i = j;
+    }
+    crowded.report(out);
+    same_side.report(out);
+    unlisted.report(out);
+    inner.report(out);
+    irregular.report(out);
+    tipped.report(out);
+    skin_side.report(out);
+    box_side.report(out);
+    Tally stray("a face is no triangle of a tetrahedron", "faces are no triangles of a tetrahedron");
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+      if (!face_seen[f]) stray.add("face " + std::to_string(f));
+    }
+    stray.report(out);
+  };
+  std::vector<std::string> facet_failures;
+  std::exception_ptr facet_error;
+  std::jthread facet_worker([&] {  // (joined on every return)
+    try {
+      facet_checks(facet_failures);
+    } catch (...) {
+      facet_error = std::current_exception();
+    }
+  });
+
   // Orientation, exact.
   Tally inverted("a tetrahedron is not positively oriented",
                  "tetrahedra are not positively oriented");
@@ -140,110 +260,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   moved.report(failures);
   kinds.report(failures);
 
-  // The triangles of the tetrahedra, grouped by their vertex sets.
-  std::vector<Facet> facets;
-  facets.reserve(4 * mesh.tets.size());
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-    const auto& [a, b, c, d] = mesh.tets[t];
-    const auto tt = static_cast<std::uint32_t>(t);
-    // Outward for orient3d(a, b, c, d) > 0: each face seen from the side away from its apex.
-    for (const auto& [f, apex] : {std::pair{Tri{b, c, d}, a}, std::pair{Tri{a, d, c}, b},
-                                  std::pair{Tri{a, b, d}, c}, std::pair{Tri{a, c, b}, d}}) {
-      facets.push_back({sorted(f), f, tt, apex});
-    }
-  }
-  std::sort(facets.begin(), facets.end(), [](const Facet& x, const Facet& y) {
-    return x.key != y.key ? x.key < y.key : x.tet < y.tet;
-  });
-  // The faces list, by vertex set.
-  std::map<Tri, std::size_t> face_of;
-  Tally repeated("a face is listed twice", "faces are listed more than once");
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!face_of.emplace(sorted(mesh.faces[f]), f).second)
-      repeated.add("face " + std::to_string(f));
-  }
-  repeated.report(failures);
+  const std::size_t facet_place = failures.size();
 
-  Tally crowded("a triangle lies in more than two tetrahedra",
-                "triangles lie in more than two tetrahedra");
-  Tally same_side("two tetrahedra lie on the same side of their common triangle",
-                  "pairs of tetrahedra lie on the same side of their common triangle");
-  Tally unlisted("a boundary or interface triangle is not among the faces",
-                 "boundary or interface triangles are not among the faces");
-  Tally inner("a face lies inside one region", "faces lie inside one region");
-  Tally irregular("a triangle between two tetrahedra is not locally regular (exact power test)",
-                  "triangles between two tetrahedra are not locally regular (exact power test)");
-  Tally tipped(
-      "a triangle between two tetrahedra is locally regular as built but not in the "
-      "written coordinates (--local-frame writes the mesh as built)",
-      "triangles between two tetrahedra are locally regular as built but not in the "
-      "written coordinates (--local-frame writes the mesh as built)");
-  Tally skin_side("a skin face is not counter-clockwise seen from outside region 1",
-                  "skin faces are not counter-clockwise seen from outside region 1");
-  Tally box_side("a box face is not a boundary triangle counter-clockwise seen from outside",
-                 "box faces are not boundary triangles counter-clockwise seen from outside");
-  std::vector<bool> face_seen(mesh.faces.size(), false);
-  for (std::size_t i = 0; i < facets.size();) {
-    std::size_t j = i;
-    while (j < facets.size() && facets[j].key == facets[i].key) ++j;
-    const Facet& f = facets[i];
-    const std::size_t n = j - i;
-    const auto listed = face_of.find(f.key);
-    const bool is_face = listed != face_of.end();
-    if (is_face) face_seen[listed->second] = true;
-    if (n > 2) {
-      crowded.add(tri_text(f.key));
-    } else if (n == 2) {
-      const Facet& g = facets[i + 1];
-      const Tri reversed{g.outward[0], g.outward[2], g.outward[1]};
-      if (!same_orientation(f.outward, reversed)) same_side.add(tri_text(f.key));
-      // On the mesh as built (the mesher's claim) and as written (the file's): the move to
-      // the input's coordinates rounds each coordinate once, which may tip a facet of nearly
-      // co-spherical vertices either way.
-      const auto& c = mesh.tets[f.tet];
-      if (!regular(built, c, g.apex)) {
-        irregular.add(tri_text(f.key));
-      } else if (rounded && !regular(mesh, c, g.apex)) {
-        tipped.add(tri_text(f.key));
-      }
-      const bool interface = mesh.tet_region[f.tet] != mesh.tet_region[g.tet];
-      if (interface && !is_face) unlisted.add(tri_text(f.key));
-      if (!interface && is_face) inner.add("face " + std::to_string(listed->second));
-    } else if (!is_face) {
-      unlisted.add(tri_text(f.key));
-    }
-    if (is_face && n <= 2) {
-      const std::size_t k = listed->second;
-      const Tri& face = mesh.faces[k];
-      if (mesh.face_marker[k] < kBoxMarker) {
-        // Counter-clockwise seen from outside region 1: outward of a region-1 tetrahedron,
-        // inward of any other.
-        for (std::size_t m = i; m < j; ++m) {
-          const bool body = mesh.tet_region[facets[m].tet] == kBodyRegion;
-          if (same_orientation(face, facets[m].outward) != body) {
-            skin_side.add("face " + std::to_string(k));
-            break;
-          }
-        }
-      } else if (n != 1 || !same_orientation(face, f.outward)) {
-        box_side.add("face " + std::to_string(k));
-      }
-    }
-    i = j;
-  }
-  crowded.report(failures);
-  same_side.report(failures);
-  unlisted.report(failures);
-  inner.report(failures);
-  irregular.report(failures);
-  tipped.report(failures);
-  skin_side.report(failures);
-  box_side.report(failures);
-  Tally stray("a face is no triangle of a tetrahedron", "faces are no triangles of a tetrahedron");
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!face_seen[f]) stray.add("face " + std::to_string(f));
-  }
-  stray.report(failures);
 
   // The skin faces are the surface's triangles; the box faces lie on the box.
   std::map<Tri, std::size_t> triangle_of;
@@ -395,6 +413,10 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
                        std::to_string(result.stats.skinny_left) +
                        " the refinement left for their protected circumcentres");
   }
+  facet_worker.join();
+  if (facet_error) std::rethrow_exception(facet_error);
+  failures.insert(failures.begin() + static_cast<std::ptrdiff_t>(facet_place),
+                  facet_failures.begin(), facet_failures.end());
   return failures;
 }
 

@@ -15,10 +15,11 @@
 namespace skinmesh::tet::detail {
 namespace {
 
+// 16 bytes: the queue holds most of T0's cells at the start, and its pops miss the cache.
 struct Entry {
   double priority;  // d'(t)^2 of the circumcentre t
   std::uint32_t cell;
-  std::array<VertexId, 4> v;  // the cell as it was: a stale entry no longer matches
+  std::uint32_t generation;  // the slot's when queued: a stale entry no longer matches
   // Ties broken by cell id and vertices, so that the order (and the mesh) is deterministic.
   friend bool operator<(const Entry& x, const Entry& y) {
     if (x.priority != y.priority) return x.priority < y.priority;
@@ -53,7 +54,7 @@ void refine(VolumeState& s) {
         d2 = std::min(d2, squared_distance(t, s.point(v)));
     }
     if (!std::isfinite(d2)) d2 = s.nearest.squared_distance(t);
-    queue.push({d2, c.value, tds.cell(c).v});
+    queue.push({d2, c.value, s.keeper.generation_of(c)});
   };
   for (const CellId c : s.meshed_cells()) consider(c);
 
@@ -101,7 +102,7 @@ void refine(VolumeState& s) {
     const Entry e = queue.top();
     queue.pop();
     const CellId c{e.cell};
-    if (!tds.is_live(c) || tds.cell(c).v != e.v) continue;  // stale
+    if (!tds.is_live(c) || s.keeper.generation_of(c) != e.generation) continue;  // stale
     const auto p = s.corners(c);
     Point3 t = tet_circumcentre(p[0], p[1], p[2], p[3]);
     if (s.protecting.contains(t)) {
@@ -126,8 +127,10 @@ void refine(VolumeState& s) {
     want = s.region_of(c);
     outside = false;
     point = t;
-    // Half the circumradius (squared): each new edge at least R/2.
-    shortest_new = 0.25 * squared_distance(kernel::circumcentre(p[0], p[1], p[2], p[3]), p[0]);
+    // Half the circumradius (squared): each new edge at least R/2 (read only on the box).
+    if (on_box)
+      shortest_new =
+          0.25 * squared_distance(kernel::circumcentre(p[0], p[1], p[2], p[3]), p[0]);
     const auto index = s.dt.insert_unless({t, 0}, c, veto);
     if (!index) {
       if (outside) {

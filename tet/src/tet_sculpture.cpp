@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "skinmesh/kernel/constructions.hpp"
 #include "skinmesh/kernel/predicates.hpp"
@@ -63,7 +65,11 @@ void RegionKeeper::cells_born(const Tds3& tds, std::span<const CellId> cells) {
     shape_known.resize(tds.cell_slots(), 0);
     shape.resize(tds.cell_slots());
   }
-  for (const CellId c : cells) shape_known[c.value] = 0;
+  if (generation.size() < tds.cell_slots()) generation.resize(tds.cell_slots(), 0);
+  for (const CellId c : cells) {
+    shape_known[c.value] = 0;
+    ++generation[c.value];
+  }
   for (const CellId c : cells) {
     std::uint32_t r = tds.is_infinite(c) ? kNoRegion : dying_region_;
     if (remember && !memo_.empty()) {
@@ -132,6 +138,28 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   points.reserve(ns + box_points.size());
   for (const Point3& p : surface.positions) points.push_back({p, 0});
   for (const Point3& p : box_points) points.push_back({p, 0});
+  // The spatial indexes depend on the samples alone: built on a second thread meanwhile.
+  NearestPoints nearest;
+  BallGrid protecting;
+  std::exception_ptr index_error;
+  std::jthread indexes([&] {
+    try {
+      std::vector<Point3> boundary(surface.positions);
+      boundary.insert(boundary.end(), box_points.begin(), box_points.end());
+      nearest = NearestPoints(boundary);
+      std::vector<Ball> balls;
+      balls.reserve(surface.triangle_count());
+      for (const auto& t : surface.triangles) {
+        const Point3& a = surface.positions[t[0]];
+        const Point3 o =
+            kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
+        balls.push_back({o, squared_distance(o, a)});
+      }
+      protecting = BallGrid(std::move(balls));
+    } catch (...) {
+      index_error = std::current_exception();
+    }
+  });
   s.dt.insert_all(points);
   if (s.dt.dimension() != 3)
     throw std::runtime_error("the samples span no volume (their dimension is " +
@@ -265,12 +293,35 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   s.dt.set_observer(&s.keeper);
 
   // T0 (§5.3.1): the cells whose circumcentre lies inside the body, against the regions.
+  // F at the circumcentres, half of the cells on a second thread (the skin's queries are
+  // const and thread-safe).
+  std::vector<double> value(slots, 0);
+  auto evaluate = [&](std::uint32_t from, std::uint32_t to) {
+    for (std::uint32_t k = from; k < to; ++k) {
+      const CellId c{k};
+      if (!tds.is_live(c) || tds.is_infinite(c)) continue;
+      const auto p = s.corners(c);
+      value[k] = s.skin->value(tet_circumcentre(p[0], p[1], p[2], p[3]));
+    }
+  };
+  {
+    std::exception_ptr half_error;
+    std::jthread half([&] {
+      try {
+        evaluate(slots / 2, slots);
+      } catch (...) {
+        half_error = std::current_exception();
+      }
+    });
+    evaluate(0, slots / 2);
+    half.join();
+    if (half_error) std::rethrow_exception(half_error);
+  }
   for (std::uint32_t k = 0; k < slots; ++k) {
     const CellId c{k};
     if (!tds.is_live(c) || tds.is_infinite(c)) continue;
     const auto p = s.corners(c);
-    const Point3 o = tet_circumcentre(p[0], p[1], p[2], p[3]);
-    const double f = s.skin->value(o);
+    const double f = value[k];
     const bool inside = f < 0;
     const bool body = s.keeper.region[k] == kBodyRegion;
     if (inside == body) continue;
@@ -303,18 +354,10 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     }
   }
 
-  // The spatial indexes.
-  std::vector<Point3> boundary(surface.positions);
-  boundary.insert(boundary.end(), box_points.begin(), box_points.end());
-  s.nearest = NearestPoints(boundary);
-  std::vector<Ball> balls;
-  balls.reserve(surface.triangle_count());
-  for (const auto& t : surface.triangles) {
-    const Point3& a = surface.positions[t[0]];
-    const Point3 o = kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
-    balls.push_back({o, squared_distance(o, a)});
-  }
-  s.protecting = BallGrid(std::move(balls));
+  indexes.join();
+  if (index_error) std::rethrow_exception(index_error);
+  s.nearest = std::move(nearest);
+  s.protecting = std::move(protecting);
 }
 
 }  // namespace skinmesh::tet::detail

@@ -87,6 +87,11 @@ class RegionKeeper final : public delaunay::CellObserver {
     double ratio = 0;
     DihedralRange dihedral;
   };
+  // How many times each slot was reborn (the refinement's queue tells stale entries by it).
+  std::vector<std::uint32_t> generation;
+  std::uint32_t generation_of(CellId c) const {
+    return c.value < generation.size() ? generation[c.value] : 0;
+  }
   mutable std::vector<Shape> shape;
   mutable std::vector<std::uint8_t> shape_known;
   void forget_shapes() { shape_known.assign(shape_known.size(), 0); }
