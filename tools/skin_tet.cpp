@@ -11,12 +11,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "cli.hpp"
 #include "surface_options.hpp"
@@ -213,6 +215,28 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto t1 = clock::now();
+  // The surface's certificate, as skin-mesh takes it (on the coordinates the file stores),
+  // runs on a second thread while the tetrahedra are made from the surface as built.
+  const bool moved = !so.local_frame && (frame.exponent != 0 || !(frame.offset == Vec3{}));
+  mesh::SurfaceMesh surface_written = r.mesh;
+  if (moved) {
+    for (Point3& p : surface_written.positions) p = frame.to_input(p);
+    for (double& rho : surface_written.rho) rho = frame.length_to_input(rho);
+  }
+  const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
+  mesh::MeshClaims claims;
+  claims.components = expected;
+  if (opt.cavities == mesh::Cavities::kKeep) claims.euler = sk.euler();
+  claims.angle_bound_deg = r.angle_bound_deg;
+  mesh::MeshCertificate cert;
+  std::exception_ptr cert_error;
+  std::jthread surface_check([&] {  // (joined before its result is read, and on every return)
+    try {
+      cert = mesh::certify(surface_written, claims, &r.topology);
+    } catch (...) {
+      cert_error = std::current_exception();
+    }
+  });
   tet::TetResult tr;
   try {
     tr = tet::tet_mesh(sk, r, opt, topt);
@@ -227,11 +251,8 @@ int main(int argc, char** argv) {
   const auto t2 = clock::now();
   // The mesh as written: the built one in the input's coordinates (TetResult keeps it as
   // built, which the certificate reads too), unless --local-frame.
-  const bool moved = !so.local_frame && (frame.exponent != 0 || !(frame.offset == Vec3{}));
   tet::TetMesh moved_mesh;
   if (moved) {
-    for (Point3& p : r.mesh.positions) p = frame.to_input(p);
-    for (double& rho : r.mesh.rho) rho = frame.length_to_input(rho);
     moved_mesh = tr.mesh;
     for (Point3& p : moved_mesh.positions) p = frame.to_input(p);
     for (double& w : moved_mesh.weights) w = frame.area_to_input(w);  // squared lengths
@@ -239,19 +260,14 @@ int main(int argc, char** argv) {
   const tet::TetMesh& written = moved ? moved_mesh : tr.mesh;
   auto volume = [&](double v) { return so.local_frame ? v : frame.volume_to_input(v); };
 
-  // The certificates: the surface's as skin-mesh takes it, then the tetrahedra's.
-  const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
-  mesh::MeshClaims claims;
-  claims.components = expected;
-  if (opt.cavities == mesh::Cavities::kKeep) claims.euler = sk.euler();
-  claims.angle_bound_deg = r.angle_bound_deg;
-  const mesh::MeshCertificate cert = mesh::certify(r.mesh, claims, &r.topology);
+  // The certificates: the surface's (from its thread), then the tetrahedra's.
+  const std::vector<std::string> tet_failures =
+      tet::certify_tets(written, surface_written, tr, topt.ratio, topt.sliver_angle_deg);
+  surface_check.join();
+  if (cert_error) std::rethrow_exception(cert_error);
   std::vector<std::string> failures;
   for (const std::string& f : cert.failures) failures.push_back("the surface: " + f);
-  for (const std::string& f :
-       tet::certify_tets(written, r.mesh, tr, topt.ratio, topt.sliver_angle_deg)) {
-    failures.push_back(f);
-  }
+  failures.insert(failures.end(), tet_failures.begin(), tet_failures.end());
   if (topt.box_margin > 0 && tr.stats.box_vertices == 0) {
     failures.push_back("--box was asked for, and the mesh has no box");
   }
