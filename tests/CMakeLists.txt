@@ -127,7 +127,8 @@ target_compile_definitions(test_tet PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURC
 # The tetrahedral mesher (thesis Chapter 5) against the independent oracle of tet_oracle.hpp.
 skinmesh_add_test_suite(test_tet_mesher
   tet/test_tet_oracle.cpp
-  tet/test_tet_mesher.cpp)
+  tet/test_tet_mesher.cpp
+  tet/test_tet_certificate.cpp)
 target_link_libraries(test_tet_mesher PRIVATE skinmesh::tet skinmesh::mesh skinmesh::skin
                                               skinmesh::delaunay)
 target_compile_definitions(test_tet_mesher PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

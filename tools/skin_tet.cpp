@@ -64,7 +64,7 @@ constexpr const char* kOptions =
 --ratio C        the radius-edge bound, C > 1 (default 1.5): tetrahedra above it are refined
 --sliver-angle D a sliver has radius-edge at most C and a dihedral angle below D degrees,
                  0 < D <= 30 (default 5)
---improve-angle D  exudation and clean-up also work on every tetrahedron (not skinny) with a
+--improve-angle D  the clean-up also works on every tetrahedron (not skinny) with a
                  dihedral angle below D degrees, 0 <= D <= 30 (default 15; beyond the thesis)
 --box M          also mesh the solvent in a box M (> 0) beyond the spheres' bounding box
 --no-exude       no sliver exudation (the refined mesh, Delaunay)

@@ -69,6 +69,15 @@ double signed_volume(const Point3& a, const Point3& b, const Point3& c, const Po
 }
 
 // A triangle of a tetrahedron, oriented counter-clockwise seen from outside it.
+// Element by element (std::array's operators go through memcmp, a call per comparison of the
+// sort that dominates the certificate).
+bool key_less(const Tri& x, const Tri& y) {
+  if (x[0] != y[0]) return x[0] < y[0];
+  if (x[1] != y[1]) return x[1] < y[1];
+  return x[2] < y[2];
+}
+bool key_equal(const Tri& x, const Tri& y) { return x[0] == y[0] && x[1] == y[1] && x[2] == y[2]; }
+
 struct Facet {
   Tri key;  // sorted
   Tri outward;
@@ -126,16 +135,24 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
       }
     }
     std::sort(facets.begin(), facets.end(), [](const Facet& x, const Facet& y) {
-      return x.key != y.key ? x.key < y.key : x.tet < y.tet;
+      return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
     });
-    // The faces list, by vertex set.
-    std::map<Tri, std::size_t> face_of;
+    // The faces list, by vertex set (then number): the facets' groups meet them in order.
+    std::vector<std::pair<Tri, std::size_t>> face_keys;
+    face_keys.reserve(mesh.faces.size());
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) face_keys.emplace_back(sorted(mesh.faces[f]), f);
+    std::sort(face_keys.begin(), face_keys.end(), [](const auto& x, const auto& y) {
+      return !key_equal(x.first, y.first) ? key_less(x.first, y.first) : x.second < y.second;
+    });
     Tally repeated("a face is listed twice", "faces are listed more than once");
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      if (!face_of.emplace(sorted(mesh.faces[f]), f).second)
-        repeated.add("face " + std::to_string(f));
+    std::vector<std::size_t> repeats;  // every listing of a vertex set but its first
+    for (std::size_t k = 1; k < face_keys.size(); ++k) {
+      if (key_equal(face_keys[k].first, face_keys[k - 1].first)) repeats.push_back(face_keys[k].second);
     }
+    std::sort(repeats.begin(), repeats.end());
+    for (const std::size_t f : repeats) repeated.add("face " + std::to_string(f));
     repeated.report(out);
+    std::size_t next_face = 0;  // into face_keys
 
     Tally crowded("a triangle lies in more than two tetrahedra",
                   "triangles lie in more than two tetrahedra");
@@ -158,12 +175,14 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
     std::vector<bool> face_seen(mesh.faces.size(), false);
     for (std::size_t i = 0; i < facets.size();) {
       std::size_t j = i;
-      while (j < facets.size() && facets[j].key == facets[i].key) ++j;
+      while (j < facets.size() && key_equal(facets[j].key, facets[i].key)) ++j;
       const Facet& f = facets[i];
       const std::size_t n = j - i;
-      const auto listed = face_of.find(f.key);
-      const bool is_face = listed != face_of.end();
-      if (is_face) face_seen[listed->second] = true;
+      while (next_face < face_keys.size() && key_less(face_keys[next_face].first, f.key)) ++next_face;
+      const bool is_face =
+          next_face < face_keys.size() && key_equal(face_keys[next_face].first, f.key);
+      const std::size_t listed = is_face ? face_keys[next_face].second : 0;
+      if (is_face) face_seen[listed] = true;
       if (n > 2) {
         crowded.add(tri_text(f.key));
       } else if (n == 2) {
@@ -181,12 +200,12 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
         }
         const bool interface = mesh.tet_region[f.tet] != mesh.tet_region[g.tet];
         if (interface && !is_face) unlisted.add(tri_text(f.key));
-        if (!interface && is_face) inner.add("face " + std::to_string(listed->second));
+        if (!interface && is_face) inner.add("face " + std::to_string(listed));
       } else if (!is_face) {
         unlisted.add(tri_text(f.key));
       }
       if (is_face && n <= 2) {
-        const std::size_t k = listed->second;
+        const std::size_t k = listed;
         const Tri& face = mesh.faces[k];
         if (mesh.face_marker[k] < kBoxMarker) {
           // Counter-clockwise seen from outside region 1: outward of a region-1 tetrahedron,

@@ -35,13 +35,16 @@
 //     sphere closer than orthogonal to a protecting sphere (then every protected facet stays
 //     regular). Slivers with four surface vertices (Lemma 5.3.1's) have no vertex to pump:
 //     counted apart.
-//  4. Beyond the thesis: the slivers left (and every tetrahedron below improve_angle_deg, and
-//     the skinny ones step 2 had to leave) are removed by inserting a point chosen at random in
+//  4. Beyond the thesis: the slivers left (and every tetrahedron below improve_angle_deg, which
+//     step 3 leaves alone, and the skinny ones step 2 had to leave) are removed by inserting a
+//     point chosen at random in
 //     a small ball around the circumcentre (Li and Teng, "Generating well-shaped Delaunay
 //     meshes in 3D", SODA 2001: a random point of the "picking region" kills the sliver
 //     without making a new small one), accepted only when its star has no poor and no skinny
 //     tetrahedron, it keeps every protected facet and it stays 2 sqrt(w) away from every
-//     pumped vertex; the triangulation stays weighted Delaunay. The cells against the skin,
+//     pumped vertex; the triangulation stays weighted Delaunay. The last few get up to six
+//     circumcentres of the skinny cells such a point leaves, kept or undone with it. The
+//     cells against the skin,
 //     which no pumping can help, are cleaned before step 3; the rest after it, and what is
 //     left is pumped and cleaned once more (docs/thesis.md).
 //
