@@ -310,7 +310,7 @@ class Trial {
     RegularTriangulation& dt = s_.dt;
     const Tds3& tds = dt.tds();
     if (!predict(q, hint, home)) return false;
-    const std::uint32_t index = dt.insert({q, hidden_});
+    const std::uint32_t index = dt.insert({q, hidden_}, hint);
     s_.kind.push_back(VertexKind::kInterior);
     if (dt.state(index) != RegularTriangulation::State::kRedundant)
       throw std::logic_error("clean-up: a hidden sphere became a vertex");
