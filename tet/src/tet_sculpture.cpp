@@ -112,11 +112,27 @@ std::vector<CellId> VolumeState::meshed_cells() const {
   return out;
 }
 
+void VolumeState::fill_shapes(std::span<const CellId> cells) const {
+  const std::size_t slots = dt.tds().cell_slots();
+  if (keeper.shape_known.size() < slots) {
+    keeper.shape_known.resize(slots, 0);
+    keeper.shape.resize(slots);
+  }
+  // Each cell's own slot is written: the two halves share nothing but the read-only mesh.
+  auto fill = [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to; ++k) (void)shape(cells[k]);
+  };
+  std::jthread half([&] { fill(cells.size() / 2, cells.size()); });
+  fill(0, cells.size() / 2);
+}
+
 TetQuality VolumeState::quality() const {
   // measure_tets's figures on the corners in cell order (the output's tetrahedra have them
   // in the same order), with the shapes from the cache.
   QualityTally tally(options.ratio, options.sliver_angle_deg);
-  for (const CellId c : meshed_cells()) {
+  const std::vector<CellId> cells = meshed_cells();
+  fill_shapes(cells);
+  for (const CellId c : cells) {
     const RegionKeeper::Shape& sh = shape(c);
     const auto p = corners(c);
     tally.add(sh.ratio, sh.dihedral, p[0], p[1], p[2], p[3]);

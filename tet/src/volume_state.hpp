@@ -137,6 +137,8 @@ struct VolumeState {
   std::array<Point3, 4> corners(CellId c) const;
   // A finite cell's shape, from the keeper's cache.
   const RegionKeeper::Shape& shape(CellId c) const;
+  // The shapes of these cells computed (on two threads) where the cache lacks them.
+  void fill_shapes(std::span<const CellId> cells) const;
   double radius_edge(CellId c) const { return shape(c).ratio; }
   const DihedralRange& dihedrals(CellId c) const { return shape(c).dihedral; }
   // Every live finite cell of a meshed region.
