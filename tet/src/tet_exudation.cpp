@@ -307,9 +307,13 @@ class Trial {
   // Inserts q unless predict() refuses it, it would hide a sphere, join regions, or come too
   // near a pumped vertex; false (and nothing changed) then.
   bool place(const Point3& q, CellId hint, std::uint32_t home) {
+    return predict(q, hint, home) && insert(q, hint);
+  }
+
+  // place() for a point predict() has accepted.
+  bool insert(const Point3& q, CellId hint) {
     RegularTriangulation& dt = s_.dt;
     const Tds3& tds = dt.tds();
-    if (!predict(q, hint, home)) return false;
     const std::uint32_t index = dt.insert({q, hidden_}, hint);
     s_.kind.push_back(VertexKind::kInterior);
     if (dt.state(index) != RegularTriangulation::State::kRedundant)
@@ -498,7 +502,7 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         if (!predicted) continue;
         const bool good_star = predicted->skinny == 0 && predicted->slivers == 0;
         if (!good_star && round < 2) continue;
-        if (!trial.place(q, c, home)) continue;
+        if (!trial.insert(q, c)) continue;
         bool ok = trial.good();
         // Li and Teng's point alone leaves skinny cells in its star where the sliver sits
         // among cells much larger than itself (its star's cells reach twice its circumradius).
@@ -508,6 +512,7 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         for (int extra = 0; !ok && round >= 2 && extra < kLocalRefinement; ++extra) {
           const CellId b = trial.worst_skinny();
           if (b == delaunay::kNoCell) break;  // poor but not skinny: no refinement helps
+          ++s.stats.cleanup_trials;
           const auto pb = s.corners(b);
           const Point3 ob = tet_circumcentre(pb[0], pb[1], pb[2], pb[3]);
           if (!std::isfinite(ob.x) || !std::isfinite(ob.y) || !std::isfinite(ob.z) ||
@@ -515,7 +520,6 @@ void clean_up(VolumeState& s, bool against_skin_only) {
             break;
           ok = trial.good();
         }
-        s.stats.cleanup_trials += trial.points.size() > 1 ? trial.points.size() - 1 : 0;
         if (!ok) trial.undo();
         s.keeper.remember = false;
         s.keeper.forget();
