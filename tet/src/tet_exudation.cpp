@@ -206,14 +206,16 @@ void exude(VolumeState& s, bool first) {
   // Algorithm 5.2 pumps the vertices of the slivers; the cells between the sliver angle and
   // the improve angle are left to the clean-up, whose points cost less than the pumping of
   // all their corners (on crambin, a quarter of the weight changes for the same final angle).
+  // The later passes take every poor cell the clean-up left: they are few.
+  const auto wanted = [&](CellId c) { return first ? is_sliver(s, c) : is_poor(s, c); };
   std::vector<CellRef> slivers;
   for (const CellId c : s.meshed_cells())
-    if (is_sliver(s, c)) slivers.push_back(ref_of(tds, c));
+    if (wanted(c)) slivers.push_back(ref_of(tds, c));
   if (!s.options.exude) return;
   std::vector<bool> pumped(s.dt.size(), false);
   for (CellRef& ref : slivers) {
     const CellId c = find_cell(tds, ref);
-    if (c == delaunay::kNoCell || !is_sliver(s, c)) continue;  // gone already
+    if (c == delaunay::kNoCell || !wanted(c)) continue;  // gone already
     for (const VertexId u : ref.v) {
       const std::uint32_t x = RegularTriangulation::index_of(u);
       if (s.kind[x] != VertexKind::kInterior || pumped[x]) continue;  // Algorithm 5.2: interior vertices
