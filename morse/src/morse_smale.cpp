@@ -1,0 +1,632 @@
+// SPDX-License-Identifier: MIT
+// The Euler check and the Morse-Smale complex of a height function on the skin (thesis §3.3);
+// the plan is in morse_smale.hpp.
+#include "skinmesh/morse/morse_smale.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+namespace skinmesh::morse {
+
+namespace {
+
+// The radius, times rho, at which the arcs at an extremum are ordered (leaving_angle) and inside
+// which arcs sharing the vertex are not tested for crossings.
+constexpr double kOrderRadius = 0.05;
+
+double height(Vec3 d, const Point3& x) { return dot(d, x - Point3{}); }
+
+Vec3 unit(Vec3 v) {
+  const double l = norm(v);
+  return l > 0 ? v / l : Vec3{};
+}
+
+// An orthonormal basis (t1, t2) of the plane orthogonal to the unit vector n, (t1, t2, n)
+// right-handed: angles measured with it run counter-clockwise seen from outside the body.
+std::array<Vec3, 2> tangent_basis(Vec3 n) {
+  const Vec3 helper = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const Vec3 t1 = unit(cross(helper, n));
+  return {t1, cross(n, t1)};
+}
+
+std::string point_text(const Point3& p) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  return o.str();
+}
+
+std::string vertex_text(const MorseSmaleComplex& m, std::uint32_t v) {
+  return std::string(to_string(m.vertices[v].kind)) + " " + std::to_string(v) + " at " +
+         point_text(m.vertices[v].point);
+}
+
+std::string arc_text(const MorseSmaleComplex& m, std::size_t a) {
+  const MorseSmaleArc& arc = m.arcs[a];
+  return std::string("arc ") + std::to_string(a) + " (" + to_string(arc.kind) + " from saddle " +
+         std::to_string(arc.saddle) + ")";
+}
+
+// The Hessian of h on the surface at a critical point x of cell c, as its two eigenvectors in
+// the tangent plane: {ascending, descending}. On F = 0 with d = lambda grad F, a curve through
+// x with velocity v has grad F . x'' = -v^T Hess F v, so h'' = d . x'' = -lambda v^T Hess F v:
+// the Hessian is -lambda Hess F on the tangent plane, Hess F = 2 (I - P) - 2 s/(1-s) P
+// (skin.hpp's F). Its positive eigenvalue's eigenvector ascends; at a saddle the two
+// eigenvalues have opposite signs and the eigenvectors are orthogonal.
+std::array<Vec3, 2> saddle_directions(const skin::Skin& skin, const CriticalPoint& cp, Vec3 d) {
+  const Vec3 grad = skin.gradient_in(cp.cell, cp.point);
+  const Vec3 n = unit(grad);
+  const double lambda = dot(d, grad) / squared_norm(grad);
+  const skin::PatchQuadric q = skin.quadric(cp.cell);
+  const double s = skin.shrink();
+  auto hess = [&](Vec3 u, Vec3 v) {
+    const Vec3 ud = q.delta_part(u);
+    return -lambda * (2 * dot(u - ud, v) - 2 * s / (1 - s) * dot(ud, v));
+  };
+  const auto [t1, t2] = tangent_basis(n);
+  const double a = hess(t1, t1), b = hess(t1, t2), c = hess(t2, t2);
+  // the larger eigenvalue of [[a, b], [b, c]] and its eigenvector, at angle phi from t1
+  const double phi = 0.5 * std::atan2(2 * b, a - c);
+  const Vec3 e1 = std::cos(phi) * t1 + std::sin(phi) * t2;  // eigenvalue (a+c)/2 + r
+  const Vec3 e2 = cross(n, e1);
+  return {e1, e2};
+}
+
+class Tracer {
+ public:
+  Tracer(const skin::Skin& skin, MorseSmaleComplex& m, const MorseSmaleOptions& o)
+      : skin_(skin), m_(m), o_(o), d_(m.direction) {
+    for (const CriticalPoint& v : m_.vertices) rho_.push_back(skin.local_length_scale_in(v.cell, v.point));
+  }
+
+  MorseSmaleArc trace(std::uint32_t saddle, Vec3 start, ArcKind kind) {
+    MorseSmaleArc arc;
+    arc.saddle = saddle;
+    arc.kind = kind;
+    sigma_ = kind == ArcKind::kAscending ? 1.0 : -1.0;
+    const CriticalPoint& s = m_.vertices[saddle];
+    arc.points.push_back(s.point);
+    skin::MixedCell cell = s.cell;
+    const double rho0 = rho_[saddle];
+    const Vec3 n0 = skin_.normal(s.point);
+    // The first point: a short step along the eigenvector (the gradient vanishes at the saddle).
+    const double first = std::min(o_.start_factor * rho0, 0.25 * nearest(s.point, saddle).dist);
+    Point3 x;
+    if (!project(s.point + first * start, n0, first, cell, x)) {
+      arc.failure = "the first step off the saddle found no skin point along the normal";
+      return arc;
+    }
+    arc.points.push_back(x);
+    double hx = height(d_, x);
+    for (std::size_t step = 0;; ++step) {
+      if (step >= o_.max_steps) {
+        arc.failure = "it exceeded " + std::to_string(o_.max_steps) + " steps at " + point_text(x);
+        return arc;
+      }
+      const double rho = skin_.local_length_scale_in(cell, x);
+      const Near near = nearest(x, kNoVertex);
+      const CriticalKind want = sigma_ > 0 ? CriticalKind::kMax : CriticalKind::kMin;
+      // (the start saddle is behind the arc: h is monotone along it)
+      const bool near_saddle = near.v != kNoVertex && near.v != saddle &&
+                               m_.vertices[near.v].kind == CriticalKind::kSaddle &&
+                               near.dist <= o_.saddle_factor * std::max(rho, rho_[near.v]);
+      if (near.v != kNoVertex && near.v != saddle &&
+          (near_saddle || near.dist <= o_.end_factor * std::max(rho, rho_[near.v]))) {
+        const CriticalKind k = m_.vertices[near.v].kind;
+        if (k == want) {
+          arc.extremum = near.v;
+          arc.points.push_back(m_.vertices[near.v].point);
+          return arc;
+        }
+        if (k != CriticalKind::kSaddle) {
+          arc.failure = std::string("it reached a ") + to_string(k) + " (vertex " +
+                        std::to_string(near.v) + ")";
+          return arc;
+        }
+        // The degenerate case (§3.3): an integral line into a saddle t. Pass t on the side the
+        // arc came from: to a point of the quadrant between t's incoming ray (towards x) and
+        // its outgoing ray of the arc's kind on x's side, which flows out along that ray. The
+        // offset (pass_factor rho, less than a quarter of the way to any other vertex) keeps the
+        // arc apart from t's own arc on that ray, so that the two stay ordered at their common
+        // extremum.
+        const CriticalPoint& t = m_.vertices[near.v];
+        const auto dirs = saddle_directions(skin_, t, d_);
+        const Vec3 out = sigma_ > 0 ? dirs[0] : dirs[1];
+        const double side = dot(x - t.point, out) >= 0 ? 1.0 : -1.0;
+        const double off =
+            std::min(o_.pass_factor * rho_[near.v], 0.25 * nearest(t.point, near.v).dist);
+        const Vec3 in = unit(x - t.point);
+        Point3 y;
+        skin::MixedCell c2 = t.cell;
+        if (!project(t.point + off * (side * out + 0.5 * in), skin_.normal(t.point), 2 * off, c2,
+                     y) ||
+            sigma_ * (height(d_, y) - hx) <= 0) {
+          arc.failure = "it met saddle " + std::to_string(near.v) + " and could not pass it";
+          return arc;
+        }
+        ++arc.perturbations;
+        arc.points.push_back(y);
+        x = y;
+        cell = c2;
+        hx = height(d_, x);
+        continue;
+      }
+      const double delta = std::min(o_.step_factor * rho, o_.near_factor * near.dist);
+      const Vec3 n = skin_.normal(x);
+      const Vec3 g1 = direction_at(x, n);
+      if (!(norm(g1) > 0)) {
+        arc.failure = "the gradient vanished at " + point_text(x) + ", away from every vertex";
+        return arc;
+      }
+      // Heun: predict along the gradient at x, correct with the mean of it and the gradient at
+      // the predicted skin point; both projected along the normal at x (Fig. 3.6).
+      Point3 p;
+      skin::MixedCell cp = cell;
+      if (!project(x + delta * g1, n, delta, cp, p)) {
+        arc.failure = "it left the surface at " + point_text(x);
+        return arc;
+      }
+      const Vec3 g2 = direction_at(p, skin_.normal(p));
+      const Vec3 g = unit(g1 + g2);
+      Point3 y;
+      skin::MixedCell cy = cp;
+      if (!(norm(g) > 0) || !project(x + delta * g, n, delta, cy, y)) {
+        arc.failure = "it left the surface at " + point_text(x);
+        return arc;
+      }
+      const double hy = height(d_, y);
+      if (!(sigma_ * (hy - hx) > 0)) {
+        arc.failure = std::string("h stopped ") +
+                      (sigma_ > 0 ? "increasing" : "decreasing") + " at " + point_text(x);
+        return arc;
+      }
+      ++m_.steps;
+      arc.points.push_back(y);
+      x = y;
+      cell = cy;
+      hx = hy;
+    }
+  }
+
+ private:
+  struct Near {
+    std::uint32_t v = kNoVertex;
+    double dist = std::numeric_limits<double>::infinity();
+  };
+
+  // The nearest vertex other than `skip` (every vertex: the arcs are short in number of
+  // vertices times steps for the inputs this serves; a grid would do for more).
+  Near nearest(const Point3& x, std::uint32_t skip) const {
+    Near best;
+    for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
+      if (v == skip) continue;
+      const double dist = norm(m_.vertices[v].point - x);
+      if (dist < best.dist) best = {v, dist};
+    }
+    return best;
+  }
+
+  // The unit gradient of sigma h on the surface: the projection of d onto the tangent plane,
+  // g = d - (d.n) n. Lemma 3.3.1's g = V/(n.V) - n is this vector divided by n.V: the same
+  // direction on the upper half of the surface, the opposite one where n.V < 0, and unbounded
+  // where n.V -> 0 (the silhouette, which every arc between a minimum and a maximum crosses).
+  // The projection is defined everywhere and needs no sign fix.
+  Vec3 direction_at(const Point3&, Vec3 n) const { return sigma_ * unit(d_ - dot(d_, n) * n); }
+
+  // The skin point on the line through q along n nearest to q (skin.project, the thesis's
+  // projection along the previous normal), accepted within `limit` of q: a crossing farther
+  // away is another part of the surface. project() rather than closest_point(): one line walk,
+  // exact on the patch, and it never slides along the surface as the iterated foot point may.
+  bool project(const Point3& q, Vec3 n, double limit, skin::MixedCell& cell, Point3& out) const {
+    const auto c = skin_.project(q, n, cell);
+    if (!c || !(norm(c->point - q) <= limit)) return false;
+    out = c->point;
+    cell = c->cell;
+    return true;
+  }
+
+  const skin::Skin& skin_;
+  MorseSmaleComplex& m_;
+  const MorseSmaleOptions& o_;
+  Vec3 d_;
+  double sigma_ = 1;
+  std::vector<double> rho_;
+};
+
+// ---- the checks ---------------------------------------------------------------------------
+
+// The squared distance between segments [p0, p1] and [q0, q1] (clamped closest points).
+double segment_distance(const Point3& p0, const Point3& p1, const Point3& q0, const Point3& q1) {
+  const Vec3 u = p1 - p0, v = q1 - q0, w = p0 - q0;
+  const double a = dot(u, u), b = dot(u, v), c = dot(v, v), d = dot(u, w), e = dot(v, w);
+  const double den = a * c - b * b;
+  double s = 0, t = 0;
+  if (a <= 0 && c <= 0) return norm(w);
+  if (a <= 0) {
+    t = std::clamp(e / c, 0.0, 1.0);
+  } else if (c <= 0) {
+    s = std::clamp(-d / a, 0.0, 1.0);
+  } else {
+    s = den > 0 ? std::clamp((b * e - c * d) / den, 0.0, 1.0) : 0.0;
+    t = (b * s + e) / c;
+    if (t < 0) {
+      t = 0;
+      s = std::clamp(-d / a, 0.0, 1.0);
+    } else if (t > 1) {
+      t = 1;
+      s = std::clamp((b - d) / a, 0.0, 1.0);
+    }
+  }
+  return norm((p0 + s * u) - (q0 + t * v));
+}
+
+double orient2(double ax, double ay, double bx, double by, double cx, double cy) {
+  return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+// Whether the projections of the segments onto the plane of (t1, t2) properly intersect.
+bool cross_in_plane(const Point3& p0, const Point3& p1, const Point3& q0, const Point3& q1,
+                    Vec3 t1, Vec3 t2) {
+  const Point3 o = p0;
+  auto xy = [&](const Point3& p) { return std::array<double, 2>{dot(p - o, t1), dot(p - o, t2)}; };
+  const auto a = xy(p0), b = xy(p1), c = xy(q0), d = xy(q1);
+  const double o1 = orient2(a[0], a[1], b[0], b[1], c[0], c[1]);
+  const double o2 = orient2(a[0], a[1], b[0], b[1], d[0], d[1]);
+  const double o3 = orient2(c[0], c[1], d[0], d[1], a[0], a[1]);
+  const double o4 = orient2(c[0], c[1], d[0], d[1], b[0], b[1]);
+  return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0)) && o1 != 0 && o2 != 0 && o3 != 0 &&
+         o4 != 0;
+}
+
+// The arcs that cross. Tolerances, relative to rho at the segments: integral lines never meet,
+// and a polyline of chords of length <= 0.2 rho lies within a sag of (0.2 rho)^2 / (8 rho) =
+// 0.005 rho of its curve; so two arcs cross when segments of theirs come within twice that
+// sag, 0.01 rho, and their projections onto the tangent plane intersect. Left out: the pairs of
+// segments both within kOrderRadius of a vertex the two arcs share (arcs into one extremum
+// converge along one eigenvector and may merge numerically there; outside that disk the rotation
+// system orders them, leaving_angle).
+void check_crossings(const skin::Skin& skin, const MorseSmaleComplex& m,
+                     std::vector<std::string>& out) {
+  struct Seg {
+    std::uint32_t arc, index;
+    Point3 p, q;
+    double rho;
+  };
+  std::vector<Seg> segs;
+  double longest = 0;
+  for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
+    const auto& pts = m.arcs[a].points;
+    for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
+      const double rho = std::max(skin.local_length_scale(pts[i]), skin.local_length_scale(pts[i + 1]));
+      segs.push_back({a, i, pts[i], pts[i + 1], rho});
+      longest = std::max(longest, norm(pts[i + 1] - pts[i]) + 0.01 * rho);
+    }
+  }
+  if (segs.empty() || !(longest > 0)) return;
+  const double h = longest;
+  auto key = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return (static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u) ^
+           (static_cast<std::uint64_t>(k) * 83492791u);
+  };
+  auto cell_of = [&](double c) { return static_cast<std::int64_t>(std::floor(c / h)); };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+  for (std::uint32_t s = 0; s < segs.size(); ++s) {
+    const Point3 c = segs[s].p;  // cell of the first end: neighbours within one cell suffice
+    grid[key(cell_of(c.x), cell_of(c.y), cell_of(c.z))].push_back(s);
+  }
+  auto shared = [&](std::uint32_t a, std::uint32_t b) {
+    const MorseSmaleArc &x = m.arcs[a], &y = m.arcs[b];
+    std::vector<std::uint32_t> v;
+    for (const std::uint32_t i : {x.saddle, x.extremum})
+      for (const std::uint32_t j : {y.saddle, y.extremum})
+        if (i == j && i != kNoVertex) v.push_back(i);
+    return v;
+  };
+  std::vector<std::uint32_t> seen(segs.size(), kNoVertex);
+  std::unordered_map<std::uint64_t, char> pairs_reported;
+  for (std::uint32_t s = 0; s < segs.size(); ++s) {
+    const Seg& A = segs[s];
+    const std::int64_t ci = cell_of(A.p.x), cj = cell_of(A.p.y), ck = cell_of(A.p.z);
+    for (std::int64_t di = -2; di <= 2; ++di)
+      for (std::int64_t dj = -2; dj <= 2; ++dj)
+        for (std::int64_t dk = -2; dk <= 2; ++dk) {
+          const auto it = grid.find(key(ci + di, cj + dj, ck + dk));
+          if (it == grid.end()) continue;
+          for (const std::uint32_t t : it->second) {
+            if (t <= s || seen[t] == s) continue;
+            seen[t] = s;
+            const Seg& B = segs[t];
+            if (A.arc == B.arc) continue;
+            const double rho = std::min(A.rho, B.rho);
+            const double dist = segment_distance(A.p, A.q, B.p, B.q);
+            if (dist > 0.01 * rho) continue;
+            // segments at a shared vertex: touching there is the complex's structure
+            bool near_shared = false;
+            for (const std::uint32_t v : shared(A.arc, B.arc)) {
+              const Point3 pv = m.vertices[v].point;
+              const double r = kOrderRadius * skin.local_length_scale(pv);
+              auto near = [&](const Seg& S) { return norm(S.p - pv) <= r || norm(S.q - pv) <= r; };
+              near_shared = near_shared || (near(A) && near(B));
+            }
+            if (near_shared) continue;
+            const Point3 mid = A.p + 0.5 * (A.q - A.p);
+            const auto [t1, t2] = tangent_basis(skin.normal(mid));
+            if (!cross_in_plane(A.p, A.q, B.p, B.q, t1, t2)) continue;
+            const std::uint64_t pk = (static_cast<std::uint64_t>(A.arc) << 32) | B.arc;
+            if (pairs_reported.count(pk)) continue;
+            pairs_reported[pk] = 1;
+            std::ostringstream o;
+            o.precision(3);
+            o << arc_text(m, A.arc) << " and " << arc_text(m, B.arc) << " cross near "
+              << point_text(mid) << " (segments " << A.index << " and " << B.index
+              << ", " << dist / rho << " rho apart";
+            for (const std::uint32_t v : shared(A.arc, B.arc)) {
+              const Point3 pv = m.vertices[v].point;
+              o << "; " << norm(mid - pv) / skin.local_length_scale(pv) << " rho from their "
+                << to_string(m.vertices[v].kind) << " " << v;
+            }
+            o << ").";
+            out.push_back(o.str());
+          }
+        }
+  }
+}
+
+// The tangent-plane angle at vertex v of the arc a leaving it: at a saddle its first segment;
+// at an extremum the arc's last point at distance >= r from it, walking back from the end
+// (the arcs into an extremum converge along one eigenvector, so their last segments alone
+// may not order them).
+double leaving_angle(const skin::Skin& skin, const MorseSmaleComplex& m, std::size_t a,
+                     std::uint32_t v) {
+  const MorseSmaleArc& arc = m.arcs[a];
+  const Point3 pv = m.vertices[v].point;
+  Point3 q = pv;
+  if (v == arc.saddle) {
+    q = arc.points.size() > 1 ? arc.points[1] : pv;
+  } else {
+    const double r = kOrderRadius * skin.local_length_scale(pv);
+    for (std::size_t i = arc.points.size(); i-- > 0;) {
+      q = arc.points[i];
+      if (norm(q - pv) >= r) break;
+    }
+  }
+  const auto [t1, t2] = tangent_basis(skin.normal(pv));
+  const Vec3 u = q - pv;
+  return std::atan2(dot(u, t2), dot(u, t1));
+}
+
+}  // namespace
+
+const char* to_string(ArcKind k) { return k == ArcKind::kAscending ? "ascending" : "descending"; }
+
+EulerCheck check_euler(const skin::Skin& skin, Vec3 direction) {
+  EulerCheck e;
+  e.counts = count_critical_points(skin, direction);
+  e.chi = skin.euler();
+  e.holds = e.counts.euler() == e.chi;
+  if (!e.holds) {
+    std::ostringstream o;
+    o << "#min - #saddle + #max = " << e.counts.min << " - " << e.counts.saddle << " + "
+      << e.counts.max << " = " << e.counts.euler() << " differs from the skin's Euler characteristic "
+      << e.chi << (e.counts.perturbed ? " (direction tilted past degenerate points)" : "") << ".";
+    e.reason = o.str();
+  }
+  return e;
+}
+
+namespace {
+
+MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 direction,
+                            const MorseSmaleOptions& options) {
+  MorseSmaleComplex m;
+  m.direction = count_critical_points(skin, direction).direction;
+  for (const CriticalPoint& p : critical_points(skin, m.direction))
+    if (!p.degenerate) m.vertices.push_back(p);
+  Tracer tracer(skin, m, options);
+  for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
+    if (m.vertices[v].kind != CriticalKind::kSaddle) continue;
+    const auto dirs = saddle_directions(skin, m.vertices[v], m.direction);
+    m.arcs.push_back(tracer.trace(v, dirs[0], ArcKind::kAscending));
+    m.arcs.push_back(tracer.trace(v, -dirs[0], ArcKind::kAscending));
+    m.arcs.push_back(tracer.trace(v, dirs[1], ArcKind::kDescending));
+    m.arcs.push_back(tracer.trace(v, -dirs[1], ArcKind::kDescending));
+  }
+  for (const MorseSmaleArc& a : m.arcs) m.perturbations += a.perturbations;
+  return m;
+}
+
+}  // namespace
+
+MorseSmaleComplex morse_smale_complex(const skin::Skin& skin, Vec3 direction,
+                                      const MorseSmaleOptions& options) {
+  const Vec3 requested = unit(direction);
+  MorseSmaleComplex m = trace_all(skin, requested, options);
+  // An arc into a saddle is an integral line from saddle to saddle: h is then no Morse-Smale
+  // function, which "can be easily fulfilled by a small perturbation of the Morse function"
+  // (§3.3). Passing the saddle sideways alone makes the arc run along the other saddle's own arc
+  // (the same integral line in the limit), which no rotation system orders; so the complex is
+  // traced again for directions tilted by 1e-3, 4e-3, 1.6e-2 rad (irrational-looking axes), and
+  // only the last attempt keeps its sideways passes.
+  const Vec3 tilts[] = {{0.3826834324, -0.5411961001, 0.7487190315},
+                        {-0.6324555320, 0.1601281538, 0.7579367497},
+                        {0.8164965809, 0.4472135955, -0.3651483717}};
+  double size = 1e-3;
+  for (std::size_t k = 0; k < options.max_tilts && k < 3 && m.perturbations > 0; ++k) {
+    const std::size_t passes = m.perturbations;
+    MorseSmaleComplex t = trace_all(skin, unit(requested + size * tilts[k]), options);
+    t.tilts = k + 1;
+    t.retraced_passes = m.retraced_passes + passes;
+    t.steps += m.steps;
+    m = std::move(t);
+    size *= 4;
+  }
+  m.status = "ok";
+  for (std::size_t a = 0; a < m.arcs.size(); ++a) {
+    if (m.arcs[a].failure.empty()) continue;
+    if (m.failed_arcs++ == 0)
+      m.status = arc_text(m, a) + " failed: " + m.arcs[a].failure + ".";
+  }
+  if (m.failed_arcs > 1) m.status += " (" + std::to_string(m.failed_arcs) + " arcs failed)";
+  m.ok = m.failed_arcs == 0;
+  return m;
+}
+
+std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSmaleComplex& m,
+                                           MorseSmaleRegions* regions) {
+  std::vector<std::string> out;
+  const std::size_t V = m.vertices.size();
+  // The arcs' ends.
+  std::vector<std::array<int, 2>> at_saddle(V, {0, 0});  // ascending, descending
+  std::vector<char> good(m.arcs.size(), 0);
+  for (std::size_t a = 0; a < m.arcs.size(); ++a) {
+    const MorseSmaleArc& arc = m.arcs[a];
+    if (arc.saddle >= V || m.vertices[arc.saddle].kind != CriticalKind::kSaddle) {
+      out.push_back(arc_text(m, a) + " does not start at a saddle.");
+      continue;
+    }
+    const bool up = arc.kind == ArcKind::kAscending;
+    ++at_saddle[arc.saddle][up ? 0 : 1];
+    if (!arc.failure.empty()) {
+      out.push_back(arc_text(m, a) + " failed: " + arc.failure + ".");
+      continue;
+    }
+    const CriticalKind want = up ? CriticalKind::kMax : CriticalKind::kMin;
+    if (arc.extremum >= V || m.vertices[arc.extremum].kind != want) {
+      out.push_back(arc_text(m, a) + " ends at " +
+                    (arc.extremum < V ? vertex_text(m, arc.extremum) : std::string("no vertex")) +
+                    ", not at a " + to_string(want) + ".");
+      continue;
+    }
+    if (arc.points.size() < 2 || !(arc.points.front() == m.vertices[arc.saddle].point) ||
+        !(arc.points.back() == m.vertices[arc.extremum].point)) {
+      out.push_back(arc_text(m, a) + "'s polyline does not run from its saddle to its extremum.");
+      continue;
+    }
+    good[a] = 1;
+  }
+  for (std::uint32_t v = 0; v < V; ++v) {
+    if (m.vertices[v].kind != CriticalKind::kSaddle) continue;
+    if (at_saddle[v][0] != 2 || at_saddle[v][1] != 2)
+      out.push_back("saddle " + std::to_string(v) + " has " + std::to_string(at_saddle[v][0]) +
+                    " ascending and " + std::to_string(at_saddle[v][1]) +
+                    " descending arcs, not 2 and 2.");
+  }
+  check_crossings(skin, m, out);
+
+  // The rotation system: at each vertex the arcs by the angle at which they leave it. Dart 2a
+  // runs from arc a's saddle to its extremum, 2a + 1 back.
+  std::vector<std::vector<std::pair<double, std::uint32_t>>> around(V);
+  for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
+    if (!good[a]) continue;
+    around[m.arcs[a].saddle].push_back({leaving_angle(skin, m, a, m.arcs[a].saddle), 2 * a});
+    around[m.arcs[a].extremum].push_back({leaving_angle(skin, m, a, m.arcs[a].extremum), 2 * a + 1});
+  }
+  const std::size_t darts = 2 * m.arcs.size();
+  std::vector<std::uint32_t> next_ccw(darts, kNoVertex);  // at the dart's tail
+  for (std::uint32_t v = 0; v < V; ++v) {
+    auto& r = around[v];
+    std::sort(r.begin(), r.end());
+    for (std::size_t i = 0; i < r.size(); ++i) next_ccw[r[i].second] = r[(i + 1) % r.size()].second;
+    if (m.vertices[v].kind == CriticalKind::kSaddle && r.size() == 4) {
+      bool alternate = true;
+      for (std::size_t i = 0; i < 4; ++i)
+        alternate = alternate && m.arcs[r[i].second / 2].kind != m.arcs[r[(i + 1) % 4].second / 2].kind;
+      if (!alternate)
+        out.push_back("the arcs around saddle " + std::to_string(v) +
+                      " do not alternate ascending/descending in the tangent plane.");
+    }
+  }
+  auto head = [&](std::uint32_t dart) {
+    const MorseSmaleArc& a = m.arcs[dart / 2];
+    return dart % 2 ? a.saddle : a.extremum;
+  };
+  // Faces: after dart u -> v, the dart leaving v next clockwise after v -> u, i.e. the face on
+  // the left of each dart (angles counter-clockwise seen from outside).
+  std::vector<std::uint32_t> prev_ccw(darts, kNoVertex);
+  for (std::uint32_t e = 0; e < darts; ++e)
+    if (next_ccw[e] != kNoVertex) prev_ccw[next_ccw[e]] = e;
+  std::vector<char> used(darts, 0);
+  long long walked = 0, quads = 0;
+  std::size_t bad_faces = 0;
+  std::string first_bad;
+  for (std::uint32_t e0 = 0; e0 < darts; ++e0) {
+    if (!good[e0 / 2] || used[e0]) continue;
+    std::vector<std::uint32_t> face;
+    for (std::uint32_t e = e0; !used[e]; e = prev_ccw[e ^ 1u]) {
+      used[e] = 1;
+      face.push_back(e);
+    }
+    ++walked;
+    bool quad = face.size() == 4;
+    if (quad) {
+      // tails in order; saddles alternate with extrema, so one min and one max among them
+      std::array<CriticalKind, 4> k{};
+      for (std::size_t i = 0; i < 4; ++i) k[i] = m.vertices[head(face[i] ^ 1u)].kind;
+      const int o = k[0] == CriticalKind::kSaddle ? 1 : 0;
+      quad = k[static_cast<std::size_t>(1 - o)] == CriticalKind::kSaddle &&
+             k[static_cast<std::size_t>(3 - o)] == CriticalKind::kSaddle &&
+             k[static_cast<std::size_t>(o)] != k[static_cast<std::size_t>(o + 2)];
+    }
+    if (quad) {
+      ++quads;
+    } else if (bad_faces++ == 0) {
+      std::string kinds;
+      for (const std::uint32_t e : face) kinds += std::string(kinds.empty() ? "" : "-") + to_string(m.vertices[head(e ^ 1u)].kind);
+      first_bad = "a region bounded by " + std::to_string(face.size()) + " arc sides (" + kinds +
+                  ", starting at " + arc_text(m, face[0] / 2) + ") is no quadrangle min-saddle-max-saddle";
+    }
+  }
+  if (bad_faces > 0)
+    out.push_back(first_bad + (bad_faces > 1 ? " (" + std::to_string(bad_faces) + " such regions)." : "."));
+
+  // Components: those of the graph of vertices and good arcs, and the saddle-free ones (an
+  // isolated minimum and maximum each). V - E + F = chi summed over the components.
+  std::vector<std::uint32_t> comp(V);
+  std::iota(comp.begin(), comp.end(), 0u);
+  auto find = [&](std::uint32_t x) {
+    while (comp[x] != x) x = comp[x] = comp[comp[x]];
+    return x;
+  };
+  long long E = 0;
+  std::vector<char> touched(V, 0);
+  for (std::size_t a = 0; a < m.arcs.size(); ++a) {
+    if (!good[a]) continue;
+    ++E;
+    touched[m.arcs[a].saddle] = touched[m.arcs[a].extremum] = 1;
+    comp[find(m.arcs[a].saddle)] = find(m.arcs[a].extremum);
+  }
+  long long iso_min = 0, iso_max = 0, iso_saddle = 0, graph_components = 0;
+  for (std::uint32_t v = 0; v < V; ++v) {
+    if (!touched[v]) {
+      const CriticalKind k = m.vertices[v].kind;
+      (k == CriticalKind::kMin ? iso_min : k == CriticalKind::kMax ? iso_max : iso_saddle) += 1;
+    } else if (find(v) == v) {
+      ++graph_components;
+    }
+  }
+  const long long pairs = std::min(iso_min, iso_max);
+  if (iso_min != iso_max || iso_saddle > 0)
+    out.push_back("the vertices without arcs (" + std::to_string(iso_min) + " min, " +
+                  std::to_string(iso_saddle) + " saddle, " + std::to_string(iso_max) +
+                  " max) do not pair into saddle-free components of one min and one max.");
+  const long long chi = skin.euler();
+  const long long expected = chi - static_cast<long long>(V) + E + pairs;
+  if (walked + pairs != expected)
+    out.push_back("V - E + F = " + std::to_string(V) + " - " + std::to_string(E) + " + " +
+                  std::to_string(walked + pairs) + " (regions walked, saddle-free components " +
+                  "counted once) differs from chi = " + std::to_string(chi) + ".");
+  const long long skin_components = static_cast<long long>(skin.components().size());
+  if (graph_components + pairs != skin_components)
+    out.push_back("the complex has " + std::to_string(graph_components) +
+                  " connected parts with arcs and " + std::to_string(pairs) +
+                  " saddle-free ones, the skin " + std::to_string(skin_components) + " components.");
+  if (regions) *regions = {expected, walked + pairs, quads + pairs};
+  return out;
+}
+
+}  // namespace skinmesh::morse
