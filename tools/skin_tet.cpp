@@ -388,13 +388,7 @@ int main(int argc, char** argv) {
                             .number("samples", r.stats.samples)
                             .text())
         .number("estimated_triangles", estimate.triangles)
-        .add("local_frame", cli::JsonObject{}
-                                .add("offset", cli::json_array({cli::json_number(frame.offset.x),
-                                                                cli::json_number(frame.offset.y),
-                                                                cli::json_number(frame.offset.z)}))
-                                .number("exponent", frame.exponent)
-                                .boolean("output", so.local_frame)
-                                .text())
+        .add("local_frame", cli::local_frame_json(frame, so.local_frame))
         .number("gamma", opt.gamma)
         .number("epsilon", opt.epsilon)
         .number("shrink", so.shrink)

@@ -169,4 +169,15 @@ inline int refuse_skin(const std::string& tool, const skin::Skin& sk,
   return 0;
 }
 
+// The reports' "local_frame" object: the exact frame's offset and exponent, and whether the
+// output is written in it (--local-frame).
+inline std::string local_frame_json(const skin::LocalFrame& frame, bool output) {
+  return JsonObject{}
+      .add("offset", json_array({json_number(frame.offset.x), json_number(frame.offset.y),
+                                 json_number(frame.offset.z)}))
+      .number("exponent", frame.exponent)
+      .boolean("output", output)
+      .text();
+}
+
 }  // namespace skinmesh::cli
