@@ -31,6 +31,7 @@ endfunction()
 
 skinmesh_add_test_suite(test_base
   base/test_atomic_file.cpp
+  base/test_background.cpp
   base/test_flat_map.cpp
   base/test_large_array.cpp
   base/test_pod_vector.cpp

@@ -14,8 +14,6 @@ add_library(skinmesh_tet STATIC
   src/tet_io_tetgen_vtu_mcsf.cpp)
 add_library(skinmesh::tet ALIAS skinmesh_tet)
 target_include_directories(skinmesh_tet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# The certificate checks the facets on a second thread (tet_certificate.cpp).
-find_package(Threads REQUIRED)
 target_link_libraries(skinmesh_tet
-  PUBLIC skinmesh::mesh skinmesh::skin skinmesh::delaunay skinmesh::kernel Threads::Threads
+  PUBLIC skinmesh::mesh skinmesh::skin skinmesh::delaunay skinmesh::kernel
   PRIVATE skinmesh::base skinmesh::options)

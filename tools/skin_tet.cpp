@@ -11,17 +11,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "cli.hpp"
 #include "surface_options.hpp"
+#include "skinmesh/base/background.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
@@ -229,14 +228,7 @@ int main(int argc, char** argv) {
   if (opt.cavities == mesh::Cavities::kKeep) claims.euler = sk.euler();
   claims.angle_bound_deg = r.angle_bound_deg;
   mesh::MeshCertificate cert;
-  std::exception_ptr cert_error;
-  std::jthread surface_check([&] {  // (joined before its result is read, and on every return)
-    try {
-      cert = mesh::certify(surface_written, claims, &r.topology);
-    } catch (...) {
-      cert_error = std::current_exception();
-    }
-  });
+  base::Background surface_check([&] { cert = mesh::certify(surface_written, claims, &r.topology); });
   tet::TetResult tr;
   try {
     tr = tet::tet_mesh(sk, r, opt, topt);
@@ -263,8 +255,7 @@ int main(int argc, char** argv) {
   // The certificates: the surface's (from its thread), then the tetrahedra's.
   const std::vector<std::string> tet_failures =
       tet::certify_tets(written, surface_written, tr, topt.ratio, topt.sliver_angle_deg);
-  surface_check.join();
-  if (cert_error) std::rethrow_exception(cert_error);
+  surface_check.wait();
   std::vector<std::string> failures;
   for (const std::string& f : cert.failures) failures.push_back("the surface: " + f);
   failures.insert(failures.end(), tet_failures.begin(), tet_failures.end());

@@ -5,13 +5,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <exception>
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
+#include "skinmesh/base/background.hpp"
 #include "skinmesh/base/text_fields.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "skinmesh/mesh/mesh_geometry.hpp"
@@ -238,14 +237,7 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
     stray.report(out);
   };
   std::vector<std::string> facet_failures;
-  std::exception_ptr facet_error;
-  std::jthread facet_worker([&] {  // (joined on every return)
-    try {
-      facet_checks(facet_failures);
-    } catch (...) {
-      facet_error = std::current_exception();
-    }
-  });
+  base::Background facet_worker([&] { facet_checks(facet_failures); });
 
   // Orientation, exact.
   Tally inverted("a tetrahedron is not positively oriented",
@@ -432,8 +424,7 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
                        std::to_string(result.stats.skinny_left) +
                        " the refinement left for their protected circumcentres");
   }
-  facet_worker.join();
-  if (facet_error) std::rethrow_exception(facet_error);
+  facet_worker.wait();
   failures.insert(failures.begin() + static_cast<std::ptrdiff_t>(facet_place),
                   facet_failures.begin(), facet_failures.end());
   return failures;

@@ -4,11 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
+#include "skinmesh/base/background.hpp"
 #include "skinmesh/kernel/constructions.hpp"
 #include "skinmesh/kernel/predicates.hpp"
 #include "skinmesh/tet/tet_quality.hpp"
@@ -59,13 +58,16 @@ void RegionKeeper::cells_dying(const Tds3& tds, std::span<const CellId> dying) {
   }
 }
 
+void RegionKeeper::fit(std::size_t slots) const {
+  if (shape_known.size() >= slots) return;
+  shape_known.resize(slots, 0);
+  shape.resize(slots);
+}
+
 void RegionKeeper::cells_born(const Tds3& tds, std::span<const CellId> cells) {
   if (region.size() < tds.cell_slots()) region.resize(tds.cell_slots(), kNoRegion);
-  if (shape_known.size() < tds.cell_slots()) {
-    shape_known.resize(tds.cell_slots(), 0);
-    shape.resize(tds.cell_slots());
-  }
   if (generation.size() < tds.cell_slots()) generation.resize(tds.cell_slots(), 0);
+  fit(tds.cell_slots());
   for (const CellId c : cells) {
     shape_known[c.value] = 0;
     ++generation[c.value];
@@ -87,11 +89,7 @@ std::array<Point3, 4> VolumeState::corners(CellId c) const {
 }
 
 const RegionKeeper::Shape& VolumeState::shape(CellId c) const {
-  if (keeper.shape_known.size() <= c.value) {
-    const std::size_t slots = std::max<std::size_t>(dt.tds().cell_slots(), c.value + 1);
-    keeper.shape_known.resize(slots, 0);
-    keeper.shape.resize(slots);
-  }
+  if (keeper.shape_known.size() <= c.value) keeper.fit(dt.tds().cell_slots());
   RegionKeeper::Shape& sh = keeper.shape[c.value];
   if (!keeper.shape_known[c.value]) {
     const auto p = corners(c);
@@ -113,17 +111,14 @@ std::vector<CellId> VolumeState::meshed_cells() const {
 }
 
 void VolumeState::fill_shapes(std::span<const CellId> cells) const {
-  const std::size_t slots = dt.tds().cell_slots();
-  if (keeper.shape_known.size() < slots) {
-    keeper.shape_known.resize(slots, 0);
-    keeper.shape.resize(slots);
-  }
+  keeper.fit(dt.tds().cell_slots());
   // Each cell's own slot is written: the two halves share nothing but the read-only mesh.
   auto fill = [&](std::size_t from, std::size_t to) {
     for (std::size_t k = from; k < to; ++k) (void)shape(cells[k]);
   };
-  std::jthread half([&] { fill(cells.size() / 2, cells.size()); });
+  base::Background half([&] { fill(cells.size() / 2, cells.size()); });
   fill(0, cells.size() / 2);
+  half.wait();
 }
 
 TetQuality VolumeState::quality() const {
@@ -157,24 +152,18 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   // The spatial indexes depend on the samples alone: built on a second thread meanwhile.
   NearestPoints nearest;
   BallGrid protecting;
-  std::exception_ptr index_error;
-  std::jthread indexes([&] {
-    try {
-      std::vector<Point3> boundary(surface.positions);
-      boundary.insert(boundary.end(), box_points.begin(), box_points.end());
-      nearest = NearestPoints(boundary);
-      std::vector<Ball> balls;
-      balls.reserve(surface.triangle_count());
-      for (const auto& t : surface.triangles) {
-        const Point3& a = surface.positions[t[0]];
-        const Point3 o =
-            kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
-        balls.push_back({o, squared_distance(o, a)});
-      }
-      protecting = BallGrid(std::move(balls));
-    } catch (...) {
-      index_error = std::current_exception();
+  base::Background indexes([&] {
+    std::vector<Point3> boundary(surface.positions);
+    boundary.insert(boundary.end(), box_points.begin(), box_points.end());
+    nearest = NearestPoints(boundary);
+    std::vector<Ball> balls;
+    balls.reserve(surface.triangle_count());
+    for (const auto& t : surface.triangles) {
+      const Point3& a = surface.positions[t[0]];
+      const Point3 o = kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
+      balls.push_back({o, squared_distance(o, a)});
     }
+    protecting = BallGrid(std::move(balls));
   });
   s.dt.insert_all(points);
   if (s.dt.dimension() != 3)
@@ -321,17 +310,9 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     }
   };
   {
-    std::exception_ptr half_error;
-    std::jthread half([&] {
-      try {
-        evaluate(slots / 2, slots);
-      } catch (...) {
-        half_error = std::current_exception();
-      }
-    });
+    base::Background half([&] { evaluate(slots / 2, slots); });
     evaluate(0, slots / 2);
-    half.join();
-    if (half_error) std::rethrow_exception(half_error);
+    half.wait();
   }
   for (std::uint32_t k = 0; k < slots; ++k) {
     const CellId c{k};
@@ -370,8 +351,7 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     }
   }
 
-  indexes.join();
-  if (index_error) std::rethrow_exception(index_error);
+  indexes.wait();
   s.nearest = std::move(nearest);
   s.protecting = std::move(protecting);
 }

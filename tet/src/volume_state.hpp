@@ -95,6 +95,8 @@ class RegionKeeper final : public delaunay::CellObserver {
   mutable std::vector<Shape> shape;
   mutable std::vector<std::uint8_t> shape_known;
   void forget_shapes() { shape_known.assign(shape_known.size(), 0); }
+  // The shape cache covers this many slots.
+  void fit(std::size_t slots) const;
 
  private:
   std::uint32_t dying_region_ = kNoRegion;
