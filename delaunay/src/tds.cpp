@@ -270,10 +270,11 @@ void Tds3::cone(std::span<const CellId> region, std::span<const Facet> facets, V
         // intact; only boundary references were redirected to the new cells).
         const int m = static_cast<int>(across & 3u);
         const VertexId x = cells_[cur.value].v[at(ix)];
-        const Cell& nc = cells_[next.value];
-        int ny = 0;
-        while (ny == m || nc.v[at(ny)] != x) ++ny;
-        iy = ny;
+        // x is at exactly one index of the cell across (not m): found without branches, since
+        // a search loop's exits are unpredictable and cost more than the cell's load.
+        const auto& w = cells_[next.value].v;
+        iy = static_cast<int>(w[1] == x) + 2 * static_cast<int>(w[2] == x) +
+             3 * static_cast<int>(w[3] == x);
         ix = m;
         cur = next;
       }
