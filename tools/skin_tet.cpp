@@ -357,6 +357,7 @@ int main(int argc, char** argv) {
         .number("pump_flips", st.pump_flips)
         .number("slivers_after_pumping", st.slivers_after_pumping)
         .number("cleanup_points", st.cleanup_points)
+        .number("cleanup_weighted_points", st.cleanup_weighted)
         .number("cleanup_trials", st.cleanup_trials)
         .number("slivers_left", st.slivers_left)
         .number("slivers_left_surface", st.slivers_left_surface)

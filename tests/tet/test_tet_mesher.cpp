@@ -134,7 +134,9 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
   EXPECT_EQ(skin_markers(m), want_skin);
 
   // Every vertex in a tetrahedron; the kinds counted; weights only on interior vertices,
-  // within the pumping bound (omega N(x))^2, N(x) at most the shortest edge at x.
+  // within the pumping bound (omega N(x))^2, N(x) at most the shortest edge at x; negative
+  // ones only on the clean-up's points that asked for one (at most as many as it counts:
+  // a later pumping may raise one).
   std::vector<double> shortest(m.vertex_count(), std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> nearest(m.vertex_count(), 0);
   for (const auto& c : m.tets) {
@@ -146,14 +148,17 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
       }
     }
   }
-  std::size_t interior = 0, box = 0, unused = 0, pumped = 0;
+  std::size_t interior = 0, box = 0, unused = 0, pumped = 0, negative = 0;
   for (std::size_t v = 0; v < m.vertex_count(); ++v) {
     interior += m.kind[v] == tet::VertexKind::kInterior;
     box += m.kind[v] == tet::VertexKind::kBox;
     unused += std::isinf(shortest[v]);
     if (m.weights.empty()) continue;
     const double w = m.weights[v];
-    EXPECT_GE(w, 0) << "vertex " << v;
+    if (w < 0) {
+      ++negative;
+      EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " of weight " << w;
+    }
     if (w > 0) {
       ++pumped;
       EXPECT_EQ(m.kind[v], tet::VertexKind::kInterior) << "vertex " << v << " pumped";
@@ -168,16 +173,18 @@ void check_result(const Skin& sk, const mesh::SampleResult& surface, const mesh:
     }
   }
   EXPECT_EQ(unused, 0u);
-  // The spheres (radius sqrt(w)) of the two ends of every edge are disjoint (omega < 1/2).
+  EXPECT_LE(negative, r.stats.cleanup_weighted);
+  // The spheres (radius sqrt(w)) of the two ends of every edge are disjoint (omega < 1/2);
+  // a negative weight's sphere is imaginary (radius 0 here).
   if (!m.weights.empty()) {
     std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
     for (const auto& c : m.tets) {
       for (std::size_t i = 0; i < 4; ++i) {
         for (std::size_t j = i + 1; j < 4; ++j) {
           const std::uint32_t u = std::min(c[i], c[j]), v = std::max(c[i], c[j]);
-          if (m.weights[u] == 0 && m.weights[v] == 0) continue;
+          if (!(m.weights[u] > 0) && !(m.weights[v] > 0)) continue;
           if (!seen.insert({u, v}).second) continue;
-          EXPECT_LT(std::sqrt(m.weights[u]) + std::sqrt(m.weights[v]),
+          EXPECT_LT(std::sqrt(std::max(m.weights[u], 0.0)) + std::sqrt(std::max(m.weights[v], 0.0)),
                     norm(m.positions[u] - m.positions[v]))
               << "the spheres of vertices " << u << " and " << v << " meet";
         }
@@ -440,6 +447,18 @@ TEST(TetMesher, GramicidinReachesTheAngleTarget) {
   const std::string path = shared_pdb_path("1grm.pdb");
   if (path.empty()) GTEST_SKIP() << "no ../shared/data/pdb/1grm.pdb beside the checkout";
   EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false).min_dihedral_deg,
+            kLeastDihedralTarget);
+}
+
+// The solvent box around crambin: its last poor tetrahedron (7.18 degrees) was flat, of four
+// surface vertices, and every trial point of weight 0 reached across the skin; a negative
+// weight keeps the point's conflict region in the body.
+TEST(TetMesher, CrambinBoxReachesTheAngleTarget) {
+  const std::string path = crambin_path();
+  if (path.empty()) GTEST_SKIP() << "no ../shared/data/pdb/1crn.pdb beside the checkout";
+  TetOptions o;
+  o.box_margin = 10;
+  EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false, o).min_dihedral_deg,
             kLeastDihedralTarget);
 }
 

@@ -15,8 +15,8 @@ KEYS = ("version", "input", "format", "atoms_read", "atoms_skipped", "probe", "r
         "outside_skips", "veto_skips", "skinny_left", "sculpture_mismatches",
         "sculpture_flat_surface_mismatches", "sculpture_filled", "sculpture_notes", "slivers_refined",
         "slivers_surface", "pumped_vertices", "pump_flips", "slivers_after_pumping",
-        "cleanup_points", "slivers_left", "slivers_left_surface", "box_vertices",
-        "box_triangles", "certified", "failures", "surface", "estimated_triangles",
+        "cleanup_points", "cleanup_weighted_points", "slivers_left", "slivers_left_surface",
+        "box_vertices", "box_triangles", "certified", "failures", "surface", "estimated_triangles",
         "local_frame", "gamma", "epsilon", "shrink", "termination", "cavities", "output",
         "seconds_surface", "seconds_sculpture", "seconds_refinement", "seconds_exudation",
         "seconds_cleanup", "seconds_tets", "seconds_certificate", "seconds_write",
@@ -28,7 +28,7 @@ COUNTS = ("vertices", "tets", "faces", "skinny", "slivers", "steiner_points", "b
           "outside_skips", "veto_skips", "skinny_left", "sculpture_mismatches",
           "sculpture_flat_surface_mismatches", "slivers_refined", "slivers_surface",
           "pumped_vertices", "pump_flips", "slivers_after_pumping", "cleanup_points",
-          "slivers_left", "slivers_left_surface", "box_vertices", "box_triangles")
+          "cleanup_weighted_points", "slivers_left", "slivers_left_surface", "box_vertices", "box_triangles")
 
 
 def quality(q, name):

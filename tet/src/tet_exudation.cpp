@@ -256,11 +256,12 @@ class Trial {
   // region than `home` (a protected facet would go), or past a local repair; else the score of
   // the star it would have, the cone from q over the region's boundary, whose cells are
   // measured on their corners. A star too near a pumped vertex counts as skinny.
-  std::optional<StarScore> predict(const Point3& q, CellId hint, std::uint32_t home) {
+  std::optional<StarScore> predict(const Point3& q, CellId hint, std::uint32_t home,
+                                   double w = 0) {
     const RegularTriangulation& dt = s_.dt;
     const Tds3& tds = dt.tds();
     std::optional<StarScore> out;
-    (void)s_.dt.insert_unless({q, 0}, hint, [&](std::span<const CellId> region, std::uint32_t) {
+    (void)s_.dt.insert_unless({q, w}, hint, [&](std::span<const CellId> region, std::uint32_t) {
       if (region.size() > kMostReplaced) return true;
       for (const CellId x : region)
         if (tds.is_infinite(x) || s_.region_of(x) != home) return true;
@@ -286,8 +287,8 @@ class Trial {
             // on the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
             // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
             // bound) stay disjoint.
-            const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
-            if (w > 0 && !(0.25 * squared_distance(q, p[k]) > w)) near_pumped = true;
+            const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
+            if (wu > 0 && !(0.25 * squared_distance(q, p[k]) > wu)) near_pumped = true;
           }
           const double ratio = radius_edge_ratio(q, p[0], p[1], p[2]);
           const DihedralRange d = dihedral_range_deg(q, p[0], p[1], p[2]);
@@ -306,14 +307,48 @@ class Trial {
     return out;
   }
 
-  // Inserts q unless predict() refuses it, it would hide a sphere, join regions, or come too
-  // near a pumped vertex; false (and nothing changed) then.
-  bool place(const Point3& q, CellId hint, std::uint32_t home) {
-    return predict(q, hint, home) && insert(q, hint);
+  // The weight that lets q replace the cell of orthosphere `own` (near `hint`) without
+  // reaching into another region than `home`, when weight 0 would: a little below the least
+  // power distance from q to the orthospheres of the other region's cells its weight-0
+  // conflict region holds, if that is above the power distance to `own` (so that q still
+  // conflicts with the cell); else nothing. A lower weight only shrinks the conflict region
+  // (the cells whose orthosphere is closer than orthogonal to q's sphere), so the other
+  // region's cells all leave it.
+  std::optional<double> weight_within(const Point3& q, CellId hint, std::uint32_t home,
+                                      const kernel::Orthosphere& own) {
+    const RegularTriangulation& dt = s_.dt;
+    const Tds3& tds = dt.tds();
+    const auto power = [&](CellId x) {
+      const kernel::Orthosphere o = orthosphere_of(dt, x);
+      return squared_distance(q, o.centre) - o.weight;
+    };
+    double least = 0;
+    bool crosses = false, beyond = false;
+    (void)s_.dt.insert_unless({q, 0}, hint, [&](std::span<const CellId> region, std::uint32_t) {
+      for (const CellId x : region) {
+        if (tds.is_infinite(x)) {
+          beyond = true;  // (a hull cell conflicts with a point beyond it whatever its weight)
+        } else if (s_.region_of(x) != home) {
+          crosses = true;
+          least = std::min(least, power(x));
+        }
+      }
+      return true;
+    });
+    if (!crosses || beyond) return std::nullopt;
+    const double mine = squared_distance(q, own.centre) - own.weight;
+    if (!(mine < least)) return std::nullopt;
+    return least - 1e-6 * (least - mine);
+  }
+
+  // Inserts q with weight w unless predict() refuses it, it would hide a sphere, join
+  // regions, or come too near a pumped vertex; false (and nothing changed) then.
+  bool place(const Point3& q, CellId hint, std::uint32_t home, double w = 0) {
+    return predict(q, hint, home, w) && insert(q, hint, w);
   }
 
   // place() for a point predict() has accepted.
-  bool insert(const Point3& q, CellId hint) {
+  bool insert(const Point3& q, CellId hint, double w = 0) {
     RegularTriangulation& dt = s_.dt;
     const Tds3& tds = dt.tds();
     const std::uint32_t index = dt.insert({q, hidden_}, hint);
@@ -321,7 +356,7 @@ class Trial {
     if (dt.state(index) != RegularTriangulation::State::kRedundant)
       throw std::logic_error("clean-up: a hidden sphere became a vertex");
     s_.keeper.remember = true;
-    auto change = dt.raise_weight(index, 0);
+    auto change = dt.raise_weight(index, w);
     bool ok = change.created > 0 && !s_.keeper.broke;
     for (const auto& st : change.states)
       if (st.first != index) ok = false;
@@ -332,8 +367,8 @@ class Trial {
       // The keep-out around the pumped vertices (see predict()), on the star as it is.
       for (const VertexId u : tds.adjacent_vertices(vq)) {
         if (!ok || !s_.is_finite_sphere_vertex(u)) continue;
-        const double w = dt.sphere(RegularTriangulation::index_of(u)).w;
-        if (w > 0 && !(0.25 * squared_distance(q, s_.point(u)) > w)) ok = false;
+        const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
+        if (wu > 0 && !(0.25 * squared_distance(q, s_.point(u)) > wu)) ok = false;
       }
     }
     if (!ok) {
@@ -446,6 +481,7 @@ void clean_up(VolumeState& s, bool against_skin_only) {
       const Point3 o = tet_circumcentre(p[0], p[1], p[2], p[3]);
       const double r = std::sqrt(squared_distance(o, p[0]));
       if (against_skin_only && !is_against_skin(c, o)) continue;
+      const kernel::Orthosphere own = orthosphere_of(dt, c);  // (c's slot may change below)
       // A sliver of four surface vertices lies against the skin with its circumcentre near
       // it (Lemma 5.3.1): only the half of the ball on its own region's side can help (the
       // body's, against the skin's outward normal; the solvent's or a cavity's, along it).
@@ -500,11 +536,23 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         const std::uint32_t home = s.region_of(c);
         Trial trial(s, hidden);
         // Most trial points are refused; their star is judged before anything changes.
-        const std::optional<StarScore> predicted = trial.predict(q, c, home);
+        std::optional<StarScore> predicted = trial.predict(q, c, home);
+        // A point whose conflict region would reach across the skin (or a box face) may
+        // still replace the cell with a negative weight, which keeps its conflict region on
+        // this side: the slivers of four surface vertices that no weight-0 point can remove
+        // without a protected facet (the last ones of the crambin box run). Tried in the late
+        // rounds only, for the few cells left (one more probe per refused point).
+        double w = 0;
+        if (!predicted && round >= 2) {
+          if (const auto within = trial.weight_within(q, c, home, own)) {
+            w = *within;
+            predicted = trial.predict(q, c, home, w);
+          }
+        }
         if (!predicted) continue;
         const bool good_star = predicted->skinny == 0 && predicted->slivers == 0;
         if (!good_star && round < 2) continue;
-        if (!trial.insert(q, c)) continue;
+        if (!trial.insert(q, c, w)) continue;
         bool ok = trial.good();
         // Li and Teng's point alone leaves skinny cells in its star where the sliver sits
         // among cells much larger than itself (its star's cells reach twice its circumradius).
@@ -528,6 +576,7 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         s.keeper.broke = false;
         if (ok) {
           s.stats.cleanup_points += trial.points.size();
+          s.stats.cleanup_weighted += w < 0;
           break;
         }
       }

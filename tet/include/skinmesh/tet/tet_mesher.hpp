@@ -43,7 +43,10 @@
 //     without making a new small one), accepted only when its star has no poor and no skinny
 //     tetrahedron, it keeps every protected facet and it stays 2 sqrt(w) away from every
 //     pumped vertex; the triangulation stays weighted Delaunay. The last few get up to six
-//     circumcentres of the skinny cells such a point leaves, kept or undone with it. The
+//     circumcentres of the skinny cells such a point leaves, kept or undone with it; and a
+//     point whose conflict region would cross the skin (or a box face) may enter with a
+//     negative weight, the largest that keeps the region on its side (beyond Li and Teng: the
+//     flat tetrahedra of four surface vertices no weight-0 point removes). The
 //     cells against the skin,
 //     which no pumping can help, are cleaned before step 3; the rest after it, and what is
 //     left is pumped and cleaned once more (docs/thesis.md).
@@ -112,6 +115,7 @@ struct TetStats {
   std::size_t pump_flips = 0;                // weight changes tried
   std::size_t slivers_after_pumping = 0;
   std::size_t cleanup_points = 0;            // points inserted by step 4
+  std::size_t cleanup_weighted = 0;          // of them with a negative weight (see step 4)
   std::size_t cleanup_trials = 0;            // points step 4 tried (bounded)
   std::size_t slivers_left = 0;              // in the output
   std::size_t slivers_left_surface = 0;      // of them with four surface vertices
