@@ -33,6 +33,7 @@ skinmesh_add_test_suite(test_base
   base/test_atomic_file.cpp
   base/test_background.cpp
   base/test_flat_map.cpp
+  base/test_huge_heap.cpp
   base/test_large_array.cpp
   base/test_pod_vector.cpp
   base/test_text_fields.cpp

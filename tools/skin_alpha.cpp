@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "skinmesh/base/huge_heap.hpp"
 #include "skinmesh/delaunay/alpha_complex.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "sphere_input.hpp"
@@ -53,6 +54,7 @@ std::string array_json(const std::array<T, N>& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  skinmesh::base::use_huge_page_heap();  // (huge_heap.hpp: fewer page faults)
   using namespace skinmesh;
   namespace d = skinmesh::delaunay;
   cli::SphereInput in;

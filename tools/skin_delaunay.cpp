@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "skinmesh/base/huge_heap.hpp"
 #include "skinmesh/base/atomic_file.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "sphere_input.hpp"
@@ -43,6 +44,7 @@ Exit status: 0 success, 1 failure of the algorithm (with the reason), 2 bad inpu
 }  // namespace
 
 int main(int argc, char** argv) {
+  skinmesh::base::use_huge_page_heap();  // (huge_heap.hpp: fewer page faults)
   using namespace skinmesh;
   namespace d = skinmesh::delaunay;
   std::string cells_path;

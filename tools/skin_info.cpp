@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "skinmesh/base/huge_heap.hpp"
 #include "skinmesh/morse/critical_points.hpp"
 #include "skinmesh/skin/local_frame.hpp"
 #include "skinmesh/skin/skin.hpp"
@@ -51,6 +52,7 @@ std::string vec_json(double x, double y, double z) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  skinmesh::base::use_huge_page_heap();  // (huge_heap.hpp: fewer page faults)
   using namespace skinmesh;
   cli::SphereInput in;
   bool json = false;

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "skinmesh/base/huge_heap.hpp"
 #include "surface_options.hpp"
 #include "skinmesh/base/atomic_file.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
@@ -105,6 +106,7 @@ void check_writable(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  skinmesh::base::use_huge_page_heap();  // (huge_heap.hpp: fewer page faults)
   using namespace skinmesh;
   // The resident memory of the started process (code and shared libraries, about 3 MB),
   // so that the report can say what the job itself added.

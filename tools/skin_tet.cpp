@@ -19,6 +19,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "skinmesh/base/huge_heap.hpp"
 #include "surface_options.hpp"
 #include "skinmesh/base/background.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
@@ -122,6 +123,7 @@ std::string region_name(const skinmesh::tet::RegionSummary& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  skinmesh::base::use_huge_page_heap();  // (huge_heap.hpp: fewer page faults)
   using namespace skinmesh;
   cli::SphereInput in;
   bool json = false;
