@@ -233,6 +233,7 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
   t = Clock::now();
   detail::refine(s);
   s.stats.seconds_refinement = seconds_since(t);
+  detail::finish_sculpture_check(s);  // (F at T0's circumcentres, meanwhile on a second thread)
   result.refined = s.quality();
 
   // The clean-up of what no pumping can help (the cells against the skin) first, while no

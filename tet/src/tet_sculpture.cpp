@@ -184,45 +184,62 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
 
   const Tds3& tds = s.dt.tds();
   // The surface triangles as facets: each must be one (a restricted Delaunay triangle is a
-  // Delaunay facet, §5.3.1). inner[k] is the cell on the body's side of triangle k.
-  std::vector<CellId> inner(surface.triangle_count()), outer(surface.triangle_count());
+  // Delaunay facet, §5.3.1). inner[k] is the cell on the body's side of triangle k. Each
+  // triangle is looked for in the star of its least vertex, every star walked once (CSR
+  // lists of the triangles by least vertex).
+  const std::uint32_t nt = static_cast<std::uint32_t>(surface.triangle_count());
+  std::vector<CellId> inner(nt), outer(nt);
+  std::vector<std::uint32_t> first(ns + 1, 0), by_least(nt);
+  for (const auto& t : surface.triangles) ++first[std::min({t[0], t[1], t[2]}) + 1];
+  for (std::size_t v = 0; v < ns; ++v) first[v + 1] += first[v];
+  {
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for (std::uint32_t k = 0; k < nt; ++k) {
+      const auto& t = surface.triangles[k];
+      by_least[fill[std::min({t[0], t[1], t[2]})]++] = k;
+    }
+  }
   std::vector<CellId> star;
-  for (std::uint32_t k = 0; k < surface.triangle_count(); ++k) {
-    const auto& t = surface.triangles[k];
-    const VertexId a = RegularTriangulation::vertex_of(t[0]);
-    const VertexId b = RegularTriangulation::vertex_of(t[1]);
-    const VertexId c = RegularTriangulation::vertex_of(t[2]);
-    tds.incident_cells(a, star);
-    CellId found = delaunay::kNoCell;
-    int opposite = -1;
-    for (const CellId x : star) {
-      if (tds.has_vertex(x, b) && tds.has_vertex(x, c)) {
-        found = x;
-        for (int i = 0; i < 4; ++i) {
-          const VertexId v = tds.vertex(x, i);
-          if (v != a && v != b && v != c) opposite = i;
+  for (std::uint32_t least = 0; least < ns; ++least) {
+    if (first[least] == first[least + 1]) continue;
+    tds.incident_cells(RegularTriangulation::vertex_of(least), star);
+    for (std::uint32_t j = first[least]; j < first[least + 1]; ++j) {
+      const std::uint32_t k = by_least[j];
+      const auto& t = surface.triangles[k];
+      const VertexId a = RegularTriangulation::vertex_of(t[0]);
+      const VertexId b = RegularTriangulation::vertex_of(t[1]);
+      const VertexId c = RegularTriangulation::vertex_of(t[2]);
+      CellId found = delaunay::kNoCell;
+      int opposite = -1;
+      for (const CellId x : star) {
+        if (tds.has_vertex(x, a) && tds.has_vertex(x, b) && tds.has_vertex(x, c)) {
+          found = x;
+          for (int i = 0; i < 4; ++i) {
+            const VertexId v = tds.vertex(x, i);
+            if (v != a && v != b && v != c) opposite = i;
+          }
+          break;
         }
-        break;
       }
+      if (found == delaunay::kNoCell)
+        throw std::runtime_error("surface triangle " + std::to_string(k) + " (" +
+                                 std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
+                                 std::to_string(t[2]) +
+                                 ") is not a facet of the samples' Delaunay triangulation");
+      const CellId across = tds.neighbour(found, opposite);
+      // The cell whose apex lies below the triangle (against its outward normal) is inner.
+      const VertexId apex = tds.vertex(found, opposite);
+      bool found_inner;
+      if (apex == delaunay::kInfiniteVertex) {
+        found_inner = false;
+      } else {
+        found_inner = kernel::orient3d(surface.positions[t[0]], surface.positions[t[1]],
+                                       surface.positions[t[2]], s.point(apex)) == Sign::kNegative;
+      }
+      inner[k] = found_inner ? found : across;
+      outer[k] = found_inner ? across : found;
+      s.protected_facets.insert(facet_key(a, b, c));
     }
-    if (found == delaunay::kNoCell)
-      throw std::runtime_error("surface triangle " + std::to_string(k) + " (" +
-                               std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
-                               std::to_string(t[2]) +
-                               ") is not a facet of the samples' Delaunay triangulation");
-    const CellId across = tds.neighbour(found, opposite);
-    // The cell whose apex lies below the triangle (against its outward normal) is inner.
-    const VertexId apex = tds.vertex(found, opposite);
-    bool found_inner;
-    if (apex == delaunay::kInfiniteVertex) {
-      found_inner = false;
-    } else {
-      found_inner = kernel::orient3d(surface.positions[t[0]], surface.positions[t[1]],
-                                     surface.positions[t[2]], s.point(apex)) == Sign::kNegative;
-    }
-    inner[k] = found_inner ? found : across;
-    outer[k] = found_inner ? across : found;
-    s.protected_facets.insert(facet_key(a, b, c));
   }
 
   // Regions: flood fill across the facets that are not protected.
@@ -297,63 +314,75 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   s.keeper.forget_shapes();  // (any shape asked before the keeper saw the changes)
   s.dt.set_observer(&s.keeper);
 
-  // T0 (§5.3.1): the cells whose circumcentre lies inside the body, against the regions.
-  // F at the circumcentres, half of the cells on a second thread (the skin's queries are
-  // const and thread-safe).
-  std::vector<double> value(slots, 0);
-  auto evaluate = [&](std::uint32_t from, std::uint32_t to) {
-    for (std::uint32_t k = from; k < to; ++k) {
-      const CellId c{k};
-      if (!tds.is_live(c) || tds.is_infinite(c)) continue;
-      const auto p = s.corners(c);
-      value[k] = s.skin->value(tet_circumcentre(p[0], p[1], p[2], p[3]));
-    }
-  };
-  {
-    base::Background half([&] { evaluate(slots / 2, slots); });
-    evaluate(0, slots / 2);
-    half.wait();
-  }
+  // T0 (§5.3.1): the cells whose circumcentre lies inside the body, against the regions. The
+  // comparison changes nothing the mesher uses (the regions come from the flood fill): it runs
+  // on a second thread, on a copy of T0, while the refinement goes on (finish_sculpture_check).
+  auto check = std::make_unique<SculptureCheck>();
+  check->points.reserve(points.size());
+  for (const WeightedPoint& p : points) check->points.push_back(p.p);
+  check->cells.reserve(tds.live_cell_count());
   for (std::uint32_t k = 0; k < slots; ++k) {
     const CellId c{k};
     if (!tds.is_live(c) || tds.is_infinite(c)) continue;
-    const auto p = s.corners(c);
-    const double f = value[k];
-    const bool inside = f < 0;
-    const bool body = s.keeper.region[k] == kBodyRegion;
-    if (inside == body) continue;
-    if (s.voids_filled && body) {
-      // With the voids filled (Cavities::kRemove) the body's region holds them: their cells
-      // have F > 0 and are not compared (a real mismatch of that kind is not seen then).
-      ++s.stats.sculpture_filled;
-      continue;
-    }
-    ++s.stats.sculpture_mismatches;
-    const int on_surface = s.boundary_corners(c);
-    const DihedralRange d = dihedral_range_deg(p[0], p[1], p[2], p[3]);
-    if (on_surface == 4) ++s.stats.sculpture_flat_surface_mismatches;
-    if (s.stats.sculpture_notes.size() < 5) {
-      std::string note = "the tetrahedron of samples " +
-                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 0))) + ", " +
-                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 1))) + ", " +
-                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 2))) + ", " +
-                         std::to_string(RegularTriangulation::index_of(tds.vertex(c, 3))) +
-                         " has its circumcentre " + (inside ? "inside" : "outside") +
-                         " the skin (F = " + fmt(f) + ") but lies " +
-                         (body ? "inside" : "outside") +
-                         " the surface mesh; its least dihedral angle is " + fmt(d.min_deg) +
-                         " degrees";
-      note += on_surface == 4 && d.min_deg < s.options.sliver_angle_deg
-                  ? " and its four vertices are samples: the flat tetrahedron between surface "
-                    "triangles and the skin of Lemma 5.3.1"
-                  : "";
-      s.stats.sculpture_notes.push_back(note);
-    }
+    const auto& v = tds.cell(c).v;
+    check->cells.push_back({{RegularTriangulation::index_of(v[0]), RegularTriangulation::index_of(v[1]),
+                             RegularTriangulation::index_of(v[2]), RegularTriangulation::index_of(v[3])},
+                            s.keeper.region[k] == kBodyRegion});
   }
+  s.sculpture_check = std::move(check);
+  s.sculpture_checking = std::make_unique<base::Background>(
+      [&check = *s.sculpture_check, &sk = *s.skin, filled = s.voids_filled,
+       sliver = s.options.sliver_angle_deg] {
+        for (const SculptureCheck::Cell& c : check.cells) {
+          const Point3 &a = check.points[c.v[0]], &b = check.points[c.v[1]],
+                       &e = check.points[c.v[2]], &d = check.points[c.v[3]];
+          const double f = sk.value(tet_circumcentre(a, b, e, d));
+          const bool inside = f < 0;
+          if (inside == c.body) continue;
+          if (filled && c.body) {
+            // With the voids filled (Cavities::kRemove) the body's region holds them: their
+            // cells have F > 0 and are not compared (a real mismatch of that kind is not seen
+            // then).
+            ++check.filled;
+            continue;
+          }
+          ++check.mismatches;
+          // T0's corners are all samples (skin or box): four boundary corners.
+          const DihedralRange range = dihedral_range_deg(a, b, e, d);
+          ++check.flat_surface_mismatches;
+          if (check.notes.size() < 5) {
+            std::string note = "the tetrahedron of samples " + std::to_string(c.v[0]) + ", " +
+                               std::to_string(c.v[1]) + ", " + std::to_string(c.v[2]) + ", " +
+                               std::to_string(c.v[3]) + " has its circumcentre " +
+                               (inside ? "inside" : "outside") + " the skin (F = " + fmt(f) +
+                               ") but lies " + (c.body ? "inside" : "outside") +
+                               " the surface mesh; its least dihedral angle is " +
+                               fmt(range.min_deg) + " degrees";
+            note += range.min_deg < sliver
+                        ? " and its four vertices are samples: the flat tetrahedron between "
+                          "surface triangles and the skin of Lemma 5.3.1"
+                        : "";
+            check.notes.push_back(note);
+          }
+        }
+      });
 
   indexes.wait();
   s.nearest = std::move(nearest);
   s.protecting = std::move(protecting);
+}
+
+void finish_sculpture_check(VolumeState& s) {
+  if (!s.sculpture_checking) return;
+  s.sculpture_checking->wait();
+  const SculptureCheck& check = *s.sculpture_check;
+  s.stats.sculpture_mismatches += check.mismatches;
+  s.stats.sculpture_flat_surface_mismatches += check.flat_surface_mismatches;
+  s.stats.sculpture_filled += check.filled;
+  s.stats.sculpture_notes.insert(s.stats.sculpture_notes.end(), check.notes.begin(),
+                                 check.notes.end());
+  s.sculpture_checking.reset();
+  s.sculpture_check.reset();
 }
 
 }  // namespace skinmesh::tet::detail

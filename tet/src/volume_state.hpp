@@ -7,12 +7,14 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
+#include "skinmesh/base/background.hpp"
 #include "skinmesh/delaunay/cell_observer.hpp"
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/mesh/surface_mesh.hpp"
@@ -103,6 +105,20 @@ class RegionKeeper final : public delaunay::CellObserver {
   std::unordered_map<QuadKey, std::uint32_t, QuadHash> memo_;
 };
 
+// T0 against the skin's F (§5.3.1): what the comparison needs, copied at the sculpture, so
+// that it runs on a second thread while the refinement changes the triangulation; and what it
+// found.
+struct SculptureCheck {
+  struct Cell {
+    std::array<std::uint32_t, 4> v;  // sphere indices (T0's corners are samples)
+    bool body;                       // in the body's region
+  };
+  std::vector<Point3> points;  // the spheres' centres at the sculpture
+  std::vector<Cell> cells;     // T0's finite cells in slot order
+  std::size_t mismatches = 0, flat_surface_mismatches = 0, filled = 0;
+  std::vector<std::string> notes;
+};
+
 struct VolumeState {
   const skin::Skin* skin = nullptr;
   const mesh::SurfaceMesh* surface = nullptr;
@@ -121,6 +137,8 @@ struct VolumeState {
   bool voids_filled = false;  // Cavities::kRemove: the voids are part of the body
   Point3 box_lo, box_hi;  // the box, with box
   TetStats stats;
+  std::unique_ptr<SculptureCheck> sculpture_check;
+  std::unique_ptr<base::Background> sculpture_checking;  // (last: joined before the rest goes)
 
   explicit VolumeState(const delaunay::TriangulationOptions& o) : dt(o) {}
 
@@ -154,6 +172,9 @@ struct VolumeState {
 // Step 1 (tet_sculpture.cpp): the triangulation of the samples (and the box's), the protected
 // facets, the regions by flood fill, and the comparison with T0 (F at the circumcentres).
 void sculpt(VolumeState& s, std::span<const Point3> box_points);
+// The comparison of T0 with F that sculpt() started on a second thread: waits for it and puts
+// its counts and notes into the stats.
+void finish_sculpture_check(VolumeState& s);
 // Step 2 (tet_refinement.cpp): Algorithm 5.1.
 void refine(VolumeState& s);
 // Steps 3 and 4 (tet_exudation.cpp): Algorithms 5.2 and 5.3, then the random insertions.
