@@ -72,11 +72,12 @@ std::string shared_pdb_path(const std::string& name) {
   return std::filesystem::exists(path, ec) ? path : std::string{};
 }
 std::string crambin_path() { return shared_pdb_path("1crn.pdb"); }
-std::string peptide_path() {
-  const std::string path = "/usr/share/pymol/data/demo/pept.pdb";
+std::string pymol_path(const std::string& name) {
+  const std::string path = "/usr/share/pymol/data/" + name;
   std::error_code ec;
   return std::filesystem::exists(path, ec) ? path : std::string{};
 }
+std::string peptide_path() { return pymol_path("demo/pept.pdb"); }
 
 // ---- checks -------------------------------------------------------------------------------
 
@@ -448,6 +449,17 @@ TEST(TetMesher, GramicidinReachesTheAngleTarget) {
   if (path.empty()) GTEST_SKIP() << "no ../shared/data/pdb/1grm.pdb beside the checkout";
   EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false).min_dihedral_deg,
             kLeastDihedralTarget);
+}
+
+// HIV-1 protease's last poor tetrahedron (11.94 degrees) lay among interior points where no
+// trial point made a star of cells all above the improve angle: after a round without
+// progress, a star better than the cell it removes is kept and its poor cells tried again.
+TEST(TetMesher, HivProteaseReachesTheImproveAngle) {
+  const std::string path = pymol_path("tut/1hpv.pdb");
+  if (path.empty()) GTEST_SKIP() << "pymol-data is not installed";
+  const TetOptions o;
+  EXPECT_GE(check_input(skin::read_spheres_file(path, {}), false, o).min_dihedral_deg,
+            o.improve_angle_deg);
 }
 
 // The solvent box around crambin: its last poor tetrahedron (7.18 degrees) was flat, of four

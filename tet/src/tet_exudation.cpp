@@ -116,6 +116,8 @@ kernel::Orthosphere orthosphere_of(const RegularTriangulation& dt, CellId c) {
 constexpr std::size_t kMostReplaced = 160;
 // At most this many circumcentres follow a clean-up point (see clean_up).
 constexpr int kLocalRefinement = 6;
+// A poor star is kept in the late rounds only this much (degrees) above the cell it removes.
+constexpr double kLeastGain = 0.1;
 
 // Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
 constexpr std::size_t kPatience = 8;
@@ -398,6 +400,7 @@ class Trial {
     const StarScore score = score_cells(s_, cells());
     return score.skinny == 0 && score.slivers == 0;
   }
+  StarScore score() const { return score_cells(s_, cells()); }
 
   // The stars' skinny cell of the largest circumradius (Algorithm 5.1 takes the largest
   // distance to the samples; here all are near the same sliver), or kNoCell.
@@ -482,6 +485,7 @@ void clean_up(VolumeState& s, bool against_skin_only) {
       const double r = std::sqrt(squared_distance(o, p[0]));
       if (against_skin_only && !is_against_skin(c, o)) continue;
       const kernel::Orthosphere own = orthosphere_of(dt, c);  // (c's slot may change below)
+      const double least_here = s.dihedrals(c).min_deg;
       // A sliver of four surface vertices lies against the skin with its circumcentre near
       // it (Lemma 5.3.1): only the half of the ball on its own region's side can help (the
       // body's, against the skin's outward normal; the solvent's or a cavity's, along it).
@@ -570,11 +574,26 @@ void clean_up(VolumeState& s, bool against_skin_only) {
             break;
           ok = trial.good();
         }
+        // The last resort, after a round that removed nothing: points whose stars are poor but
+        // not skinny are kept when every cell they make is better than the cell they remove
+        // (by kLeastGain), so that the least angle around it rises; their poor cells join the
+        // next round (1hpv's and 1acb's last poor cells lie among interior points where no
+        // point makes a good star).
+        std::vector<CellRef> still_poor;
+        if (!ok && round >= 2 && idle > 0) {
+          const StarScore score = trial.score();
+          if (score.skinny == 0 && score.min_dihedral > least_here + kLeastGain) {
+            ok = true;
+            for (const CellId x : trial.cells())
+              if (needs_cleanup(s, x)) still_poor.push_back(ref_of(tds, x));
+          }
+        }
         if (!ok) trial.undo();
         s.keeper.remember = false;
         s.keeper.forget();
         s.keeper.broke = false;
         if (ok) {
+          left.insert(left.end(), still_poor.begin(), still_poor.end());
           s.stats.cleanup_points += trial.points.size();
           s.stats.cleanup_weighted += w < 0;
           break;

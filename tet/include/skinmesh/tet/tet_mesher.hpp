@@ -46,7 +46,9 @@
 //     circumcentres of the skinny cells such a point leaves, kept or undone with it; and a
 //     point whose conflict region would cross the skin (or a box face) may enter with a
 //     negative weight, the largest that keeps the region on its side (beyond Li and Teng: the
-//     flat tetrahedra of four surface vertices no weight-0 point removes). The
+//     flat tetrahedra of four surface vertices no weight-0 point removes); after a round
+//     that removed nothing, a star with poor cells is kept when all its cells beat the cell
+//     it removes, and its poor cells go to the next round. The
 //     cells against the skin,
 //     which no pumping can help, are cleaned before step 3; the rest after it, and what is
 //     left is pumped and cleaned once more (docs/thesis.md).
