@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 namespace skinmesh::morse {
@@ -18,6 +20,10 @@ namespace {
 // The radius, times rho, at which the arcs at an extremum are ordered (leaving_angle) and inside
 // which arcs sharing the vertex are not tested for crossings.
 constexpr double kOrderRadius = 0.05;
+// No arc joins another within this many rho of either's saddle (Tracer::join), nor before the
+// last point where the other passes within kPassClearance rho of a saddle.
+constexpr double kJoinClearance = 0.1;
+constexpr double kPassClearance = 0.01;
 
 double height(Vec3 d, const Point3& x) { return dot(d, x - Point3{}); }
 
@@ -75,6 +81,37 @@ std::array<Vec3, 2> saddle_directions(const skin::Skin& skin, const CriticalPoin
   const Vec3 e1 = std::cos(phi) * t1 + std::sin(phi) * t2;  // eigenvalue (a+c)/2 + r
   const Vec3 e2 = cross(n, e1);
   return {e1, e2};
+}
+
+// The distance between segments [p0, p1] and [q0, q1] (clamped closest points).
+double segment_distance(const Point3& p0, const Point3& p1, const Point3& q0, const Point3& q1) {
+  const Vec3 u = p1 - p0, v = q1 - q0, w = p0 - q0;
+  const double a = dot(u, u), b = dot(u, v), c = dot(v, v), d = dot(u, w), e = dot(v, w);
+  const double den = a * c - b * b;
+  double s = 0, t = 0;
+  if (a <= 0 && c <= 0) return norm(w);
+  if (a <= 0) {
+    t = std::clamp(e / c, 0.0, 1.0);
+  } else if (c <= 0) {
+    s = std::clamp(-d / a, 0.0, 1.0);
+  } else {
+    s = den > 0 ? std::clamp((b * e - c * d) / den, 0.0, 1.0) : 0.0;
+    t = (b * s + e) / c;
+    if (t < 0) {
+      t = 0;
+      s = std::clamp(-d / a, 0.0, 1.0);
+    } else if (t > 1) {
+      t = 1;
+      s = std::clamp((b - d) / a, 0.0, 1.0);
+    }
+  }
+  return norm((p0 + s * u) - (q0 + t * v));
+}
+
+// The unit vector to the left of polyline p at its point k (seen from outside, along p).
+Vec3 left_of(const skin::Skin& skin, const std::vector<Point3>& p, std::size_t k) {
+  const Vec3 t = k + 1 < p.size() ? p[k + 1] - p[k] : p[k] - p[k - 1];
+  return unit(cross(skin.normal(p[k]), t));
 }
 
 class Tracer {
@@ -186,6 +223,23 @@ class Tracer {
         return arc;
       }
       ++m_.steps;
+      // Two integral lines into one extremum converge, often far from it, to closer than the
+      // tracing can tell apart: then this arc follows the other one's polyline, on the side it
+      // came from (x's, the last point farther than the join distance).
+      // (Not near the arc's own saddle, where its sibling starts within the join distance in
+      // the opposite direction; nor near another arc's saddle: nearest_segment.)
+      if (const Hit hit = o_.join_factor > 0 && norm(y - s.point) > kJoinClearance * rho0
+                              ? nearest_segment(x, y, kind, o_.join_factor * rho)
+                              : Hit{};
+          hit.arc != MorseSmaleArc::kNoArc) {
+        if (!(w_ && nearest_in(wchunks_[kind == ArcKind::kAscending ? 1 : 0], w_->arcs, nullptr,
+                               x, y, o_.join_factor * rho)
+                        .arc != MorseSmaleArc::kNoArc)) {
+          join(arc, x, hit);
+          return arc;
+        }
+        ++m_.refused_joins;
+      }
       arc.points.push_back(y);
       x = y;
       cell = cy;
@@ -198,6 +252,119 @@ class Tracer {
     std::uint32_t v = kNoVertex;
     double dist = std::numeric_limits<double>::infinity();
   };
+
+  struct Hit {
+    std::uint32_t arc = MorseSmaleArc::kNoArc;
+    std::uint32_t segment = 0;
+    double dist = std::numeric_limits<double>::infinity();
+  };
+
+  // The nearest segment within `radius` of the step [x, y] among the recorded arcs of `kind`
+  // (chunks of kChunk segments with their bounding boxes), or no arc. The step, not y alone: a
+  // step may cross an arc at a small angle with both ends farther than `radius` from it.
+  static constexpr std::uint32_t kChunk = 16;
+  struct Chunk {
+    std::uint32_t arc, first, end;  // segments [first, end) of the arc
+    Point3 lo, hi;
+  };
+  Hit nearest_segment(const Point3& x, const Point3& y, ArcKind kind, double radius) const {
+    return nearest_in(chunks_[kind == ArcKind::kAscending ? 0 : 1], m_.arcs, &past_saddles_, x,
+                      y, radius);
+  }
+  static Hit nearest_in(const std::vector<Chunk>& chunks, const std::vector<MorseSmaleArc>& arcs,
+                        const std::vector<std::uint32_t>* past, const Point3& x, const Point3& y,
+                        double radius) {
+    Hit best;
+    const Point3 lo{std::min(x.x, y.x), std::min(x.y, y.y), std::min(x.z, y.z)};
+    const Point3 hi{std::max(x.x, y.x), std::max(x.y, y.y), std::max(x.z, y.z)};
+    for (const Chunk& c : chunks) {
+      if (hi.x < c.lo.x - radius || lo.x > c.hi.x + radius || hi.y < c.lo.y - radius ||
+          lo.y > c.hi.y + radius || hi.z < c.lo.z - radius || lo.z > c.hi.z + radius)
+        continue;
+      const auto& pts = arcs[c.arc].points;
+      const std::uint32_t after = past ? (*past)[c.arc] : 0;
+      for (std::uint32_t i = std::max(c.first, after); i < c.end; ++i) {
+        const double d = segment_distance(x, y, pts[i], pts[i + 1]);
+        if (d <= radius && d < best.dist) best = {c.arc, i, d};
+      }
+    }
+    return best;
+  }
+
+ public:
+  // The arcs of a tracing without joins: a join is refused where one of them of the other kind
+  // comes as near the step as the arc joined (it would lie between them, which no pair of
+  // integral lines into one extremum allows: the two were apart after all).
+  void witnesses(const MorseSmaleComplex& w) {
+    w_ = &w;
+    for (std::uint32_t a = 0; a < w.arcs.size(); ++a) add_chunks(w.arcs, a, wchunks_);
+  }
+
+  // Makes arc a (traced, in m.arcs) one that later arcs may join: past its last point within
+  // kJoinClearance rho of its own saddle and kPassClearance rho of another one it passes
+  // near, where arcs a join distance apart may part on either side of that saddle's arcs.
+  void record(std::uint32_t a) {
+    if (past_saddles_.size() <= a) past_saddles_.resize(a + 1, 0);
+    const MorseSmaleArc& arc = m_.arcs[a];
+    if (!arc.failure.empty() || arc.extremum == kNoVertex || arc.points.size() < 2) return;
+    std::uint32_t after = 0;
+    for (std::uint32_t i = 0; i < arc.points.size(); ++i) {
+      for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
+        if (m_.vertices[v].kind != CriticalKind::kSaddle) continue;
+        const double clear = v == arc.saddle ? kJoinClearance : kPassClearance;
+        if (norm(arc.points[i] - m_.vertices[v].point) <= clear * rho_[v]) after = i + 1;
+      }
+    }
+    past_saddles_[a] = after;
+    add_chunks(m_.arcs, a, chunks_);
+  }
+
+ private:
+  static void add_chunks(const std::vector<MorseSmaleArc>& arcs, std::uint32_t a,
+                         std::array<std::vector<Chunk>, 2>& chunks) {
+    const MorseSmaleArc& arc = arcs[a];
+    if (!arc.failure.empty() || arc.extremum == kNoVertex || arc.points.size() < 2) return;
+    auto& list = chunks[arc.kind == ArcKind::kAscending ? 0 : 1];
+    const auto segments = static_cast<std::uint32_t>(arc.points.size() - 1);
+    for (std::uint32_t f = 0; f < segments; f += kChunk) {
+      Chunk c{a, f, std::min(segments, f + kChunk), arc.points[f], arc.points[f]};
+      for (std::uint32_t i = f; i <= c.end; ++i) {
+        const Point3& p = arc.points[i];
+        c.lo = {std::min(c.lo.x, p.x), std::min(c.lo.y, p.y), std::min(c.lo.z, p.z)};
+        c.hi = {std::max(c.hi.x, p.x), std::max(c.hi.y, p.y), std::max(c.hi.z, p.z)};
+      }
+      list.push_back(c);
+    }
+  }
+
+ private:
+  static double point_segment_distance(const Point3& x, const Point3& p, const Point3& q) {
+    const Vec3 u = q - p;
+    const double l2 = squared_norm(u);
+    const double t = l2 > 0 ? std::clamp(dot(x - p, u) / l2, 0.0, 1.0) : 0.0;
+    return norm(x - (p + t * u));
+  }
+
+  // Arc `arc`, whose own points end at x (its next step came within the join distance of
+  // hit's segment), joins that arc on x's side, from the point after the segment nearest x.
+  // Its tail is made once every arc is traced (attach_tails), from the order of the joins.
+  void join(MorseSmaleArc& arc, const Point3& x, const Hit& hit) {
+    const MorseSmaleArc& parent = m_.arcs[hit.arc];
+    std::uint32_t seg = hit.segment;
+    double best = std::numeric_limits<double>::infinity();
+    const auto segments = static_cast<std::uint32_t>(parent.points.size() - 1);
+    for (std::uint32_t i = hit.segment > 4 ? hit.segment - 4 : 0;
+         i < std::min(segments, hit.segment + 5); ++i) {
+      const double d = point_segment_distance(x, parent.points[i], parent.points[i + 1]);
+      if (d < best) best = d, seg = i;
+    }
+    arc.joined = hit.arc;
+    arc.own_points = static_cast<std::uint32_t>(arc.points.size());
+    arc.joined_at = seg + 1;
+    arc.side = dot(x - parent.points[seg], left_of(skin_, parent.points, seg)) >= 0 ? 1 : -1;
+    arc.extremum = parent.extremum;
+    ++m_.joined_arcs;
+  }
 
   // The nearest vertex other than `skip` (every vertex: the arcs are short in number of
   // vertices times steps for the inputs this serves; a grid would do for more).
@@ -236,34 +403,99 @@ class Tracer {
   Vec3 d_;
   double sigma_ = 1;
   std::vector<double> rho_;
+  std::array<std::vector<Chunk>, 2> chunks_;  // recorded arcs: ascending, descending
+  std::vector<std::uint32_t> past_saddles_;   // per arc: the first segment open to joins
+  const MorseSmaleComplex* w_ = nullptr;      // witnesses (see witnesses())
+  std::array<std::vector<Chunk>, 2> wchunks_;
 };
 
-// ---- the checks ---------------------------------------------------------------------------
+// The joined arcs' tails. The arcs joined to one arc on one side lie in the order they joined
+// it: one that joins further along lies outside those that joined before (it meets them
+// first, as they run alongside) and inside those that join further still. Recursively, each
+// arc with the arcs joined to it is a bundle; a root (an arc that joined none) orders its
+// bundle across, from left to right, and each arc gets a lane, its place counted from the
+// root's (left positive). A tail is the polyline of the arc joined, from the join on, moved to
+// the left by the difference of the two lanes times a spacing (join_offset rho at the extremum,
+// divided by the widest lane, so that a bundle stays within join_offset rho), faded to zero
+// within kOrderRadius rho of the extremum, where the polylines meet. Arcs are joined only to
+// arcs traced before them, so the parents' polylines are complete first.
+// How far a joined arc's last own point is from the segment of the arc it joined before the
+// join point.
+double join_distance(const MorseSmaleComplex& m, std::uint32_t a) {
+  const MorseSmaleArc& arc = m.arcs[a];
+  const auto& p = m.arcs[arc.joined].points;
+  const Point3& x = arc.points[arc.own_points - 1];
+  return segment_distance(x, x, p[arc.joined_at - 1], p[arc.joined_at]);
+}
 
-// The squared distance between segments [p0, p1] and [q0, q1] (clamped closest points).
-double segment_distance(const Point3& p0, const Point3& p1, const Point3& q0, const Point3& q1) {
-  const Vec3 u = p1 - p0, v = q1 - q0, w = p0 - q0;
-  const double a = dot(u, u), b = dot(u, v), c = dot(v, v), d = dot(u, w), e = dot(v, w);
-  const double den = a * c - b * b;
-  double s = 0, t = 0;
-  if (a <= 0 && c <= 0) return norm(w);
-  if (a <= 0) {
-    t = std::clamp(e / c, 0.0, 1.0);
-  } else if (c <= 0) {
-    s = std::clamp(-d / a, 0.0, 1.0);
-  } else {
-    s = den > 0 ? std::clamp((b * e - c * d) / den, 0.0, 1.0) : 0.0;
-    t = (b * s + e) / c;
-    if (t < 0) {
-      t = 0;
-      s = std::clamp(-d / a, 0.0, 1.0);
-    } else if (t > 1) {
-      t = 1;
-      s = std::clamp((b - d) / a, 0.0, 1.0);
+void attach_tails(const skin::Skin& skin, MorseSmaleComplex& m, const MorseSmaleOptions& o) {
+  const std::size_t n = m.arcs.size();
+  std::vector<std::array<std::vector<std::uint32_t>, 2>> children(n);  // right, left
+  for (std::uint32_t a = 0; a < n; ++a) {
+    const MorseSmaleArc& arc = m.arcs[a];
+    if (arc.joined != MorseSmaleArc::kNoArc) children[arc.joined][arc.side > 0 ? 1 : 0].push_back(a);
+  }
+  for (auto& sides : children)
+    for (auto& list : sides)
+      std::sort(list.begin(), list.end(), [&](std::uint32_t x, std::uint32_t y) {
+        // (two arcs that join at one point: the nearer one lies inside)
+        return std::tuple(m.arcs[x].joined_at, join_distance(m, x), x) <
+               std::tuple(m.arcs[y].joined_at, join_distance(m, y), y);
+      });
+  std::vector<long long> lane(n, 0);
+  std::vector<double> spacing(n, 0);
+  for (std::uint32_t r = 0; r < n; ++r) {
+    if (m.arcs[r].joined != MorseSmaleArc::kNoArc) continue;
+    // left to right: layout(x) = the layouts of x's left joiners, last joined (outermost)
+    // first, then x, then those of its right joiners, first joined (innermost) first
+    std::vector<std::uint32_t> out;
+    std::function<void(std::uint32_t)> layout = [&](std::uint32_t x) {
+      const auto& left = children[x][1];
+      for (auto it = left.rbegin(); it != left.rend(); ++it) layout(*it);
+      out.push_back(x);
+      for (const std::uint32_t c : children[x][0]) layout(c);
+    };
+    layout(r);
+    std::size_t at = 0;
+    while (out[at] != r) ++at;
+    long long widest = 1;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      lane[out[i]] = static_cast<long long>(at) - static_cast<long long>(i);
+      widest = std::max(widest, std::abs(lane[out[i]]));
+    }
+    const std::uint32_t e = m.arcs[r].extremum;
+    const double rho = e == kNoVertex ? 0 : skin.local_length_scale(m.vertices[e].point);
+    for (const std::uint32_t x : out) spacing[x] = o.join_offset * rho / static_cast<double>(widest);
+  }
+  // Each moved point goes back onto the skin along the normal there, and is kept only where
+  // h still increases along the arc (ascending; decreases, descending), so that the tail is
+  // a polyline of skin points like the rest.
+  for (std::uint32_t a = 0; a < n; ++a) {
+    MorseSmaleArc& arc = m.arcs[a];
+    if (arc.joined == MorseSmaleArc::kNoArc) continue;
+    const MorseSmaleArc& parent = m.arcs[arc.joined];
+    const Point3 e = m.vertices[arc.extremum].point;
+    const double fade = kOrderRadius * skin.local_length_scale(e);
+    const double sigma = arc.kind == ArcKind::kAscending ? 1.0 : -1.0;
+    arc.offset = static_cast<double>(lane[a] - lane[arc.joined]) * spacing[a];
+    for (std::size_t k = arc.joined_at; k < parent.points.size(); ++k) {
+      if (k + 1 == parent.points.size()) {
+        arc.points.push_back(e);
+        break;
+      }
+      const Point3& p = parent.points[k];
+      const double f = std::min(1.0, norm(p - e) / fade);
+      const Point3 q = p + (arc.offset * f) * left_of(skin, parent.points, k);
+      const auto on = skin.project(q, skin.normal(p));
+      if (!on || !(norm(on->point - q) <= std::abs(arc.offset) + 1e-9 * fade)) continue;
+      if (!(sigma * (height(m.direction, on->point) - height(m.direction, arc.points.back())) > 0))
+        continue;
+      arc.points.push_back(on->point);
     }
   }
-  return norm((p0 + s * u) - (q0 + t * v));
 }
+
+// ---- the checks ---------------------------------------------------------------------------
 
 double orient2(double ax, double ay, double bx, double by, double cx, double cy) {
   return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
@@ -421,22 +653,40 @@ EulerCheck check_euler(const skin::Skin& skin, Vec3 direction) {
 
 namespace {
 
-MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 direction,
-                            const MorseSmaleOptions& options) {
+MorseSmaleComplex trace_once(const skin::Skin& skin, Vec3 direction,
+                             const MorseSmaleOptions& options, const MorseSmaleComplex* witnesses) {
   MorseSmaleComplex m;
   m.direction = count_critical_points(skin, direction).direction;
   for (const CriticalPoint& p : critical_points(skin, m.direction))
     if (!p.degenerate) m.vertices.push_back(p);
   Tracer tracer(skin, m, options);
+  if (witnesses) tracer.witnesses(*witnesses);
   for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
     if (m.vertices[v].kind != CriticalKind::kSaddle) continue;
     const auto dirs = saddle_directions(skin, m.vertices[v], m.direction);
-    m.arcs.push_back(tracer.trace(v, dirs[0], ArcKind::kAscending));
-    m.arcs.push_back(tracer.trace(v, -dirs[0], ArcKind::kAscending));
-    m.arcs.push_back(tracer.trace(v, dirs[1], ArcKind::kDescending));
-    m.arcs.push_back(tracer.trace(v, -dirs[1], ArcKind::kDescending));
+    const std::array<std::pair<Vec3, ArcKind>, 4> starts = {{{dirs[0], ArcKind::kAscending},
+                                                            {-dirs[0], ArcKind::kAscending},
+                                                            {dirs[1], ArcKind::kDescending},
+                                                            {-dirs[1], ArcKind::kDescending}}};
+    for (const auto& [dir, kind] : starts) {
+      m.arcs.push_back(tracer.trace(v, dir, kind));
+      tracer.record(static_cast<std::uint32_t>(m.arcs.size() - 1));
+    }
   }
+  attach_tails(skin, m, options);
   for (const MorseSmaleArc& a : m.arcs) m.perturbations += a.perturbations;
+  return m;
+}
+
+// Twice: without joins (the witnesses), then with them.
+MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 direction,
+                            const MorseSmaleOptions& options) {
+  if (!(options.join_factor > 0)) return trace_once(skin, direction, options, nullptr);
+  MorseSmaleOptions plain = options;
+  plain.join_factor = 0;
+  const MorseSmaleComplex w = trace_once(skin, direction, plain, nullptr);
+  MorseSmaleComplex m = trace_once(skin, direction, options, &w);
+  m.steps += w.steps;
   return m;
 }
 

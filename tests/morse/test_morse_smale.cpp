@@ -8,10 +8,12 @@
 // arcs at a saddle reordered).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +61,12 @@ void expect_arcs_on_skin(const Skin& sk, const morse::MorseSmaleComplex& m, std:
       }
     }
   }
+}
+
+bool any_of_text(const std::vector<std::string>& v, const std::string& what) {
+  for (const auto& x : v)
+    if (x.find(what) != std::string::npos) return true;
+  return false;
 }
 
 // A complex that should be consistent: traced without failure, checks empty, the region count.
@@ -215,6 +223,62 @@ TEST(MorseSmale, RandomSets) {
   }
   std::printf("[ figures  ] %d of %d random sets with problems\n", with_problems, sets);
   EXPECT_GE(sets, 5);
+}
+
+// The first random set of RandomSets: traced alone, arcs into one extremum converge below the
+// tracing error and cross (the thesis's failure, §4.1); with the joins the complex is
+// consistent. Each joined arc's tail is checked against the arc it joined, from the polylines:
+// every tail point within join_offset rho of that arc's polyline (plus the chord sag), and the
+// tail's side that of the arc's last own point.
+TEST(MorseSmale, JoinedArcsKeepConvergingArcsApart) {
+  test::Rng rng;
+  const int n = rng.uniform_int(20, 100);
+  const double box = std::cbrt(n) * 1.1;
+  std::vector<WeightedPoint> sp;
+  for (int i = 0; i < n; ++i)
+    sp.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, box), rng.uniform(0.4, 1.0)));
+  const Skin sk(sp, {0.5});
+  ASSERT_TRUE(sk.singular_points().empty());
+  const Vec3 d = test::random_unit(rng);
+  morse::MorseSmaleOptions alone;
+  alone.join_factor = 0;
+  const auto plain = morse::morse_smale_complex(sk, d, alone);
+  EXPECT_EQ(plain.joined_arcs, 0u);
+  const auto crossing = morse::check_morse_smale(sk, plain);
+  EXPECT_TRUE(any_of_text(crossing, " cross near ")) << joined(crossing);
+
+  const auto m = expect_consistent(sk, d);
+  EXPECT_GT(m.joined_arcs, 0u);
+  const morse::MorseSmaleOptions o;
+  std::size_t tails = 0;
+  for (std::size_t a = 0; a < m.arcs.size(); ++a) {
+    const auto& arc = m.arcs[a];
+    if (arc.joined == morse::MorseSmaleArc::kNoArc) continue;
+    ++tails;
+    ASSERT_LT(arc.joined, a) << "an arc joins only an arc traced before it";
+    const auto& parent = m.arcs[arc.joined];
+    EXPECT_EQ(arc.extremum, parent.extremum) << "arc " << a;
+    EXPECT_EQ(arc.kind, parent.kind) << "arc " << a;
+    ASSERT_GE(arc.own_points, 2u);
+    ASSERT_LE(arc.own_points, arc.points.size());
+    auto distance_to_parent = [&](const Point3& p) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i + 1 < parent.points.size(); ++i) {
+        const Vec3 u = parent.points[i + 1] - parent.points[i];
+        const double t = std::clamp(dot(p - parent.points[i], u) / dot(u, u), 0.0, 1.0);
+        best = std::min(best, norm(p - (parent.points[i] + t * u)));
+      }
+      return best;
+    };
+    for (std::size_t i = arc.own_points; i < arc.points.size(); ++i) {
+      const double rho = sk.local_length_scale(arc.points[i]);
+      EXPECT_LE(distance_to_parent(arc.points[i]), (o.join_offset + 0.005) * rho)
+          << "arc " << a << " tail point " << i;
+    }
+    const Point3& x = arc.points[arc.own_points - 1];
+    EXPECT_GT(distance_to_parent(x), 0) << "arc " << a;
+  }
+  EXPECT_EQ(tails, m.joined_arcs);
 }
 
 // ---- the checks on damaged complexes -------------------------------------------------------

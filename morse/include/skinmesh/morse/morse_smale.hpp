@@ -29,6 +29,20 @@
 //   integral line from saddle to saddle, so h is no Morse-Smale function: the complex is then
 //   traced again for a slightly tilted direction (up to max_tilts times, 1e-3 rad first), and
 //   the complex says how often.
+// - joins: integral lines into one extremum converge, often several rho before it, to closer
+//   than the tracing error, and their polylines cross (the thesis's failure on bumpy
+//   molecules, §4.1). A step that comes within join_factor * rho (the checks' crossing
+//   tolerance) of an arc of its kind traced before ends the arc's own polyline there: the arc
+//   joins that one on the side its last point lies and follows it to its extremum. Not within
+//   0.1 rho of either arc's saddle (where two arcs of one saddle start close together), nor
+//   before the last point where the other arc passes within 0.01 rho of another saddle (arcs
+//   that close may part there). The arcs are first traced without joins (witnesses), and a
+//   join is refused when a witness of the other kind comes as near the step: it would lie
+//   between the two. After the tracing, each arc with the arcs joined to it is a bundle
+//   ordered across (those joining one arc on one side lie in the order they joined it, the
+//   first innermost), and each joined arc's tail is the other's polyline moved sideways by
+//   its place in the bundle times a spacing (join_offset * rho in all), back onto the skin,
+//   the offset fading to zero near the extremum.
 //
 // The checks (check_morse_smale) do not trust the tracer: they look at the polylines and the
 // indices only, and each returns sentences for what it finds wrong.
@@ -67,6 +81,16 @@ struct MorseSmaleArc {
   std::vector<Point3> points;
   std::uint32_t perturbations = 0;  // saddles passed sideways (the degenerate case)
   std::string failure;              // empty when the arc ended at an extremum of its kind
+  // An arc that came within join_factor * rho of an arc of its kind traced before follows it
+  // to its extremum (see below): the arc it joined, the number of its own points (the rest is
+  // the other's polyline moved sideways by `offset`, on `side` +1 left or -1 right of it seen
+  // from outside along the flow). Unjoined: kNoArc, every point its own.
+  static constexpr std::uint32_t kNoArc = ~std::uint32_t{0};
+  std::uint32_t joined = kNoArc;
+  std::uint32_t own_points = 0;
+  std::uint32_t joined_at = 0;  // the index of the joined arc's point the tail starts from
+  int side = 0;
+  double offset = 0;
 };
 
 struct MorseSmaleOptions {
@@ -76,6 +100,8 @@ struct MorseSmaleOptions {
   double end_factor = 1e-4;   // an arc ends within end_factor * rho of an extremum
   double saddle_factor = 1e-3;  // an arc within saddle_factor * rho of a saddle meets it
   double pass_factor = 1e-2;  // the sideways offset past a saddle met (the degenerate case)
+  double join_factor = 1e-2;  // an arc this close to one of its kind (times rho) joins it
+  double join_offset = 1e-3;  // the sideways offset of a joined arc's tail, times rho
   std::size_t max_steps = 20000;
   std::size_t max_tilts = 3;  // re-tracings for tilted directions when an arc meets a saddle
 };
@@ -86,6 +112,8 @@ struct MorseSmaleComplex {
   std::vector<MorseSmaleArc> arcs;      // four per saddle: ascending, ascending, desc., desc.
   std::size_t failed_arcs = 0;
   std::size_t perturbations = 0;        // saddles passed sideways, summed over the arcs
+  std::size_t joined_arcs = 0;          // arcs that follow an arc of their kind to its end
+  std::size_t refused_joins = 0;        // joins refused for an arc of the other kind between
   std::size_t tilts = 0;                // re-tracings for tilted directions (0..max_tilts)
   std::size_t retraced_passes = 0;      // the passes of the attempts given up for a tilt
   std::size_t steps = 0;                // tracing steps over all arcs and attempts
