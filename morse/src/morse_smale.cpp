@@ -24,6 +24,8 @@ constexpr double kOrderRadius = 0.05;
 // last point where the other passes within kPassClearance rho of a saddle.
 constexpr double kJoinClearance = 0.1;
 constexpr double kPassClearance = 0.01;
+// A tracing step that fails is tried again this many times, each at half the length.
+constexpr int kRetries = 6;
 
 double height(Vec3 d, const Point3& x) { return dot(d, x - Point3{}); }
 
@@ -193,7 +195,6 @@ class Tracer {
         hx = height(d_, x);
         continue;
       }
-      const double delta = std::min(o_.step_factor * rho, o_.near_factor * near.dist);
       const Vec3 n = skin_.normal(x);
       const Vec3 g1 = direction_at(x, n);
       if (!(norm(g1) > 0)) {
@@ -201,25 +202,34 @@ class Tracer {
         return arc;
       }
       // Heun: predict along the gradient at x, correct with the mean of it and the gradient at
-      // the predicted skin point; both projected along the normal at x (Fig. 3.6).
-      Point3 p;
-      skin::MixedCell cp = cell;
-      if (!project(x + delta * g1, n, delta, cp, p)) {
-        arc.failure = "it left the surface at " + point_text(x);
-        return arc;
-      }
-      const Vec3 g2 = direction_at(p, skin_.normal(p));
-      const Vec3 g = unit(g1 + g2);
+      // the predicted skin point; both projected along the normal at x (Fig. 3.6). A step that
+      // leaves the surface or does not move h the arc's way is tried again at half the length
+      // (kRetries times): where the gradient turns quickly (near a saddle it passes, across a
+      // thin neck) the full step overshoots.
+      double delta = std::min(o_.step_factor * rho, o_.near_factor * near.dist);
       Point3 y;
-      skin::MixedCell cy = cp;
-      if (!(norm(g) > 0) || !project(x + delta * g, n, delta, cy, y)) {
-        arc.failure = "it left the surface at " + point_text(x);
-        return arc;
+      skin::MixedCell cy = cell;
+      double hy = hx;
+      const char* why = nullptr;
+      for (int attempt = 0; attempt <= kRetries; ++attempt, delta *= 0.5) {
+        why = "left the surface";
+        Point3 p;
+        skin::MixedCell cp = cell;
+        if (!project(x + delta * g1, n, delta, cp, p)) continue;
+        const Vec3 g = unit(g1 + direction_at(p, skin_.normal(p)));
+        cy = cp;
+        if (!(norm(g) > 0) || !project(x + delta * g, n, delta, cy, y)) continue;
+        hy = height(d_, y);
+        why = "stopped";
+        if (!(sigma_ * (hy - hx) > 0)) continue;
+        why = nullptr;
+        if (attempt > 0) ++m_.shortened_steps;
+        break;
       }
-      const double hy = height(d_, y);
-      if (!(sigma_ * (hy - hx) > 0)) {
-        arc.failure = std::string("h stopped ") +
-                      (sigma_ > 0 ? "increasing" : "decreasing") + " at " + point_text(x);
+      if (why) {
+        arc.failure = std::string(why[0] == 'l' ? "it left the surface" :
+                                  sigma_ > 0 ? "h stopped increasing" : "h stopped decreasing") +
+                      " at " + point_text(x);
         return arc;
       }
       ++m_.steps;

@@ -117,6 +117,7 @@ struct MorseSmaleComplex {
   std::size_t tilts = 0;                // re-tracings for tilted directions (0..max_tilts)
   std::size_t retraced_passes = 0;      // the passes of the attempts given up for a tilt
   std::size_t steps = 0;                // tracing steps over all arcs and attempts
+  std::size_t shortened_steps = 0;      // steps taken only at a fraction of their length
   bool ok = false;
   std::string status;                   // "ok", or the first failed arc and why (a sentence)
 };
