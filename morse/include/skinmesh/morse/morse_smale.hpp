@@ -18,7 +18,8 @@
 //   near_factor times the distance to the nearest critical point (so an arc cannot jump past
 //   one), along the unit gradient (Heun's predictor-corrector: the gradient at the start and at
 //   the predicted point), and projects back onto the skin along the normal at the step's start
-//   (Fig. 3.6);
+//   (Fig. 3.6); a step that leaves the surface or does not move h the arc's way is tried again
+//   at half the length, up to 6 times;
 // - an arc ends when it comes within end_factor * rho of an extremum of its kind; it fails when
 //   it comes as close to an extremum of the other kind, leaves the surface (no crossing of the
 //   normal line within Delta), stops increasing (ascending) or decreasing (descending) h, or
