@@ -63,6 +63,17 @@ void expect_arcs_on_skin(const Skin& sk, const morse::MorseSmaleComplex& m, std:
   }
 }
 
+// A random set of 20 to 100 spheres of radius 0.4 to 1 in a box whose side grows as the cube
+// root of their number (tunnels and voids appear).
+std::vector<WeightedPoint> random_spheres(test::Rng& rng) {
+  const int n = rng.uniform_int(20, 100);
+  const double box = std::cbrt(n) * 1.1;
+  std::vector<WeightedPoint> sp;
+  for (int i = 0; i < n; ++i)
+    sp.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, box), rng.uniform(0.4, 1.0)));
+  return sp;
+}
+
 bool any_of_text(const std::vector<std::string>& v, const std::string& what) {
   for (const auto& x : v)
     if (x.find(what) != std::string::npos) return true;
@@ -193,11 +204,8 @@ TEST(MorseSmale, RandomSets) {
   test::Rng rng;
   int with_problems = 0, sets = 0;
   for (int config = 0; config < 6; ++config) {
-    const int n = rng.uniform_int(20, 100);
-    const double box = std::cbrt(n) * 1.1;
-    std::vector<WeightedPoint> sp;
-    for (int i = 0; i < n; ++i)
-      sp.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, box), rng.uniform(0.4, 1.0)));
+    const std::vector<WeightedPoint> sp = random_spheres(rng);
+    const int n = static_cast<int>(sp.size());
     const Skin sk(sp, {0.5});
     if (!sk.singular_points().empty()) continue;
     SCOPED_TRACE(testing::Message() << "config " << config << " n=" << n);
@@ -225,18 +233,14 @@ TEST(MorseSmale, RandomSets) {
   EXPECT_GE(sets, 5);
 }
 
-// The first random set of RandomSets: traced alone, arcs into one extremum converge below the
-// tracing error and cross (the thesis's failure, §4.1); with the joins the complex is
+// A random set drawn as RandomSets draws them: traced alone, arcs into one extremum converge
+// below the tracing error and cross (the thesis's failure, §4.1); with the joins the complex is
 // consistent. Each joined arc's tail is checked against the arc it joined, from the polylines:
 // every tail point within join_offset rho of that arc's polyline (plus the chord sag), and the
-// tail's side that of the arc's last own point.
+// tail's first point on the side of that polyline where the arc's last own point lies.
 TEST(MorseSmale, JoinedArcsKeepConvergingArcsApart) {
   test::Rng rng;
-  const int n = rng.uniform_int(20, 100);
-  const double box = std::cbrt(n) * 1.1;
-  std::vector<WeightedPoint> sp;
-  for (int i = 0; i < n; ++i)
-    sp.push_back(WeightedPoint::from_radius(test::uniform_point(rng, 0, box), rng.uniform(0.4, 1.0)));
+  const std::vector<WeightedPoint> sp = random_spheres(rng);
   const Skin sk(sp, {0.5});
   ASSERT_TRUE(sk.singular_points().empty());
   const Vec3 d = test::random_unit(rng);
@@ -261,15 +265,22 @@ TEST(MorseSmale, JoinedArcsKeepConvergingArcsApart) {
     EXPECT_EQ(arc.kind, parent.kind) << "arc " << a;
     ASSERT_GE(arc.own_points, 2u);
     ASSERT_LE(arc.own_points, arc.points.size());
-    auto distance_to_parent = [&](const Point3& p) {
+    // the distance to the parent's polyline, and the side (seen from outside along it)
+    auto to_parent = [&](const Point3& p) {
       double best = std::numeric_limits<double>::infinity();
+      double side = 0;
       for (std::size_t i = 0; i + 1 < parent.points.size(); ++i) {
         const Vec3 u = parent.points[i + 1] - parent.points[i];
         const double t = std::clamp(dot(p - parent.points[i], u) / dot(u, u), 0.0, 1.0);
-        best = std::min(best, norm(p - (parent.points[i] + t * u)));
+        const Point3 foot = parent.points[i] + t * u;
+        if (norm(p - foot) < best) {
+          best = norm(p - foot);
+          side = dot(p - foot, cross(sk.normal(foot), u));
+        }
       }
-      return best;
+      return std::pair(best, side);
     };
+    auto distance_to_parent = [&](const Point3& p) { return to_parent(p).first; };
     for (std::size_t i = arc.own_points; i < arc.points.size(); ++i) {
       const double rho = sk.local_length_scale(arc.points[i]);
       EXPECT_LE(distance_to_parent(arc.points[i]), (o.join_offset + 0.005) * rho)
@@ -277,6 +288,10 @@ TEST(MorseSmale, JoinedArcsKeepConvergingArcsApart) {
     }
     const Point3& x = arc.points[arc.own_points - 1];
     EXPECT_GT(distance_to_parent(x), 0) << "arc " << a;
+    if (arc.own_points + 1 < arc.points.size()) {
+      EXPECT_GT(to_parent(x).second * to_parent(arc.points[arc.own_points]).second, 0)
+          << "arc " << a << ": its tail starts on the other side of the arc it joined";
+    }
   }
   EXPECT_EQ(tails, m.joined_arcs);
 }
