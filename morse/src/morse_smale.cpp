@@ -210,9 +210,9 @@ class Tracer {
       Point3 y;
       skin::MixedCell cy = cell;
       double hy = hx;
-      const char* why = nullptr;
+      enum class Step { kTaken, kLeft, kStopped } outcome = Step::kLeft;
       for (int attempt = 0; attempt <= kRetries; ++attempt, delta *= 0.5) {
-        why = "left the surface";
+        outcome = Step::kLeft;
         Point3 p;
         skin::MixedCell cp = cell;
         if (!project(x + delta * g1, n, delta, cp, p)) continue;
@@ -220,15 +220,16 @@ class Tracer {
         cy = cp;
         if (!(norm(g) > 0) || !project(x + delta * g, n, delta, cy, y)) continue;
         hy = height(d_, y);
-        why = "stopped";
+        outcome = Step::kStopped;
         if (!(sigma_ * (hy - hx) > 0)) continue;
-        why = nullptr;
+        outcome = Step::kTaken;
         if (attempt > 0) ++m_.shortened_steps;
         break;
       }
-      if (why) {
-        arc.failure = std::string(why[0] == 'l' ? "it left the surface" :
-                                  sigma_ > 0 ? "h stopped increasing" : "h stopped decreasing") +
+      if (outcome != Step::kTaken) {
+        arc.failure = std::string(outcome == Step::kLeft ? "it left the surface"
+                                  : sigma_ > 0        ? "h stopped increasing"
+                                                      : "h stopped decreasing") +
                       " at " + point_text(x);
         return arc;
       }
@@ -347,14 +348,6 @@ class Tracer {
     }
   }
 
- private:
-  static double point_segment_distance(const Point3& x, const Point3& p, const Point3& q) {
-    const Vec3 u = q - p;
-    const double l2 = squared_norm(u);
-    const double t = l2 > 0 ? std::clamp(dot(x - p, u) / l2, 0.0, 1.0) : 0.0;
-    return norm(x - (p + t * u));
-  }
-
   // Arc `arc`, whose own points end at x (its next step came within the join distance of
   // hit's segment), joins that arc on x's side, from the point after the segment nearest x.
   // Its tail is made once every arc is traced (attach_tails), from the order of the joins.
@@ -365,7 +358,7 @@ class Tracer {
     const auto segments = static_cast<std::uint32_t>(parent.points.size() - 1);
     for (std::uint32_t i = hit.segment > 4 ? hit.segment - 4 : 0;
          i < std::min(segments, hit.segment + 5); ++i) {
-      const double d = point_segment_distance(x, parent.points[i], parent.points[i + 1]);
+      const double d = segment_distance(x, x, parent.points[i], parent.points[i + 1]);
       if (d < best) best = d, seg = i;
     }
     arc.joined = hit.arc;
@@ -419,6 +412,15 @@ class Tracer {
   std::array<std::vector<Chunk>, 2> wchunks_;
 };
 
+// How far a joined arc's last own point is from the segment of the arc it joined before the
+// join point.
+double join_distance(const MorseSmaleComplex& m, std::uint32_t a) {
+  const MorseSmaleArc& arc = m.arcs[a];
+  const auto& p = m.arcs[arc.joined].points;
+  const Point3& x = arc.points[arc.own_points - 1];
+  return segment_distance(x, x, p[arc.joined_at - 1], p[arc.joined_at]);
+}
+
 // The joined arcs' tails. The arcs joined to one arc on one side lie in the order they joined
 // it: one that joins further along lies outside those that joined before (it meets them
 // first, as they run alongside) and inside those that join further still. Recursively, each
@@ -429,15 +431,6 @@ class Tracer {
 // divided by the widest lane, so that a bundle stays within join_offset rho), faded to zero
 // within kOrderRadius rho of the extremum, where the polylines meet. Arcs are joined only to
 // arcs traced before them, so the parents' polylines are complete first.
-// How far a joined arc's last own point is from the segment of the arc it joined before the
-// join point.
-double join_distance(const MorseSmaleComplex& m, std::uint32_t a) {
-  const MorseSmaleArc& arc = m.arcs[a];
-  const auto& p = m.arcs[arc.joined].points;
-  const Point3& x = arc.points[arc.own_points - 1];
-  return segment_distance(x, x, p[arc.joined_at - 1], p[arc.joined_at]);
-}
-
 void attach_tails(const skin::Skin& skin, MorseSmaleComplex& m, const MorseSmaleOptions& o) {
   const std::size_t n = m.arcs.size();
   std::vector<std::array<std::vector<std::uint32_t>, 2>> children(n);  // right, left
