@@ -395,12 +395,12 @@ class Trial {
     return out;
   }
 
+  StarScore score() const { return score_cells(s_, cells()); }
   // No cell of the stars skinny or poor.
   bool good() const {
-    const StarScore score = score_cells(s_, cells());
-    return score.skinny == 0 && score.slivers == 0;
+    const StarScore sc = score();
+    return sc.skinny == 0 && sc.slivers == 0;
   }
-  StarScore score() const { return score_cells(s_, cells()); }
 
   // The stars' skinny cell of the largest circumradius (Algorithm 5.1 takes the largest
   // distance to the samples; here all are near the same sliver), or kNoCell.
@@ -577,8 +577,8 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         // The last resort, after a round that removed nothing: points whose stars are poor but
         // not skinny are kept when every cell they make is better than the cell they remove
         // (by kLeastGain), so that the least angle around it rises; their poor cells join the
-        // next round (1hpv's and 1acb's last poor cells lie among interior points where no
-        // point makes a good star).
+        // next round (1hpv's last poor cell lay among interior points where no point made a
+        // good star).
         std::vector<CellRef> still_poor;
         if (!ok && round >= 2 && idle > 0) {
           const StarScore score = trial.score();
