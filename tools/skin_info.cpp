@@ -13,6 +13,7 @@
 #include "cli.hpp"
 #include "skinmesh/base/huge_heap.hpp"
 #include "skinmesh/morse/critical_points.hpp"
+#include "skinmesh/morse/morse_smale.hpp"
 #include "skinmesh/skin/local_frame.hpp"
 #include "skinmesh/skin/skin.hpp"
 #include "sphere_input.hpp"
@@ -29,7 +30,9 @@ the weighted Delaunay triangulation), the components of the skin (the outer skin
 component of the dual complex and the skin of every void, each with a point on it and the
 outward normal there), the Euler characteristic of the skin (twice that of the dual complex,
 Lemma 3.2.1), the minima, saddles and maxima of a height function on it (their alternating
-sum must equal the Euler characteristic), and the skin's bounding box.
+sum must equal the Euler characteristic), and the skin's bounding box. With --morse-smale,
+also the Morse-Smale complex of the height function (thesis §3.3: four arcs traced from each
+saddle) and its check: every region a quadrangle min-saddle-max-saddle, no two arcs crossing.
 
 )";
 
@@ -38,6 +41,8 @@ constexpr const char* kOptions =
 --direction X,Y,Z   the height direction for the critical points (default 0,1,0: the
                  thesis's y); degenerate critical points are reported, and then counted
                  for a direction tilted by about 1e-6 rad
+--morse-smale    trace the Morse-Smale complex of the height function and check it (exit 1
+                 when it is not consistent, with the first thing wrong)
 --json           print one JSON object on stdout
 --help           this text
 
@@ -56,12 +61,15 @@ int main(int argc, char** argv) {
   using namespace skinmesh;
   cli::SphereInput in;
   bool json = false;
+  bool with_complex = false;
   double shrink = 0.5;
   Vec3 direction{0, 1, 0};
   cli::parse_options(
       argc, argv, kTool, cli::SphereInput::help_text(kUsage, kOptions),
       [&](const std::string& a, auto&& value) {
-        if (a == "--json") {
+        if (a == "--morse-smale") {
+          with_complex = true;
+        } else if (a == "--json") {
           json = true;
         } else if (a == "--shrink") {
           shrink = cli::parse_finite(kTool, a, value());
@@ -108,6 +116,22 @@ int main(int argc, char** argv) {
   const morse::CriticalCounts& cc = summary.counts;
   const morse::Box& box = summary.box;
   const auto t2 = clock::now();
+  // The Morse-Smale complex, in the local frame (its problems' points are in that frame).
+  const bool traced = with_complex && sk.singular_points().empty() && cc.euler() == sk.euler();
+  if (traced && progress) std::cerr << kTool << ": Morse-Smale complex...\n";
+  const morse::MorseSmaleComplex msc =
+      traced ? morse::morse_smale_complex(sk, direction) : morse::MorseSmaleComplex{};
+  morse::MorseSmaleRegions regions;
+  const std::vector<std::string> problems =
+      traced ? morse::check_morse_smale(sk, msc, &regions) : std::vector<std::string>{};
+  std::size_t crossings = 0, failed = 0, bad_regions = 0;
+  for (const std::string& p : problems) {
+    if (p.find(" cross near ") != std::string::npos) ++crossings;
+    else if (p.find(" failed: ") != std::string::npos) ++failed;
+    else if (p.find("region") != std::string::npos) ++bad_regions;
+  }
+  const bool complex_consistent = traced && msc.ok && problems.empty();
+  const auto t3 = clock::now();
 
   const auto cells = sk.mixed_cells();
   const auto& topo = sk.dual_topology();
@@ -149,6 +173,27 @@ int main(int argc, char** argv) {
     cli::JsonObject fr;
     fr.add("offset", vec_json(frame.offset.x, frame.offset.y, frame.offset.z))
         .number("exponent", frame.exponent);
+    cli::JsonObject ms;
+    if (traced) {
+      ms.number("vertices", msc.vertices.size())
+          .number("arcs", msc.arcs.size())
+          .number("joined_arcs", msc.joined_arcs)
+          .number("refused_joins", msc.refused_joins)
+          .number("shortened_steps", msc.shortened_steps)
+          .number("failed_arcs", msc.failed_arcs)
+          .number("tilts", msc.tilts)
+          .number("perturbations", msc.perturbations)
+          .number("steps", msc.steps)
+          .number("regions_expected", regions.expected)
+          .number("regions_walked", regions.walked)
+          .number("quadrangles", regions.quadrangles)
+          .number("problems", problems.size())
+          .number("crossings", crossings)
+          .number("failed", failed)
+          .number("bad_regions", bad_regions)
+          .boolean("consistent", complex_consistent)
+          .number("seconds", secs(t2, t3));
+    }
     const skin::SkinStats st = sk.stats();
     o.number("spheres", spheres.size())
         .number("redundant", sk.redundant())
@@ -162,6 +207,7 @@ int main(int argc, char** argv) {
         .number("dual_complex_euler", sk.dual_complex().euler())
         .number("euler", sk.euler())
         .add("critical_points", crit.text())
+        .add("morse_smale", traced ? ms.text() : "null")
         .add("consistent", singular ? "null" : (consistent ? "true" : "false"))
         .number("singular_points", sk.singular_points().size())
         .add("bounding_box", box.empty ? "null" : bb.text())
@@ -174,7 +220,7 @@ int main(int argc, char** argv) {
         .number("seconds_mixed_complex", sk.build_times().mixed_complex)
         .number("seconds_components", sk.build_times().components)
         .number("seconds_critical", secs(t1, t2))
-        .number("seconds", secs(t0, t2));
+        .number("seconds", secs(t0, t3));
     std::cout << o.text() << "\n";
   } else {
     std::cout << "spheres          " << spheres.size() << " (" << sk.redundant()
@@ -202,8 +248,18 @@ int main(int argc, char** argv) {
       std::cout << "bounding box     (" << lo.x << ", " << lo.y << ", " << lo.z << ") - (" << hi.x
                 << ", " << hi.y << ", " << hi.z << ")\n";
     }
-    std::cout << "seconds          " << secs(t0, t2) << " (build " << secs(t0, t1)
-              << ", critical points " << secs(t1, t2) << ")\n";
+    if (traced) {
+      std::cout << "morse-smale      " << msc.arcs.size() << " arcs (" << msc.joined_arcs
+                << " joined), regions " << regions.walked << " of " << regions.expected << " ("
+                << regions.quadrangles << " quadrangles), "
+                << (complex_consistent ? std::string("consistent")
+                                       : std::to_string(problems.size()) + " problems")
+                << "\n";
+    }
+    std::cout << "seconds          " << secs(t0, t3) << " (build " << secs(t0, t1)
+              << ", critical points " << secs(t1, t2);
+    if (traced) std::cout << ", Morse-Smale complex " << secs(t2, t3);
+    std::cout << ")\n";
   }
   if (singular) {
     std::cerr << kTool << ": the skin has " << sk.singular_points().size()
@@ -214,6 +270,15 @@ int main(int argc, char** argv) {
   if (!consistent) {
     std::cerr << kTool << ": the critical points sum to " << cc.euler()
               << " but the skin's Euler characteristic is " << sk.euler() << "\n";
+    return 1;
+  }
+  if (with_complex && !complex_consistent) {
+    std::cerr << kTool << ": the Morse-Smale complex is not consistent ("
+              << (traced ? std::to_string(problems.size()) + " problems; the first: " +
+                               (problems.empty() ? msc.status : problems.front()) +
+                               " Points are in the local frame.)"
+                         : std::string("not traced: the critical points are inconsistent)"))
+              << "\n";
     return 1;
   }
   if (sk.components().size() != expected_components) {

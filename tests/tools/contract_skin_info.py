@@ -11,7 +11,7 @@
 def contract(j):
     keys = ("spheres", "redundant", "dimension", "shrink", "mixed_cells", "components",
             "component_list", "dual_complex_simplices", "dual_complex_betti", "dual_complex_euler",
-            "euler", "critical_points", "consistent", "bounding_box", "bytes",
+            "euler", "critical_points", "morse_smale", "consistent", "bounding_box", "bytes",
             "locate_brute_force", "seconds_build", "seconds_critical", "seconds")
     if not isinstance(j, dict):
         return ["not a JSON object"]
@@ -33,6 +33,29 @@ def contract(j):
     if not isinstance(j["consistent"], bool): problems.append("consistent is not a boolean")
     for k in ("seconds_build", "seconds_critical", "seconds"):
         if not (is_num(j[k]) and j[k] >= 0): problems.append(k + " is not a non-negative number")
+    ms = j["morse_smale"]
+    if ms is not None:
+        if not isinstance(ms, dict):
+            problems.append("morse_smale is neither null nor an object")
+        else:
+            mkeys = ("vertices", "arcs", "joined_arcs", "refused_joins", "shortened_steps",
+                     "failed_arcs", "tilts", "perturbations", "steps", "regions_expected",
+                     "regions_walked", "quadrangles", "problems", "crossings", "failed",
+                     "bad_regions", "consistent", "seconds")
+            problems += ["missing key morse_smale." + k for k in mkeys if k not in ms]
+            if not problems:
+                for k in mkeys[:-2]:
+                    if not (is_int(ms[k]) and (ms[k] >= 0 or k == "regions_expected")):
+                        problems.append("morse_smale.%s is not a count" % k)
+                if not isinstance(ms["consistent"], bool):
+                    problems.append("morse_smale.consistent is not a boolean")
+                elif ms["consistent"] != (ms["problems"] == 0 and ms["failed_arcs"] == 0):
+                    problems.append("morse_smale.consistent disagrees with its problems")
+                if is_int(ms["problems"]) and ms["crossings"] + ms["failed"] + ms["bad_regions"] > ms["problems"]:
+                    problems.append("morse_smale's problems by kind exceed their number")
+                if ms["arcs"] % 4: problems.append("morse_smale.arcs is not 4 per saddle")
+                if not (is_num(ms["seconds"]) and ms["seconds"] >= 0):
+                    problems.append("morse_smale.seconds is not a non-negative number")
     cp = j["critical_points"]
     if not isinstance(cp, dict):
         problems.append("critical_points is not an object")
@@ -79,6 +102,29 @@ def contract(j):
     if problems:
         return problems
     b0, _, b2 = j["dual_complex_betti"]
+    ms = j["morse_smale"]
+    if ms is not None:
+        if not isinstance(ms, dict):
+            problems.append("morse_smale is neither null nor an object")
+        else:
+            mkeys = ("vertices", "arcs", "joined_arcs", "refused_joins", "shortened_steps",
+                     "failed_arcs", "tilts", "perturbations", "steps", "regions_expected",
+                     "regions_walked", "quadrangles", "problems", "crossings", "failed",
+                     "bad_regions", "consistent", "seconds")
+            problems += ["missing key morse_smale." + k for k in mkeys if k not in ms]
+            if not problems:
+                for k in mkeys[:-2]:
+                    if not (is_int(ms[k]) and (ms[k] >= 0 or k == "regions_expected")):
+                        problems.append("morse_smale.%s is not a count" % k)
+                if not isinstance(ms["consistent"], bool):
+                    problems.append("morse_smale.consistent is not a boolean")
+                elif ms["consistent"] != (ms["problems"] == 0 and ms["failed_arcs"] == 0):
+                    problems.append("morse_smale.consistent disagrees with its problems")
+                if is_int(ms["problems"]) and ms["crossings"] + ms["failed"] + ms["bad_regions"] > ms["problems"]:
+                    problems.append("morse_smale's problems by kind exceed their number")
+                if ms["arcs"] % 4: problems.append("morse_smale.arcs is not 4 per saddle")
+                if not (is_num(ms["seconds"]) and ms["seconds"] >= 0):
+                    problems.append("morse_smale.seconds is not a non-negative number")
     cp = j["critical_points"]
     # Morse theory (thesis §3.2) against the dual complex's simplex counts.
     if cp["min"] - cp["saddle"] + cp["max"] != j["euler"]:

@@ -171,6 +171,52 @@ else
   echo "skip pept: $pept not present"
 fi
 
+# The Morse-Smale complex (--morse-smale): 4 arcs per saddle, every vertex a critical point,
+# the regions walked as many as V - E + F = chi requires, each a quadrangle. The peanut across
+# its axis has 2 saddles and 4 regions; the ring (a torus) and the hollow cube in a generic
+# direction; pept. Without the option the key is null.
+ms="j['morse_smale']"
+msc() {  # the complex's identities against the critical points
+  echo "$ms['consistent'] is True and $ms['arcs'] == 4 * j['critical_points']['saddle'] and $ms['vertices'] == j['critical_points']['min'] + j['critical_points']['saddle'] + j['critical_points']['max'] and $ms['regions_walked'] == $ms['regions_expected'] == $ms['quadrangles'] and $ms['problems'] == 0"
+}
+jrun msc_peanut "$(msc)" "$ms['regions_walked'] == 4" -- "$dir/overlap.xyzr" --morse-smale
+jrun msc_ring "$(msc)" -- "$dir/ring.xyzr" --morse-smale --direction 0.2,0.5,0.9
+jrun msc_cube "$(msc)" -- "$dir/cube.xyzr" --morse-smale --direction 0.3,0.8,0.52
+jrun msc_absent "$ms is None" -- "$dir/overlap.xyzr"
+if [ -r "$pept" ]; then jrun msc_pept "$(msc)" -- "$pept" --morse-smale; fi
+check_out msc_text 0 "morse-smale      8 arcs" -- "$dir/overlap.xyzr" --morse-smale
+# A random set of 86 overlapping spheres (tools/morse-table --random-sets 100, the 100th) whose
+# traced arcs still cross: exit 1, the report printed, the first problem named.
+python3 - "$dir/crossing.xyzr" <<'EOF2'
+import random, sys
+rng = random.Random(1)
+for k in range(100):
+    n = rng.randint(20, 100)
+    side = 1.1 * n ** (1 / 3)
+    rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side),
+                                rng.uniform(0.4, 1.0)) for _ in range(n)]
+open(sys.argv[1], "w").writelines(rows)
+EOF2
+check msc_inconsistent 1 "the Morse-Smale complex is not consistent" -- "$dir/crossing.xyzr" --morse-smale
+if grep -q "problems" "$dir/out" && grep -q "cross near" "$dir/err"; then ok; else
+  bad "msc_inconsistent: the report or the named crossing is missing"; cat "$dir/out" "$dir/err"; fi
+
+# tools/morse-table: one row per file and per random set, its verdicts those of skin-info, and
+# the totals; usage errors exit 2 naming the option or the file.
+table="$(dirname "$0")/../../tools/morse-table"
+if "$table" --skin-info "$tool" --random-sets 2 "$dir/overlap.xyzr" "$dir/crossing.xyzr" >"$dir/table" 2>"$dir/err"; then
+  rows=$(grep -c '^| [a-z0-9-]*\.xyzr |' "$dir/table")
+  grep -q '^| overlap.xyzr |.*| yes |$' "$dir/table" && grep -q '^| crossing.xyzr |.*| no |$' "$dir/table" &&
+    grep -q '^random sets: [0-2] of 2 consistent' "$dir/table" && grep -q '^files: 1 of 2 consistent' "$dir/table" &&
+    [ "$rows" = 4 ] && ok || { bad "morse-table rows $rows or verdicts"; cat "$dir/table"; }
+else
+  bad "morse-table exit status"; cat "$dir/err"
+fi
+"$table" --skin-info "$tool" --random-sets x >/dev/null 2>"$dir/err"
+[ $? -eq 2 ] && grep -q -- '--random-sets' "$dir/err" && ok || bad "morse-table --random-sets x: exit 2 naming the option"
+"$table" --skin-info "$tool" "$dir/nope.xyzr" >/dev/null 2>"$dir/err"
+[ $? -eq 2 ] && grep -q 'nope.xyzr' "$dir/err" && ok || bad "morse-table on a missing file: exit 2 naming it"
+
 # Text mode.
 "$tool" "$dir/shell.xyzr" >"$dir/out" 2>"$dir/err"; got=$?
 missing=""
