@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
   const auto t2 = clock::now();
   // The Morse-Smale complex, in the local frame (its problems' points are in that frame).
   const bool traced = with_complex && sk.singular_points().empty() && cc.euler() == sk.euler();
-  if (traced && progress) std::cerr << kTool << ": Morse-Smale complex...\n";
+  if (traced && spheres.size() > 10000)
+    std::cerr << kTool << ": Morse-Smale complex of " << cc.saddle << " saddles...\n";
   const morse::MorseSmaleComplex msc =
       traced ? morse::morse_smale_complex(sk, direction) : morse::MorseSmaleComplex{};
   morse::MorseSmaleRegions regions;

@@ -116,11 +116,95 @@ Vec3 left_of(const skin::Skin& skin, const std::vector<Point3>& p, std::size_t k
   return unit(cross(skin.normal(p[k]), t));
 }
 
+// The recorded arcs' polylines in chunks of kChunk segments with their bounding boxes, in a
+// hash grid of cells of side g: each chunk in every cell its box meets, so that a query visits
+// the chunks of the cells its own box (grown by the radius) meets, each once.
+constexpr std::uint32_t kChunk = 16;
+struct Chunk {
+  std::uint32_t arc, first, end;  // segments [first, end) of the arc
+  Point3 lo, hi;
+};
+class ChunkIndex {
+ public:
+  void set_cell(double g) { g_ = g; }
+  void add(const std::vector<MorseSmaleArc>& arcs, std::uint32_t a) {
+    const MorseSmaleArc& arc = arcs[a];
+    if (!arc.failure.empty() || arc.extremum == kNoVertex || arc.points.size() < 2) return;
+    const auto segments = static_cast<std::uint32_t>(arc.points.size() - 1);
+    for (std::uint32_t f = 0; f < segments; f += kChunk) {
+      Chunk c{a, f, std::min(segments, f + kChunk), arc.points[f], arc.points[f]};
+      for (std::uint32_t i = f; i <= c.end; ++i) {
+        const Point3& p = arc.points[i];
+        c.lo = {std::min(c.lo.x, p.x), std::min(c.lo.y, p.y), std::min(c.lo.z, p.z)};
+        c.hi = {std::max(c.hi.x, p.x), std::max(c.hi.y, p.y), std::max(c.hi.z, p.z)};
+      }
+      const auto index = static_cast<std::uint32_t>(chunks_.size());
+      chunks_.push_back(c);
+      stamp_.push_back(0);
+      cells(c.lo, c.hi, 0, [&](std::uint64_t k) { grid_[k].push_back(index); });
+    }
+  }
+  template <class F>
+  void near(const Point3& lo, const Point3& hi, double r, F&& f) const {
+    ++epoch_;
+    cells(lo, hi, r, [&](std::uint64_t k) {
+      const auto it = grid_.find(k);
+      if (it == grid_.end()) return;
+      for (const std::uint32_t i : it->second) {
+        if (stamp_[i] == epoch_) continue;
+        stamp_[i] = epoch_;
+        const Chunk& c = chunks_[i];
+        if (hi.x < c.lo.x - r || lo.x > c.hi.x + r || hi.y < c.lo.y - r || lo.y > c.hi.y + r ||
+            hi.z < c.lo.z - r || lo.z > c.hi.z + r)
+          continue;
+        f(c);
+      }
+    });
+  }
+
+ private:
+  template <class F>
+  void cells(const Point3& lo, const Point3& hi, double r, F&& f) const {
+    auto at = [&](double v) { return static_cast<long long>(std::floor(v / g_)); };
+    for (long long i = at(lo.x - r); i <= at(hi.x + r); ++i)
+      for (long long j = at(lo.y - r); j <= at(hi.y + r); ++j)
+        for (long long k = at(lo.z - r); k <= at(hi.z + r); ++k)
+          f((static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u) ^
+            (static_cast<std::uint64_t>(k) * 83492791u));
+  }
+  double g_ = 1;
+  std::vector<Chunk> chunks_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
+  mutable std::vector<std::uint32_t> stamp_;
+  mutable std::uint32_t epoch_ = 0;
+};
+
 class Tracer {
  public:
   Tracer(const skin::Skin& skin, MorseSmaleComplex& m, const MorseSmaleOptions& o)
       : skin_(skin), m_(m), o_(o), d_(m.direction) {
     for (const CriticalPoint& v : m_.vertices) rho_.push_back(skin.local_length_scale_in(v.cell, v.point));
+    // The vertices in a uniform grid of cells four times their mean rho (every step asks for
+    // the nearest one, and every recorded point for the saddles near it; the critical points
+    // lie several rho apart, so smaller cells make the rings searched many: on 1aon 2x the mean
+    // took 22 s, 4x 19 s).
+    double sum = 0;
+    for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
+      sum += rho_[v];
+      if (m_.vertices[v].kind == CriticalKind::kSaddle) rho_saddle_max_ = std::max(rho_saddle_max_, rho_[v]);
+    }
+    cell_ = m_.vertices.empty() || !(sum > 0) ? 1.0 : 4 * sum / static_cast<double>(m_.vertices.size());
+    // (a chunk spans up to kChunk steps of 0.2 rho)
+    for (auto& c : chunks_) c.set_cell(4 * cell_);
+    for (auto& c : wchunks_) c.set_cell(4 * cell_);
+    for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
+      const auto c = cell_of(m_.vertices[v].point);
+      grid_[key(c)].push_back(v);
+      for (std::size_t k = 0; k < 3; ++k) {
+        lo_[k] = v == 0 ? c[k] : std::min(lo_[k], c[k]);
+        hi_[k] = v == 0 ? c[k] : std::max(hi_[k], c[k]);
+      }
+    }
   }
 
   MorseSmaleArc trace(std::uint32_t saddle, Vec3 start, ArcKind kind) {
@@ -270,35 +354,30 @@ class Tracer {
     double dist = std::numeric_limits<double>::infinity();
   };
 
-  // The nearest segment within `radius` of the step [x, y] among the recorded arcs of `kind`
-  // (chunks of kChunk segments with their bounding boxes), or no arc. The step, not y alone: a
-  // step may cross an arc at a small angle with both ends farther than `radius` from it.
-  static constexpr std::uint32_t kChunk = 16;
-  struct Chunk {
-    std::uint32_t arc, first, end;  // segments [first, end) of the arc
-    Point3 lo, hi;
-  };
+  // The nearest segment within `radius` of the step [x, y] among the recorded arcs of `kind`,
+  // or no arc. The step, not y alone: a step may cross an arc at a small angle with both ends
+  // farther than `radius` from it.
   Hit nearest_segment(const Point3& x, const Point3& y, ArcKind kind, double radius) const {
     return nearest_in(chunks_[kind == ArcKind::kAscending ? 0 : 1], m_.arcs, &past_saddles_, x,
                       y, radius);
   }
-  static Hit nearest_in(const std::vector<Chunk>& chunks, const std::vector<MorseSmaleArc>& arcs,
+  static Hit nearest_in(const ChunkIndex& chunks, const std::vector<MorseSmaleArc>& arcs,
                         const std::vector<std::uint32_t>* past, const Point3& x, const Point3& y,
                         double radius) {
     Hit best;
     const Point3 lo{std::min(x.x, y.x), std::min(x.y, y.y), std::min(x.z, y.z)};
     const Point3 hi{std::max(x.x, y.x), std::max(x.y, y.y), std::max(x.z, y.z)};
-    for (const Chunk& c : chunks) {
-      if (hi.x < c.lo.x - radius || lo.x > c.hi.x + radius || hi.y < c.lo.y - radius ||
-          lo.y > c.hi.y + radius || hi.z < c.lo.z - radius || lo.z > c.hi.z + radius)
-        continue;
+    chunks.near(lo, hi, radius, [&](const Chunk& c) {
       const auto& pts = arcs[c.arc].points;
       const std::uint32_t after = past ? (*past)[c.arc] : 0;
       for (std::uint32_t i = std::max(c.first, after); i < c.end; ++i) {
         const double d = segment_distance(x, y, pts[i], pts[i + 1]);
-        if (d <= radius && d < best.dist) best = {c.arc, i, d};
+        // (ties to the lower arc and segment, whatever order the cells give)
+        if (d <= radius && (d < best.dist || (d == best.dist && std::pair(c.arc, i) <
+                                                                std::pair(best.arc, best.segment))))
+          best = {c.arc, i, d};
       }
-    }
+    });
     return best;
   }
 
@@ -308,7 +387,8 @@ class Tracer {
   // integral lines into one extremum allows: the two were apart after all).
   void witnesses(const MorseSmaleComplex& w) {
     w_ = &w;
-    for (std::uint32_t a = 0; a < w.arcs.size(); ++a) add_chunks(w.arcs, a, wchunks_);
+    for (std::uint32_t a = 0; a < w.arcs.size(); ++a)
+      wchunks_[w.arcs[a].kind == ArcKind::kAscending ? 0 : 1].add(w.arcs, a);
   }
 
   // Makes arc a (traced, in m.arcs) one that later arcs may join: past its last point within
@@ -319,35 +399,22 @@ class Tracer {
     const MorseSmaleArc& arc = m_.arcs[a];
     if (!arc.failure.empty() || arc.extremum == kNoVertex || arc.points.size() < 2) return;
     std::uint32_t after = 0;
+    const auto rings = static_cast<long long>(std::ceil(kJoinClearance * rho_saddle_max_ / cell_));
     for (std::uint32_t i = 0; i < arc.points.size(); ++i) {
-      for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
-        if (m_.vertices[v].kind != CriticalKind::kSaddle) continue;
-        const double clear = v == arc.saddle ? kJoinClearance : kPassClearance;
-        if (norm(arc.points[i] - m_.vertices[v].point) <= clear * rho_[v]) after = i + 1;
+      const auto c = cell_of(arc.points[i]);
+      for (long long r = 0; r <= rings; ++r) {
+        for_ring(c, r, [&](std::uint32_t v) {
+          if (m_.vertices[v].kind != CriticalKind::kSaddle) return;
+          const double clear = v == arc.saddle ? kJoinClearance : kPassClearance;
+          if (norm(arc.points[i] - m_.vertices[v].point) <= clear * rho_[v]) after = i + 1;
+        });
       }
     }
     past_saddles_[a] = after;
-    add_chunks(m_.arcs, a, chunks_);
+    chunks_[arc.kind == ArcKind::kAscending ? 0 : 1].add(m_.arcs, a);
   }
 
  private:
-  static void add_chunks(const std::vector<MorseSmaleArc>& arcs, std::uint32_t a,
-                         std::array<std::vector<Chunk>, 2>& chunks) {
-    const MorseSmaleArc& arc = arcs[a];
-    if (!arc.failure.empty() || arc.extremum == kNoVertex || arc.points.size() < 2) return;
-    auto& list = chunks[arc.kind == ArcKind::kAscending ? 0 : 1];
-    const auto segments = static_cast<std::uint32_t>(arc.points.size() - 1);
-    for (std::uint32_t f = 0; f < segments; f += kChunk) {
-      Chunk c{a, f, std::min(segments, f + kChunk), arc.points[f], arc.points[f]};
-      for (std::uint32_t i = f; i <= c.end; ++i) {
-        const Point3& p = arc.points[i];
-        c.lo = {std::min(c.lo.x, p.x), std::min(c.lo.y, p.y), std::min(c.lo.z, p.z)};
-        c.hi = {std::max(c.hi.x, p.x), std::max(c.hi.y, p.y), std::max(c.hi.z, p.z)};
-      }
-      list.push_back(c);
-    }
-  }
-
   // Arc `arc`, whose own points end at x (its next step came within the join distance of
   // hit's segment), joins that arc on x's side, from the point after the segment nearest x.
   // Its tail is made once every arc is traced (attach_tails), from the order of the joins.
@@ -371,14 +438,46 @@ class Tracer {
 
   // The nearest vertex other than `skip` (every vertex: the arcs are short in number of
   // vertices times steps for the inputs this serves; a grid would do for more).
+  // The rings of grid cells around x's cell, nearest first, until a ring lies farther than
+  // the best vertex found (or past the grid).
   Near nearest(const Point3& x, std::uint32_t skip) const {
     Near best;
-    for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
-      if (v == skip) continue;
-      const double dist = norm(m_.vertices[v].point - x);
-      if (dist < best.dist) best = {v, dist};
+    if (m_.vertices.empty()) return best;
+    const auto c = cell_of(x);
+    long long reach = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      reach = std::max({reach, std::abs(c[k] - lo_[k]), std::abs(c[k] - hi_[k])});
+    for (long long r = 0; r <= reach; ++r) {
+      if (best.v != kNoVertex && best.dist <= static_cast<double>(r - 1) * cell_) break;
+      for_ring(c, r, [&](std::uint32_t v) {
+        if (v == skip) return;
+        const double dist = norm(m_.vertices[v].point - x);
+        if (dist < best.dist || (dist == best.dist && v < best.v)) best = {v, dist};
+      });
     }
     return best;
+  }
+  // Calls f on every vertex in the cells at Chebyshev distance r from cell c.
+  template <class F>
+  void for_ring(const std::array<long long, 3>& c, long long r, F&& f) const {
+    for (long long i = -r; i <= r; ++i)
+      for (long long j = -r; j <= r; ++j)
+        for (long long k = -r; k <= r; ++k) {
+          if (std::max({std::abs(i), std::abs(j), std::abs(k)}) != r) continue;
+          const auto it = grid_.find(key({c[0] + i, c[1] + j, c[2] + k}));
+          if (it == grid_.end()) continue;
+          for (const std::uint32_t v : it->second) f(v);
+        }
+  }
+  std::array<long long, 3> cell_of(const Point3& p) const {
+    return {static_cast<long long>(std::floor(p.x / cell_)),
+            static_cast<long long>(std::floor(p.y / cell_)),
+            static_cast<long long>(std::floor(p.z / cell_))};
+  }
+  static std::uint64_t key(const std::array<long long, 3>& c) {
+    return (static_cast<std::uint64_t>(c[0]) * 73856093u) ^
+           (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
+           (static_cast<std::uint64_t>(c[2]) * 83492791u);
   }
 
   // The unit gradient of sigma h on the surface: the projection of d onto the tangent plane,
@@ -406,10 +505,14 @@ class Tracer {
   Vec3 d_;
   double sigma_ = 1;
   std::vector<double> rho_;
-  std::array<std::vector<Chunk>, 2> chunks_;  // recorded arcs: ascending, descending
+  double cell_ = 1;                           // the vertex grid's cell size
+  double rho_saddle_max_ = 0;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
+  std::array<long long, 3> lo_{}, hi_{};      // the grid's extent in cells
+  std::array<ChunkIndex, 2> chunks_;          // recorded arcs: ascending, descending
   std::vector<std::uint32_t> past_saddles_;   // per arc: the first segment open to joins
   const MorseSmaleComplex* w_ = nullptr;      // witnesses (see witnesses())
-  std::array<std::vector<Chunk>, 2> wchunks_;
+  std::array<ChunkIndex, 2> wchunks_;
 };
 
 // How far a joined arc's last own point is from the segment of the arc it joined before the
