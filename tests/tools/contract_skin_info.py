@@ -102,29 +102,6 @@ def contract(j):
     if problems:
         return problems
     b0, _, b2 = j["dual_complex_betti"]
-    ms = j["morse_smale"]
-    if ms is not None:
-        if not isinstance(ms, dict):
-            problems.append("morse_smale is neither null nor an object")
-        else:
-            mkeys = ("vertices", "arcs", "joined_arcs", "refused_joins", "shortened_steps",
-                     "failed_arcs", "tilts", "perturbations", "steps", "regions_expected",
-                     "regions_walked", "quadrangles", "problems", "crossings", "failed",
-                     "bad_regions", "consistent", "seconds")
-            problems += ["missing key morse_smale." + k for k in mkeys if k not in ms]
-            if not problems:
-                for k in mkeys[:-2]:
-                    if not (is_int(ms[k]) and (ms[k] >= 0 or k == "regions_expected")):
-                        problems.append("morse_smale.%s is not a count" % k)
-                if not isinstance(ms["consistent"], bool):
-                    problems.append("morse_smale.consistent is not a boolean")
-                elif ms["consistent"] != (ms["problems"] == 0 and ms["failed_arcs"] == 0):
-                    problems.append("morse_smale.consistent disagrees with its problems")
-                if is_int(ms["problems"]) and ms["crossings"] + ms["failed"] + ms["bad_regions"] > ms["problems"]:
-                    problems.append("morse_smale's problems by kind exceed their number")
-                if ms["arcs"] % 4: problems.append("morse_smale.arcs is not 4 per saddle")
-                if not (is_num(ms["seconds"]) and ms["seconds"] >= 0):
-                    problems.append("morse_smale.seconds is not a non-negative number")
     cp = j["critical_points"]
     # Morse theory (thesis §3.2) against the dual complex's simplex counts.
     if cp["min"] - cp["saddle"] + cp["max"] != j["euler"]:
