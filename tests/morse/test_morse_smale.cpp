@@ -74,9 +74,9 @@ std::vector<WeightedPoint> random_spheres(test::Rng& rng) {
   return sp;
 }
 
-bool any_of_text(const std::vector<std::string>& v, const std::string& what) {
-  for (const auto& x : v)
-    if (x.find(what) != std::string::npos) return true;
+bool any_contains(const std::vector<std::string>& v, const std::string& what) {
+  for (const auto& s : v)
+    if (s.find(what) != std::string::npos) return true;
   return false;
 }
 
@@ -249,7 +249,7 @@ TEST(MorseSmale, JoinedArcsKeepConvergingArcsApart) {
   const auto plain = morse::morse_smale_complex(sk, d, alone);
   EXPECT_EQ(plain.joined_arcs, 0u);
   const auto crossing = morse::check_morse_smale(sk, plain);
-  EXPECT_TRUE(any_of_text(crossing, " cross near ")) << joined(crossing);
+  EXPECT_TRUE(any_contains(crossing, " cross near ")) << joined(crossing);
 
   const auto m = expect_consistent(sk, d);
   EXPECT_GT(m.joined_arcs, 0u);
@@ -305,11 +305,6 @@ morse::MorseSmaleComplex two_sphere_complex(const Skin& sk) {
   return m;
 }
 
-bool any_contains(const std::vector<std::string>& v, const std::string& what) {
-  for (const auto& s : v)
-    if (s.find(what) != std::string::npos) return true;
-  return false;
-}
 
 const std::vector<WeightedPoint> kTwo{WeightedPoint::from_radius({0, 0, 0}, 1),
                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
