@@ -125,12 +125,6 @@ int main(int argc, char** argv) {
   morse::MorseSmaleRegions regions;
   const std::vector<std::string> problems =
       traced ? morse::check_morse_smale(sk, msc, &regions) : std::vector<std::string>{};
-  std::size_t crossings = 0, failed = 0, bad_regions = 0;
-  for (const std::string& p : problems) {
-    if (p.find(" cross near ") != std::string::npos) ++crossings;
-    else if (p.find(" failed: ") != std::string::npos) ++failed;
-    else if (p.find("region") != std::string::npos) ++bad_regions;
-  }
   const bool complex_consistent = traced && msc.ok && problems.empty();
   const auto t3 = clock::now();
 
@@ -189,9 +183,9 @@ int main(int argc, char** argv) {
           .number("regions_walked", regions.walked)
           .number("quadrangles", regions.quadrangles)
           .number("problems", problems.size())
-          .number("crossings", crossings)
-          .number("failed", failed)
-          .number("bad_regions", bad_regions)
+          .number("crossings", regions.crossings)
+          .number("failed", regions.failed_arcs)
+          .number("bad_regions", regions.region_problems)
           .boolean("consistent", complex_consistent)
           .number("seconds", secs(t2, t3));
     }

@@ -835,6 +835,7 @@ MorseSmaleComplex morse_smale_complex(const skin::Skin& skin, Vec3 direction,
 std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSmaleComplex& m,
                                            MorseSmaleRegions* regions) {
   std::vector<std::string> out;
+  MorseSmaleRegions tally;
   const std::size_t V = m.vertices.size();
   // The arcs' ends.
   std::vector<std::array<int, 2>> at_saddle(V, {0, 0});  // ascending, descending
@@ -849,6 +850,7 @@ std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSm
     ++at_saddle[arc.saddle][up ? 0 : 1];
     if (!arc.failure.empty()) {
       out.push_back(arc_text(m, a) + " failed: " + arc.failure + ".");
+      ++tally.failed_arcs;
       continue;
     }
     const CriticalKind want = up ? CriticalKind::kMax : CriticalKind::kMin;
@@ -872,7 +874,9 @@ std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSm
                     " ascending and " + std::to_string(at_saddle[v][1]) +
                     " descending arcs, not 2 and 2.");
   }
+  const std::size_t before_crossings = out.size();
   check_crossings(skin, m, out);
+  tally.crossings = out.size() - before_crossings;
 
   // The rotation system: at each vertex the arcs by the angle at which they leave it. Dart 2a
   // runs from arc a's saddle to its extremum, 2a + 1 back.
@@ -937,6 +941,7 @@ std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSm
                   ", starting at " + arc_text(m, face[0] / 2) + ") is no quadrangle min-saddle-max-saddle";
     }
   }
+  const std::size_t before_regions = out.size();
   if (bad_faces > 0)
     out.push_back(first_bad + (bad_faces > 1 ? " (" + std::to_string(bad_faces) + " such regions)." : "."));
 
@@ -981,7 +986,11 @@ std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSm
     out.push_back("the complex has " + std::to_string(graph_components) +
                   " connected parts with arcs and " + std::to_string(pairs) +
                   " saddle-free ones, the skin " + std::to_string(skin_components) + " components.");
-  if (regions) *regions = {expected, walked + pairs, quads + pairs};
+  tally.expected = expected;
+  tally.walked = walked + pairs;
+  tally.quadrangles = quads + pairs;
+  tally.region_problems = out.size() - before_regions;
+  if (regions) *regions = tally;
   return out;
 }
 

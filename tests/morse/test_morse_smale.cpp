@@ -323,9 +323,13 @@ TEST(MorseSmaleChecks, DroppedArc) {
   const Skin sk(kTwo, {0.5});
   auto m = two_sphere_complex(sk);
   m.arcs.erase(m.arcs.begin() + 3);
-  const auto p = morse::check_morse_smale(sk, m);
+  morse::MorseSmaleRegions r;
+  const auto p = morse::check_morse_smale(sk, m, &r);
   EXPECT_TRUE(any_contains(p, "not 2 and 2")) << joined(p);
   EXPECT_TRUE(any_contains(p, "no quadrangle")) << joined(p);
+  EXPECT_GE(r.region_problems, 1u);
+  EXPECT_EQ(r.crossings, 0u);
+  EXPECT_EQ(r.failed_arcs, 0u);
 }
 
 TEST(MorseSmaleChecks, CrossingArcs) {
@@ -347,9 +351,12 @@ TEST(MorseSmaleChecks, CrossingArcs) {
   const Point3 p = sk.project(c + 0.5 * side, n)->point;
   const Point3 q = sk.project(c - 0.5 * side, n)->point;
   a.insert(a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2), {p, q});
-  const auto problems = morse::check_morse_smale(sk, m);
+  morse::MorseSmaleRegions r;
+  const auto problems = morse::check_morse_smale(sk, m, &r);
   EXPECT_TRUE(any_contains(problems, "arc 0 (ascending from saddle")) << joined(problems);
   EXPECT_TRUE(any_contains(problems, "cross")) << joined(problems);
+  EXPECT_GE(r.crossings, 1u);
+  EXPECT_LE(r.crossings, problems.size());
 }
 
 TEST(MorseSmaleChecks, ArcsOutOfOrderAtASaddle) {

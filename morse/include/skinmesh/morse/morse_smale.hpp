@@ -128,11 +128,15 @@ MorseSmaleComplex morse_smale_complex(const skin::Skin& skin, Vec3 direction = {
 
 // The number of regions the complex should have, F = sum over the components with a saddle of
 // chi_c - V_c + E_c, plus one per saddle-free component; and the number found by walking the
-// faces of the rotation system. Filled by check_morse_smale.
+// faces of the rotation system. Filled by check_morse_smale, with how many of its sentences are
+// of each kind.
 struct MorseSmaleRegions {
   long long expected = 0;
   long long walked = 0;
   long long quadrangles = 0;  // walked regions min-saddle-max-saddle
+  std::size_t failed_arcs = 0;      // sentences on arcs that failed
+  std::size_t crossings = 0;        // on pairs of arcs that cross
+  std::size_t region_problems = 0;  // on the regions, their count and the components
 };
 
 // Sentences for what is wrong (empty: consistent):
