@@ -90,6 +90,7 @@ target_compile_definitions(test_skin PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOUR
 skinmesh_add_test_suite(test_morse
   morse/test_critical_points.cpp
   morse/test_morse_smale.cpp
+  morse/test_simplify.cpp
   support/test_surface_count.cpp)
 target_link_libraries(test_morse PRIVATE skinmesh::morse skinmesh::skin skinmesh::mesh)
 target_compile_definitions(test_morse PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

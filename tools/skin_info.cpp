@@ -14,6 +14,7 @@
 #include "skinmesh/base/huge_heap.hpp"
 #include "skinmesh/morse/critical_points.hpp"
 #include "skinmesh/morse/morse_smale.hpp"
+#include "skinmesh/morse/simplify.hpp"
 #include "skinmesh/skin/local_frame.hpp"
 #include "skinmesh/skin/skin.hpp"
 #include "sphere_input.hpp"
@@ -127,6 +128,10 @@ int main(int argc, char** argv) {
       traced ? morse::check_morse_smale(sk, msc, &regions) : std::vector<std::string>{};
   const bool complex_consistent = traced && msc.ok && problems.empty();
   const auto t3 = clock::now();
+  // The contraction of noisy pairs (thesis §3.3, simplify.hpp), on a consistent complex only.
+  const morse::SimplifiedComplex simple =
+      complex_consistent ? morse::simplify_morse_smale(sk, msc) : morse::SimplifiedComplex{};
+  const auto t4 = clock::now();
 
   const auto cells = sk.mixed_cells();
   const auto& topo = sk.dual_topology();
@@ -188,6 +193,21 @@ int main(int argc, char** argv) {
           .number("bad_regions", regions.region_problems)
           .boolean("consistent", complex_consistent)
           .number("seconds", secs(t2, t3));
+      cli::JsonObject si;
+      if (complex_consistent) {
+        si.number("min", simple.after.min)
+            .number("saddle", simple.after.saddle)
+            .number("max", simple.after.max)
+            .number("contracted_min", simple.contracted_min)
+            .number("contracted_max", simple.contracted_max)
+            .number("meeting_before", simple.meeting_before)
+            .number("meeting_after", simple.meeting_after)
+            .number("refused", simple.refused)
+            .number("shrunk", simple.shrunk)
+            .boolean("consistent", simple.ok)
+            .number("seconds", secs(t3, t4));
+      }
+      ms.add("simplified", complex_consistent ? si.text() : "null");
     }
     const skin::SkinStats st = sk.stats();
     o.number("spheres", spheres.size())
@@ -215,7 +235,7 @@ int main(int argc, char** argv) {
         .number("seconds_mixed_complex", sk.build_times().mixed_complex)
         .number("seconds_components", sk.build_times().components)
         .number("seconds_critical", secs(t1, t2))
-        .number("seconds", secs(t0, t3));
+        .number("seconds", secs(t0, t4));
     std::cout << o.text() << "\n";
   } else {
     std::cout << "spheres          " << spheres.size() << " (" << sk.redundant()
@@ -250,10 +270,19 @@ int main(int argc, char** argv) {
                 << (complex_consistent ? std::string("consistent")
                                        : std::to_string(problems.size()) + " problems")
                 << "\n";
+      if (complex_consistent)
+        std::cout << "simplified       " << simple.after.min << " min, " << simple.after.saddle
+                  << " saddle, " << simple.after.max << " max after "
+                  << simple.contracted_min + simple.contracted_max
+                  << " contractions of noisy pairs (protecting spheres meeting: "
+                  << simple.meeting_before << " before, " << simple.meeting_after << " after; "
+                  << simple.shrunk << " radii shrunk), "
+                  << (simple.ok ? std::string("consistent") : simple.status) << "\n";
     }
-    std::cout << "seconds          " << secs(t0, t3) << " (build " << secs(t0, t1)
+    std::cout << "seconds          " << secs(t0, t4) << " (build " << secs(t0, t1)
               << ", critical points " << secs(t1, t2);
     if (traced) std::cout << ", Morse-Smale complex " << secs(t2, t3);
+    if (complex_consistent) std::cout << ", simplification " << secs(t3, t4);
     std::cout << ")\n";
   }
   if (singular) {
@@ -274,6 +303,11 @@ int main(int argc, char** argv) {
                                " Points are in the local frame.)"
                          : std::string("not traced: the critical points are inconsistent)"))
               << "\n";
+    return 1;
+  }
+  if (complex_consistent && !simple.ok) {
+    std::cerr << kTool << ": the simplified Morse-Smale complex is not consistent: "
+              << simple.status << "\n";
     return 1;
   }
   if (sk.components().size() != expected_components) {

@@ -832,6 +832,159 @@ MorseSmaleComplex morse_smale_complex(const skin::Skin& skin, Vec3 direction,
   return m;
 }
 
+std::vector<std::vector<std::uint32_t>> rotation_system(const skin::Skin& skin,
+                                                     const MorseSmaleComplex& m,
+                                                     const std::vector<char>& use) {
+  std::vector<std::vector<std::pair<double, std::uint32_t>>> around(m.vertices.size());
+  for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
+    if (a < use.size() ? !use[a] : !m.arcs[a].failure.empty()) continue;
+    around[m.arcs[a].saddle].push_back({leaving_angle(skin, m, a, m.arcs[a].saddle), 2 * a});
+    around[m.arcs[a].extremum].push_back({leaving_angle(skin, m, a, m.arcs[a].extremum), 2 * a + 1});
+  }
+  std::vector<std::vector<std::uint32_t>> out(m.vertices.size());
+  for (std::size_t v = 0; v < around.size(); ++v) {
+    std::sort(around[v].begin(), around[v].end());
+    for (const auto& [angle, dart] : around[v]) out[v].push_back(dart);
+  }
+  return out;
+}
+
+std::vector<std::string> check_regions(long long chi, std::size_t skin_components,
+                                       const std::vector<CriticalKind>& kinds,
+                                       const std::vector<char>& alive,
+                                       const std::vector<ArcEnds>& arcs,
+                                       const std::vector<std::vector<std::uint32_t>>& around,
+                                       MorseSmaleRegions& tally) {
+  std::vector<std::string> out;
+  const std::size_t V = kinds.size();
+  auto is_alive = [&](std::size_t v) { return alive.empty() || alive[v] != 0; };
+  auto present = [&](std::size_t a) { return arcs[a].saddle != kNoVertex; };
+  auto arc_words = [&](std::size_t a) {
+    return std::string("arc ") + std::to_string(a) + " (" + to_string(arcs[a].kind) +
+           " from saddle " + std::to_string(arcs[a].saddle) + ")";
+  };
+  const std::size_t darts = 2 * arcs.size();
+  std::vector<std::uint32_t> next_ccw(darts, kNoVertex);  // at the dart's tail
+  auto tail = [&](std::uint32_t dart) {
+    const ArcEnds& a = arcs[dart / 2];
+    return dart % 2 ? a.extremum : a.saddle;
+  };
+  for (std::uint32_t v = 0; v < V; ++v) {
+    const auto& r = around[v];
+    bool own = is_alive(v) || r.empty();
+    for (const std::uint32_t d : r) own = own && d < darts && present(d / 2) && tail(d) == v;
+    if (!own) {
+      out.push_back("the rotation at vertex " + std::to_string(v) +
+                    " lists a dart that does not leave it (or the vertex is gone).");
+      continue;
+    }
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (next_ccw[r[i]] != kNoVertex) out.push_back("a dart is listed twice in the rotations.");
+      next_ccw[r[i]] = r[(i + 1) % r.size()];
+    }
+    if (kinds[v] == CriticalKind::kSaddle && r.size() == 4) {
+      bool alternate = true;
+      for (std::size_t i = 0; i < 4; ++i)
+        alternate = alternate && arcs[r[i] / 2].kind != arcs[r[(i + 1) % 4] / 2].kind;
+      if (!alternate)
+        out.push_back("the arcs around saddle " + std::to_string(v) +
+                      " do not alternate ascending/descending in the tangent plane.");
+    }
+  }
+  for (std::uint32_t e = 0; e < darts; ++e) {
+    if (present(e / 2) && next_ccw[e] == kNoVertex) {
+      out.push_back(arc_words(e / 2) + " is missing from the rotation at one of its ends.");
+      return out;
+    }
+  }
+  // Faces: after dart u -> v, the dart leaving v next clockwise after v -> u, i.e. the face on
+  // the left of each dart (angles counter-clockwise seen from outside).
+  std::vector<std::uint32_t> prev_ccw(darts, kNoVertex);
+  for (std::uint32_t e = 0; e < darts; ++e)
+    if (next_ccw[e] != kNoVertex) prev_ccw[next_ccw[e]] = e;
+  std::vector<char> used(darts, 0);
+  long long walked = 0, quads = 0;
+  std::size_t bad_faces = 0;
+  std::string first_bad;
+  for (std::uint32_t e0 = 0; e0 < darts; ++e0) {
+    if (!present(e0 / 2) || used[e0]) continue;
+    std::vector<std::uint32_t> face;
+    for (std::uint32_t e = e0; !used[e]; e = prev_ccw[e ^ 1u]) {
+      used[e] = 1;
+      face.push_back(e);
+    }
+    ++walked;
+    bool quad = face.size() == 4;
+    if (quad) {
+      // tails in order; saddles alternate with extrema, so one min and one max among them
+      std::array<CriticalKind, 4> k{};
+      for (std::size_t i = 0; i < 4; ++i) k[i] = kinds[tail(face[i])];
+      const int o = k[0] == CriticalKind::kSaddle ? 1 : 0;
+      quad = k[static_cast<std::size_t>(1 - o)] == CriticalKind::kSaddle &&
+             k[static_cast<std::size_t>(3 - o)] == CriticalKind::kSaddle &&
+             k[static_cast<std::size_t>(o)] != k[static_cast<std::size_t>(o + 2)];
+    }
+    if (quad) {
+      ++quads;
+    } else if (bad_faces++ == 0) {
+      std::string words;
+      for (const std::uint32_t e : face)
+        words += std::string(words.empty() ? "" : "-") + to_string(kinds[tail(e)]);
+      first_bad = "a region bounded by " + std::to_string(face.size()) + " arc sides (" + words +
+                  ", starting at " + arc_words(face[0] / 2) +
+                  ") is no quadrangle min-saddle-max-saddle";
+    }
+  }
+  if (bad_faces > 0)
+    out.push_back(first_bad + (bad_faces > 1 ? " (" + std::to_string(bad_faces) + " such regions)." : "."));
+
+  // Components: those of the graph of vertices and arcs, and the saddle-free ones (an isolated
+  // minimum and maximum each). V - E + F = chi summed over the components.
+  std::vector<std::uint32_t> comp(V);
+  std::iota(comp.begin(), comp.end(), 0u);
+  auto find = [&](std::uint32_t x) {
+    while (comp[x] != x) x = comp[x] = comp[comp[x]];
+    return x;
+  };
+  long long E = 0, live = 0;
+  std::vector<char> touched(V, 0);
+  for (std::size_t a = 0; a < arcs.size(); ++a) {
+    if (!present(a)) continue;
+    ++E;
+    touched[arcs[a].saddle] = touched[arcs[a].extremum] = 1;
+    comp[find(arcs[a].saddle)] = find(arcs[a].extremum);
+  }
+  long long iso_min = 0, iso_max = 0, iso_saddle = 0, graph_components = 0;
+  for (std::uint32_t v = 0; v < V; ++v) {
+    if (!is_alive(v)) continue;
+    ++live;
+    if (!touched[v]) {
+      const CriticalKind k = kinds[v];
+      (k == CriticalKind::kMin ? iso_min : k == CriticalKind::kMax ? iso_max : iso_saddle) += 1;
+    } else if (find(v) == v) {
+      ++graph_components;
+    }
+  }
+  const long long pairs = std::min(iso_min, iso_max);
+  if (iso_min != iso_max || iso_saddle > 0)
+    out.push_back("the vertices without arcs (" + std::to_string(iso_min) + " min, " +
+                  std::to_string(iso_saddle) + " saddle, " + std::to_string(iso_max) +
+                  " max) do not pair into saddle-free components of one min and one max.");
+  const long long expected = chi - live + E + pairs;
+  if (walked + pairs != expected)
+    out.push_back("V - E + F = " + std::to_string(live) + " - " + std::to_string(E) + " + " +
+                  std::to_string(walked + pairs) + " (regions walked, saddle-free components " +
+                  "counted once) differs from chi = " + std::to_string(chi) + ".");
+  if (graph_components + pairs != static_cast<long long>(skin_components))
+    out.push_back("the complex has " + std::to_string(graph_components) +
+                  " connected parts with arcs and " + std::to_string(pairs) +
+                  " saddle-free ones, the skin " + std::to_string(skin_components) + " components.");
+  tally.expected = expected;
+  tally.walked = walked + pairs;
+  tally.quadrangles = quads + pairs;
+  return out;
+}
+
 std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSmaleComplex& m,
                                            MorseSmaleRegions* regions) {
   std::vector<std::string> out;
@@ -878,117 +1031,17 @@ std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSm
   check_crossings(skin, m, out);
   tally.crossings = out.size() - before_crossings;
 
-  // The rotation system: at each vertex the arcs by the angle at which they leave it. Dart 2a
-  // runs from arc a's saddle to its extremum, 2a + 1 back.
-  std::vector<std::vector<std::pair<double, std::uint32_t>>> around(V);
-  for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
-    if (!good[a]) continue;
-    around[m.arcs[a].saddle].push_back({leaving_angle(skin, m, a, m.arcs[a].saddle), 2 * a});
-    around[m.arcs[a].extremum].push_back({leaving_angle(skin, m, a, m.arcs[a].extremum), 2 * a + 1});
-  }
-  const std::size_t darts = 2 * m.arcs.size();
-  std::vector<std::uint32_t> next_ccw(darts, kNoVertex);  // at the dart's tail
-  for (std::uint32_t v = 0; v < V; ++v) {
-    auto& r = around[v];
-    std::sort(r.begin(), r.end());
-    for (std::size_t i = 0; i < r.size(); ++i) next_ccw[r[i].second] = r[(i + 1) % r.size()].second;
-    if (m.vertices[v].kind == CriticalKind::kSaddle && r.size() == 4) {
-      bool alternate = true;
-      for (std::size_t i = 0; i < 4; ++i)
-        alternate = alternate && m.arcs[r[i].second / 2].kind != m.arcs[r[(i + 1) % 4].second / 2].kind;
-      if (!alternate)
-        out.push_back("the arcs around saddle " + std::to_string(v) +
-                      " do not alternate ascending/descending in the tangent plane.");
-    }
-  }
-  auto head = [&](std::uint32_t dart) {
-    const MorseSmaleArc& a = m.arcs[dart / 2];
-    return dart % 2 ? a.saddle : a.extremum;
-  };
-  // Faces: after dart u -> v, the dart leaving v next clockwise after v -> u, i.e. the face on
-  // the left of each dart (angles counter-clockwise seen from outside).
-  std::vector<std::uint32_t> prev_ccw(darts, kNoVertex);
-  for (std::uint32_t e = 0; e < darts; ++e)
-    if (next_ccw[e] != kNoVertex) prev_ccw[next_ccw[e]] = e;
-  std::vector<char> used(darts, 0);
-  long long walked = 0, quads = 0;
-  std::size_t bad_faces = 0;
-  std::string first_bad;
-  for (std::uint32_t e0 = 0; e0 < darts; ++e0) {
-    if (!good[e0 / 2] || used[e0]) continue;
-    std::vector<std::uint32_t> face;
-    for (std::uint32_t e = e0; !used[e]; e = prev_ccw[e ^ 1u]) {
-      used[e] = 1;
-      face.push_back(e);
-    }
-    ++walked;
-    bool quad = face.size() == 4;
-    if (quad) {
-      // tails in order; saddles alternate with extrema, so one min and one max among them
-      std::array<CriticalKind, 4> k{};
-      for (std::size_t i = 0; i < 4; ++i) k[i] = m.vertices[head(face[i] ^ 1u)].kind;
-      const int o = k[0] == CriticalKind::kSaddle ? 1 : 0;
-      quad = k[static_cast<std::size_t>(1 - o)] == CriticalKind::kSaddle &&
-             k[static_cast<std::size_t>(3 - o)] == CriticalKind::kSaddle &&
-             k[static_cast<std::size_t>(o)] != k[static_cast<std::size_t>(o + 2)];
-    }
-    if (quad) {
-      ++quads;
-    } else if (bad_faces++ == 0) {
-      std::string kinds;
-      for (const std::uint32_t e : face) kinds += std::string(kinds.empty() ? "" : "-") + to_string(m.vertices[head(e ^ 1u)].kind);
-      first_bad = "a region bounded by " + std::to_string(face.size()) + " arc sides (" + kinds +
-                  ", starting at " + arc_text(m, face[0] / 2) + ") is no quadrangle min-saddle-max-saddle";
-    }
-  }
+  // The rotation system: at each vertex the arcs by the angle at which they leave it.
+  std::vector<ArcEnds> ends(m.arcs.size());
+  for (std::size_t a = 0; a < m.arcs.size(); ++a)
+    if (good[a]) ends[a] = {m.arcs[a].saddle, m.arcs[a].extremum, m.arcs[a].kind};
+  std::vector<CriticalKind> kinds(V);
+  for (std::uint32_t v = 0; v < V; ++v) kinds[v] = m.vertices[v].kind;
+  const std::vector<std::vector<std::uint32_t>> around = rotation_system(skin, m, good);
   const std::size_t before_regions = out.size();
-  if (bad_faces > 0)
-    out.push_back(first_bad + (bad_faces > 1 ? " (" + std::to_string(bad_faces) + " such regions)." : "."));
-
-  // Components: those of the graph of vertices and good arcs, and the saddle-free ones (an
-  // isolated minimum and maximum each). V - E + F = chi summed over the components.
-  std::vector<std::uint32_t> comp(V);
-  std::iota(comp.begin(), comp.end(), 0u);
-  auto find = [&](std::uint32_t x) {
-    while (comp[x] != x) x = comp[x] = comp[comp[x]];
-    return x;
-  };
-  long long E = 0;
-  std::vector<char> touched(V, 0);
-  for (std::size_t a = 0; a < m.arcs.size(); ++a) {
-    if (!good[a]) continue;
-    ++E;
-    touched[m.arcs[a].saddle] = touched[m.arcs[a].extremum] = 1;
-    comp[find(m.arcs[a].saddle)] = find(m.arcs[a].extremum);
-  }
-  long long iso_min = 0, iso_max = 0, iso_saddle = 0, graph_components = 0;
-  for (std::uint32_t v = 0; v < V; ++v) {
-    if (!touched[v]) {
-      const CriticalKind k = m.vertices[v].kind;
-      (k == CriticalKind::kMin ? iso_min : k == CriticalKind::kMax ? iso_max : iso_saddle) += 1;
-    } else if (find(v) == v) {
-      ++graph_components;
-    }
-  }
-  const long long pairs = std::min(iso_min, iso_max);
-  if (iso_min != iso_max || iso_saddle > 0)
-    out.push_back("the vertices without arcs (" + std::to_string(iso_min) + " min, " +
-                  std::to_string(iso_saddle) + " saddle, " + std::to_string(iso_max) +
-                  " max) do not pair into saddle-free components of one min and one max.");
-  const long long chi = skin.euler();
-  const long long expected = chi - static_cast<long long>(V) + E + pairs;
-  if (walked + pairs != expected)
-    out.push_back("V - E + F = " + std::to_string(V) + " - " + std::to_string(E) + " + " +
-                  std::to_string(walked + pairs) + " (regions walked, saddle-free components " +
-                  "counted once) differs from chi = " + std::to_string(chi) + ".");
-  const long long skin_components = static_cast<long long>(skin.components().size());
-  if (graph_components + pairs != skin_components)
-    out.push_back("the complex has " + std::to_string(graph_components) +
-                  " connected parts with arcs and " + std::to_string(pairs) +
-                  " saddle-free ones, the skin " + std::to_string(skin_components) + " components.");
-  tally.expected = expected;
-  tally.walked = walked + pairs;
-  tally.quadrangles = quads + pairs;
+  for (std::string& sentence :
+       check_regions(skin.euler(), skin.components().size(), kinds, {}, ends, around, tally))
+    out.push_back(std::move(sentence));
   tally.region_problems = out.size() - before_regions;
   if (regions) *regions = tally;
   return out;

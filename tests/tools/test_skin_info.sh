@@ -177,7 +177,7 @@ fi
 # direction; pept. Without the option the key is null.
 ms="j['morse_smale']"
 msc() {  # the complex's identities against the critical points
-  echo "$ms['consistent'] is True and $ms['arcs'] == 4 * j['critical_points']['saddle'] and $ms['vertices'] == j['critical_points']['min'] + j['critical_points']['saddle'] + j['critical_points']['max'] and $ms['regions_walked'] == $ms['regions_expected'] == $ms['quadrangles'] and $ms['problems'] == 0"
+  echo "$ms['consistent'] is True and $ms['arcs'] == 4 * j['critical_points']['saddle'] and $ms['vertices'] == j['critical_points']['min'] + j['critical_points']['saddle'] + j['critical_points']['max'] and $ms['regions_walked'] == $ms['regions_expected'] == $ms['quadrangles'] and $ms['problems'] == 0 and $ms['simplified']['consistent'] is True and $ms['simplified']['min'] - $ms['simplified']['saddle'] + $ms['simplified']['max'] == j['euler'] and $ms['simplified']['saddle'] == j['critical_points']['saddle'] - $ms['simplified']['contracted_min'] - $ms['simplified']['contracted_max']"
 }
 jrun msc_peanut "$(msc)" "$ms['regions_walked'] == 4" -- "$dir/overlap.xyzr" --morse-smale
 jrun msc_ring "$(msc)" -- "$dir/ring.xyzr" --morse-smale --direction 0.2,0.5,0.9
@@ -185,6 +185,13 @@ jrun msc_cube "$(msc)" -- "$dir/cube.xyzr" --morse-smale --direction 0.3,0.8,0.5
 jrun msc_absent "$ms is None" -- "$dir/overlap.xyzr"
 if [ -r "$pept" ]; then jrun msc_pept "$(msc)" -- "$pept" --morse-smale; fi
 check_out msc_text 0 "morse-smale      8 arcs" -- "$dir/overlap.xyzr" --morse-smale
+# Just before a birth (the lowered sphere's top and the other's bottom about to merge into the
+# neck's saddles at a drop of sqrt(2) - 1): both noisy pairs are contracted (thesis §3.3), and
+# the simplified complex is the one past the birth, 1 min and 1 max.
+printf '0 0 0 1\n1.0 -0.4141 0 1\n' >"$dir/birth.xyzr"
+jrun msc_birth "$(msc)" "$ms['simplified']['contracted_min'] == 1 and $ms['simplified']['contracted_max'] == 1 and ($ms['simplified']['min'], $ms['simplified']['saddle'], $ms['simplified']['max']) == (1, 0, 1) and $ms['simplified']['meeting_after'] == 0" -- "$dir/birth.xyzr" --morse-smale
+jrun msc_far "$(msc)" "$ms['simplified']['contracted_min'] + $ms['simplified']['contracted_max'] == 0" -- "$dir/overlap.xyzr" --morse-smale --direction 0.1,1,0.05
+check_out msc_simplified_text 0 "simplified       1 min, 0 saddle, 1 max after 2 contractions" -- "$dir/birth.xyzr" --morse-smale
 # A random set of 86 overlapping spheres (tools/morse-table --random-sets 100, the 100th) whose
 # traced arcs still cross: exit 1, the report printed, the first problem named.
 python3 - "$dir/crossing.xyzr" <<'EOF2'
@@ -206,7 +213,7 @@ if grep -q "problems" "$dir/out" && grep -q "cross near" "$dir/err"; then ok; el
 table="$(dirname "$0")/../../tools/morse-table"
 if "$table" --skin-info "$tool" --random-sets 2 "$dir/overlap.xyzr" "$dir/crossing.xyzr" >"$dir/table" 2>"$dir/err"; then
   rows=$(grep -c '^| [a-z0-9-]*\.xyzr |' "$dir/table")
-  grep -q '^| overlap.xyzr |.*| yes |$' "$dir/table" && grep -q '^| crossing.xyzr |.*| no |$' "$dir/table" &&
+  grep -q '^| overlap.xyzr |.*| yes | 2/2/2 | 0 |$' "$dir/table" && grep -q '^| crossing.xyzr |.*| no | - | - |$' "$dir/table" &&
     grep -q '^random sets: [0-2] of 2 consistent' "$dir/table" && grep -q '^files: 1 of 2 consistent' "$dir/table" &&
     [ "$rows" = 4 ] && ok || { bad "morse-table rows $rows or verdicts"; cat "$dir/table"; }
 else

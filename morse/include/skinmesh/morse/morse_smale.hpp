@@ -154,4 +154,33 @@ struct MorseSmaleRegions {
 std::vector<std::string> check_morse_smale(const skin::Skin& skin, const MorseSmaleComplex& msc,
                                            MorseSmaleRegions* regions = nullptr);
 
+// The complex as a graph on the surface. Dart 2a runs from arc a's saddle to its extremum,
+// 2a + 1 back; the rotation at a vertex lists the darts leaving it counter-clockwise seen from
+// outside. rotation_system() orders them by the tangent-plane angle at which each arc leaves
+// (at an extremum its last point at least 0.05 rho away), over the arcs `use` marks (empty:
+// those that did not fail).
+std::vector<std::vector<std::uint32_t>> rotation_system(const skin::Skin& skin,
+                                                     const MorseSmaleComplex& msc,
+                                                     const std::vector<char>& use = {});
+
+// An arc's ends only; saddle == kNoVertex marks an arc that is absent.
+struct ArcEnds {
+  std::uint32_t saddle = kNoVertex;
+  std::uint32_t extremum = kNoVertex;
+  ArcKind kind = ArcKind::kAscending;
+};
+
+// The checks of check_morse_smale that need only the graph: every rotation lists darts leaving
+// its vertex, each present dart once; the arcs alternate ascending/descending around each
+// saddle with four; the faces walked are quadrangles min-saddle-max-saddle; V - E + F = chi
+// with the saddle-free components (an isolated min and max) counted once; as many connected
+// parts as the skin has components. `alive` (empty: all) marks the vertices that count. Fills
+// the region counts of `tally` (expected, walked, quadrangles).
+std::vector<std::string> check_regions(long long chi, std::size_t skin_components,
+                                       const std::vector<CriticalKind>& kinds,
+                                       const std::vector<char>& alive,
+                                       const std::vector<ArcEnds>& arcs,
+                                       const std::vector<std::vector<std::uint32_t>>& rotation,
+                                       MorseSmaleRegions& tally);
+
 }  // namespace skinmesh::morse
