@@ -194,7 +194,7 @@ class Tracer {
       if (m_.vertices[v].kind == CriticalKind::kSaddle) rho_saddle_max_ = std::max(rho_saddle_max_, rho_[v]);
     }
     cell_ = m_.vertices.empty() || !(sum > 0) ? 1.0 : 4 * sum / static_cast<double>(m_.vertices.size());
-    // (a chunk spans up to kChunk steps of 0.2 rho)
+    // (a chunk spans up to kChunk steps of at most 0.2 rho)
     for (auto& c : chunks_) c.set_cell(4 * cell_);
     for (auto& c : wchunks_) c.set_cell(4 * cell_);
     for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
@@ -622,12 +622,12 @@ bool cross_in_plane(const Point3& p0, const Point3& p1, const Point3& q0, const 
 }
 
 // The arcs that cross. Tolerances, relative to rho at the segments: integral lines never meet,
-// and a polyline of chords of length <= 0.2 rho lies within a sag of (0.2 rho)^2 / (8 rho) =
-// 0.005 rho of its curve; so two arcs cross when segments of theirs come within twice that
-// sag, 0.01 rho, and their projections onto the tangent plane intersect. Left out: the pairs of
-// segments both within kOrderRadius of a vertex the two arcs share (arcs into one extremum
-// converge along one eigenvector and may merge numerically there; outside that disk the rotation
-// system orders them, leaving_angle).
+// and a polyline of chords of length <= 0.2 rho (the thesis's step; ours are shorter) lies
+// within a sag of (0.2 rho)^2 / (8 rho) = 0.005 rho of its curve; so two arcs cross when
+// segments of theirs come within twice that sag, 0.01 rho, and their projections onto the
+// tangent plane intersect. Left out: the pairs of segments both within kOrderRadius of a
+// vertex the two arcs share (arcs into one extremum converge along one eigenvector and may
+// merge numerically there; outside that disk the rotation system orders them, leaving_angle).
 void check_crossings(const skin::Skin& skin, const MorseSmaleComplex& m,
                      std::vector<std::string>& out) {
   struct Seg {

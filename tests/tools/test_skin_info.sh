@@ -192,12 +192,12 @@ printf '0 0 0 1\n1.0 -0.4141 0 1\n' >"$dir/birth.xyzr"
 jrun msc_birth "$(msc)" "$ms['simplified']['contracted_min'] == 1 and $ms['simplified']['contracted_max'] == 1 and ($ms['simplified']['min'], $ms['simplified']['saddle'], $ms['simplified']['max']) == (1, 0, 1) and $ms['simplified']['meeting_after'] == 0" -- "$dir/birth.xyzr" --morse-smale
 jrun msc_far "$(msc)" "$ms['simplified']['contracted_min'] + $ms['simplified']['contracted_max'] == 0" -- "$dir/overlap.xyzr" --morse-smale --direction 0.1,1,0.05
 check_out msc_simplified_text 0 "simplified       1 min, 0 saddle, 1 max after 2 contractions" -- "$dir/birth.xyzr" --morse-smale
-# A random set of 86 overlapping spheres (tools/morse-table --random-sets 100, the 100th) whose
+# A random set of overlapping spheres (tools/morse-table --random-sets 100, the 98th) whose
 # traced arcs still cross: exit 1, the report printed, the first problem named.
 python3 - "$dir/crossing.xyzr" <<'EOF2'
 import random, sys
 rng = random.Random(1)
-for k in range(100):
+for k in range(98):
     n = rng.randint(20, 100)
     side = 1.1 * n ** (1 / 3)
     rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side),

@@ -14,7 +14,8 @@
 // - the start directions at a saddle are the eigenvectors of the Hessian of h restricted to
 //   the surface, -lambda Hess F on the tangent plane with d = lambda grad F: the eigenvector of
 //   the positive eigenvalue ascends;
-// - each step moves by Delta = step_factor * rho(x) (thesis: 0.2 rho), never more than
+// - each step moves by Delta = step_factor * rho(x) (0.04 rho; the thesis's 0.2 rho is too
+//   coarse: docs/thesis.md has the figures), never more than
 //   near_factor times the distance to the nearest critical point (so an arc cannot jump past
 //   one), along the unit gradient (Heun's predictor-corrector: the gradient at the start and at
 //   the predicted point), and projects back onto the skin along the normal at the step's start
@@ -95,7 +96,9 @@ struct MorseSmaleArc {
 };
 
 struct MorseSmaleOptions {
-  double step_factor = 0.2;   // Delta = step_factor * rho (thesis §3.3)
+  // Delta = step_factor * rho. With the thesis's 0.2 (§3.3) the arcs cross or the regions are
+  // wrong on 56 of 100 random sets; with 0.04 on 9 (docs/thesis.md has the figures).
+  double step_factor = 0.04;
   double near_factor = 0.5;   // Delta <= near_factor * distance to the nearest critical point
   double start_factor = 1e-3; // first step off a saddle, times rho there
   double end_factor = 1e-4;   // an arc ends within end_factor * rho of an extremum
