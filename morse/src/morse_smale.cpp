@@ -116,6 +116,23 @@ Vec3 left_of(const skin::Skin& skin, const std::vector<Point3>& p, std::size_t k
   return unit(cross(skin.normal(p[k]), t));
 }
 
+// The offset direction at point k of polyline p for a copy of it moved to the left: the
+// miter of the left normals of the segments before and after k, scaled so that each moved
+// segment lies parallel to its own at the full distance (at most 4 times it, at turns of more
+// than about 150 degrees). Moving each point left of the next segment only would slide the
+// copy of a segment that runs sideways (a joined arc's connection) along that segment, onto
+// it.
+Vec3 miter_left(const skin::Skin& skin, const std::vector<Point3>& p, std::size_t k) {
+  if (k == 0 || k + 1 >= p.size()) return left_of(skin, p, k);
+  const Vec3 n = skin.normal(p[k]);
+  const Vec3 in = unit(cross(n, p[k] - p[k - 1]));
+  const Vec3 out = unit(cross(n, p[k + 1] - p[k]));
+  const Vec3 m = unit(in + out);
+  const double c = dot(m, out);
+  if (!(c > 0.25)) return norm(m) > 0 ? 4.0 * m : out;
+  return m / c;
+}
+
 // The recorded arcs' polylines in chunks of kChunk segments with their bounding boxes, in a
 // hash grid of cells of side g: each chunk in every cell its box meets, so that a query visits
 // the chunks of the cells its own box (grown by the radius) meets, each once.
@@ -530,7 +547,7 @@ double join_distance(const MorseSmaleComplex& m, std::uint32_t a) {
 // arc with the arcs joined to it is a bundle; a root (an arc that joined none) orders its
 // bundle across, from left to right, and each arc gets a lane, its place counted from the
 // root's (left positive). A tail is the polyline of the arc joined, from the join on, moved to
-// the left by the difference of the two lanes times a spacing (join_offset rho at the extremum,
+// the left (along the mitres, miter_left) by the difference of the two lanes times a spacing (join_offset rho at the extremum,
 // divided by the widest lane, so that a bundle stays within join_offset rho), faded to zero
 // within kOrderRadius rho of the extremum, where the polylines meet. Arcs are joined only to
 // arcs traced before them, so the parents' polylines are complete first.
@@ -591,7 +608,7 @@ void attach_tails(const skin::Skin& skin, MorseSmaleComplex& m, const MorseSmale
       }
       const Point3& p = parent.points[k];
       const double f = std::min(1.0, norm(p - e) / fade);
-      const Point3 q = p + (arc.offset * f) * left_of(skin, parent.points, k);
+      const Point3 q = p + (arc.offset * f) * miter_left(skin, parent.points, k);
       const auto on = skin.project(q, skin.normal(p));
       if (!on || !(norm(on->point - q) <= std::abs(arc.offset) + 1e-9 * fade)) continue;
       if (!(sigma * (height(m.direction, on->point) - height(m.direction, arc.points.back())) > 0))
