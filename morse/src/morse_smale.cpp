@@ -547,9 +547,10 @@ double join_distance(const MorseSmaleComplex& m, std::uint32_t a) {
 // arc with the arcs joined to it is a bundle; a root (an arc that joined none) orders its
 // bundle across, from left to right, and each arc gets a lane, its place counted from the
 // root's (left positive). A tail is the polyline of the arc joined, from the join on, moved to
-// the left (along the mitres, miter_left) by the difference of the two lanes times a spacing (join_offset rho at the extremum,
-// divided by the widest lane, so that a bundle stays within join_offset rho), faded to zero
-// within kOrderRadius rho of the extremum, where the polylines meet. Arcs are joined only to
+// the left (along the mitres, miter_left) by the difference of the two lanes times a spacing
+// (join_offset rho at the extremum, divided by the widest lane, so that a bundle stays within
+// join_offset rho), faded to zero within kOrderRadius rho of the extremum, where the polylines
+// meet. Arcs are joined only to
 // arcs traced before them, so the parents' polylines are complete first.
 void attach_tails(const skin::Skin& skin, MorseSmaleComplex& m, const MorseSmaleOptions& o) {
   const std::size_t n = m.arcs.size();
