@@ -192,18 +192,23 @@ printf '0 0 0 1\n1.0 -0.4141 0 1\n' >"$dir/birth.xyzr"
 jrun msc_birth "$(msc)" "$ms['simplified']['contracted_min'] == 1 and $ms['simplified']['contracted_max'] == 1 and ($ms['simplified']['min'], $ms['simplified']['saddle'], $ms['simplified']['max']) == (1, 0, 1) and $ms['simplified']['meeting_after'] == 0" -- "$dir/birth.xyzr" --morse-smale
 jrun msc_far "$(msc)" "$ms['simplified']['contracted_min'] + $ms['simplified']['contracted_max'] == 0" -- "$dir/overlap.xyzr" --morse-smale --direction 0.1,1,0.05
 check_out msc_simplified_text 0 "simplified       1 min, 0 saddle, 1 max after 2 contractions" -- "$dir/birth.xyzr" --morse-smale
-# A random set of overlapping spheres (tools/morse-table --random-sets 100, the 98th) whose
-# traced arcs still cross: exit 1, the report printed, the first problem named.
-python3 - "$dir/crossing.xyzr" <<'EOF2'
+# Random sets of overlapping spheres as tools/morse-table --random-sets 100 draws them: the 98th,
+# whose traced arcs still cross: exit 1, the report printed, the first problem named; the 1st
+# and 2nd, inconsistent with the thesis's steps of 0.2 rho and consistent with 0.04 rho; the 34th
+# and 47th, whose bundles crossed before the tails were moved along the mitres.
+python3 - "$dir" <<'EOF2'
 import random, sys
 rng = random.Random(1)
-for k in range(98):
+names = {1: "set1", 2: "set2", 34: "set34", 47: "set47", 98: "crossing"}
+for k in range(1, 99):
     n = rng.randint(20, 100)
     side = 1.1 * n ** (1 / 3)
     rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side),
                                 rng.uniform(0.4, 1.0)) for _ in range(n)]
-open(sys.argv[1], "w").writelines(rows)
+    if k in names:
+        open("%s/%s.xyzr" % (sys.argv[1], names[k]), "w").writelines(rows)
 EOF2
+for k in 1 2 34 47; do jrun "msc_set$k" "$(msc)" -- "$dir/set$k.xyzr" --morse-smale; done
 check msc_inconsistent 1 "the Morse-Smale complex is not consistent" -- "$dir/crossing.xyzr" --morse-smale
 if grep -q "problems" "$dir/out" && grep -q "cross near" "$dir/err"; then ok; else
   bad "msc_inconsistent: the report or the named crossing is missing"; cat "$dir/out" "$dir/err"; fi
