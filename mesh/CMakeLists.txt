@@ -19,9 +19,11 @@ add_library(skinmesh_mesh STATIC
   src/scaffold.cpp
   src/self_intersections.cpp
   src/size_estimate.cpp
-  src/surface_mesh.cpp)
+  src/surface_improve.cpp
+  src/surface_mesh.cpp
+  src/sweep_mesher.cpp)
 add_library(skinmesh::mesh ALIAS skinmesh_mesh)
 target_include_directories(skinmesh_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skinmesh_mesh
-  PUBLIC skinmesh::skin skinmesh::delaunay skinmesh::kernel
+  PUBLIC skinmesh::morse skinmesh::skin skinmesh::delaunay skinmesh::kernel
   PRIVATE skinmesh::options)

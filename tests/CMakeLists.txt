@@ -108,6 +108,7 @@ skinmesh_add_test_suite(test_mesh
   mesh/test_mesh_quality.cpp
   mesh/test_sample_mesher.cpp
   mesh/test_sample_mesher_inputs.cpp
+  mesh/test_sweep_mesher.cpp
   mesh/test_surface_mesh.cpp)
 target_link_libraries(test_mesh PRIVATE skinmesh::mesh)
 target_compile_definitions(test_mesh PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -25,6 +25,7 @@
 #include "skinmesh/mesh/mesh_io.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
+#include "skinmesh/mesh/sweep_mesher.hpp"
 #include "skinmesh/mesh/size_estimate.hpp"
 #include "skinmesh/skin/local_frame.hpp"
 #include "skinmesh/skin/skin.hpp"
@@ -34,7 +35,7 @@ namespace {
 
 constexpr const char* kTool = "skin-mesh";
 
-constexpr const char* kUsage = R"(usage: skin-mesh INPUT [--algorithm sample] [-o FILE] [options]
+constexpr const char* kUsage = R"(usage: skin-mesh INPUT [--algorithm sample|sweep] [-o FILE] [options]
        skin-mesh --random N [--seed S] [options]
 
 A triangle mesh of the skin surface of the spheres. --algorithm sample (the default) is the
@@ -44,11 +45,17 @@ homeomorphic to the skin and has no angle below arcsin(gamma (1 - epsilon) / (2 
 The mesh is written only when it is certified: closed, manifold, oriented, free of
 self-intersections, one component per skin component, the skin's Euler characteristic, no
 angle below the bound -- all checked on the coordinates as the file stores them.
+--algorithm sweep is the thesis's Chapter 3 in part: the Morse-Smale complex of the height,
+its noisy pairs contracted, and an advancing front from the minima upwards (without the
+local refinement of its Section 3.4.4: flips and moves raise the angles instead, and no angle
+bound is claimed). When it cannot finish it exits 1 and says why.
 
 )";
 
 constexpr const char* kOptions =
-    R"(--algorithm A    sample (Chapter 4; the default); sweep (Chapter 3) is not built yet
+    R"(--algorithm A    sample (Chapter 4; the default) or sweep (Chapter 3, in part; every skin
+                 component, so --cavities keep only; gamma and epsilon do not apply)
+--height-axis X  x, y (default) or z: the sweep's height direction
 -o FILE          write the mesh; the format follows the extension: .off, .ply (binary
                  doubles, with normals), .obj, .stl (binary, float32 by definition), .vtk
                  (legacy) and .vtu (XML; both with normals, rho, component, atom and skin
@@ -103,6 +110,53 @@ void check_writable(const std::string& path) {
 }
 
 
+// The sweep's mesh in the sample mesher's result: its topology, and per component (the
+// mesh's connected ones, in the component attribute) its counts, a cavity where the enclosed
+// volume is negative (a void's skin is oriented into the void).
+skinmesh::mesh::SampleResult sweep_result(skinmesh::mesh::SweepResult& s) {
+  using namespace skinmesh;
+  mesh::SampleResult r;
+  r.mesh = std::move(s.mesh);
+  r.topology = mesh::analyse_topology(r.mesh);
+  r.mesh.component.assign(r.mesh.vertex_count(), 0);
+  for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t)
+    for (const std::uint32_t v : r.mesh.triangles[t]) r.mesh.component[v] = r.topology.triangle_component[t];
+  std::vector<mesh::ComponentSummary> comps(r.topology.components);
+  for (std::uint32_t k = 0; k < comps.size(); ++k) {
+    comps[k].component = k;
+    comps[k].euler = k < r.topology.component_euler.size() ? r.topology.component_euler[k] : 0;
+  }
+  for (const std::uint32_t c : r.mesh.component) ++comps[c].vertices;
+  for (const std::uint32_t c : r.topology.triangle_component) ++comps[c].triangles;
+  const std::vector<mesh::Measures> m = mesh::measures_by_component(r.mesh);
+  for (mesh::ComponentSummary& c : comps) c.cavity = c.component < m.size() && m[c.component].volume < 0;
+  r.components = std::move(comps);
+  r.angle_bound_deg = 0;  // no bound is proved without the local refinement (§3.4.4)
+  return r;
+}
+
+// The sweep's figures for the report.
+std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
+  using namespace skinmesh;
+  auto counts = [](const morse::CriticalCounts& c) {
+    cli::JsonObject o;
+    o.number("min", c.min).number("saddle", c.saddle).number("max", c.max);
+    return o.text();
+  };
+  cli::JsonObject o;
+  o.add("critical_points", counts(s.before))
+      .add("critical_points_simplified", counts(s.after))
+      .number("contracted_pairs", s.contracted_pairs)
+      .number("creations", s.creations)
+      .number("creeps", s.creeps)
+      .number("wings", s.wings)
+      .number("joins", s.joins)
+      .number("seals", s.seals)
+      .number("flips", s.flips)
+      .number("moves", s.moves);
+  return o.text();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,6 +171,8 @@ int main(int argc, char** argv) {
   bool json = false;
   cli::SurfaceOptions so;
   std::string output, output_format;
+  bool sweep = false, height_given = false;
+  Vec3 height{0, 1, 0};
   mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
   cli::parse_options(
@@ -128,10 +184,22 @@ int main(int argc, char** argv) {
         } else if (a == "--algorithm") {
           const std::string v = value();
           if (v == "sweep") {
-            cli::usage_error(kTool, "--algorithm sweep (Chapter 3) is not built yet; use sample.");
+            sweep = true;
           } else if (v != "sample") {
             cli::usage_error(kTool, "--algorithm needs sample or sweep, got '" + v + "'.");
           }
+        } else if (a == "--height-axis") {
+          const std::string v = value();
+          if (v == "x") {
+            height = {1, 0, 0};
+          } else if (v == "y") {
+            height = {0, 1, 0};
+          } else if (v == "z") {
+            height = {0, 0, 1};
+          } else {
+            cli::usage_error(kTool, "--height-axis needs x, y or z, got '" + v + "'.");
+          }
+          height_given = true;
         } else if (a == "-o" || a == "--output") {
           output = value();
           if (output != "-") {
@@ -153,6 +221,10 @@ int main(int argc, char** argv) {
         return true;
       });
   so.check(kTool);
+  if (height_given && !sweep) cli::usage_error(kTool, "--height-axis needs --algorithm sweep.");
+  if (sweep && opt.cavities != mesh::Cavities::kKeep)
+    cli::usage_error(kTool, "--algorithm sweep meshes every skin component: --cavities remove and "
+                            "only need --algorithm sample.");
   mesh::MeshFormat format = mesh::MeshFormat::kOff;
   if (output == "-") {
     if (output_format.empty()) cli::usage_error(kTool, "-o - needs --output-format.");
@@ -196,8 +268,24 @@ int main(int argc, char** argv) {
   const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);  // for the report
   const auto t1 = clock::now();
   mesh::SampleResult r;
+  mesh::SweepResult swept;
   try {
-    r = mesh::sample_mesh(sk, opt);
+    if (sweep) {
+      mesh::SweepOptions sweep_options;
+      sweep_options.direction = height;
+      sweep_options.max_triangles = so.max_triangles > 0
+                                        ? static_cast<std::size_t>(so.max_triangles)
+                                        : ~std::size_t{0};
+      swept = mesh::sweep_mesh(sk, sweep_options);
+      if (!swept.ok) {
+        std::cerr << kTool << ": the sweep could not finish: " << swept.status
+                  << "; use --algorithm sample. Nothing was written.\n";
+        return 1;
+      }
+      r = sweep_result(swept);
+    } else {
+      r = mesh::sample_mesh(sk, opt);
+    }
   } catch (const std::exception& e) {  // a broken invariant of the mesher: its failure, exit 1
     std::cerr << kTool << ": the mesher failed: " << e.what() << "; nothing was written.\n";
     return 1;
@@ -298,6 +386,8 @@ int main(int argc, char** argv) {
         .number("components", topo.components)
         .number("euler", topo.euler)
         .number("skin_euler", sk.euler())
+        .string("algorithm", sweep ? "sweep" : "sample")
+        .add("sweep", sweep ? sweep_json(swept) : "null")
         .number("min_angle_deg", min_angle)
         .number("angle_bound_deg", r.angle_bound_deg)
         .add("angle_histogram", cli::json_array(bins))
@@ -355,9 +445,21 @@ int main(int argc, char** argv) {
            << "mesh             " << written.vertex_count() << " vertices, "
            << written.triangle_count() << " triangles, " << topo.components
            << " components, euler " << topo.euler << " (skin " << sk.euler() << ")\n"
-           << "min angle        " << min_angle << " degrees (bound " << r.angle_bound_deg
-           << " for gamma " << opt.gamma << ", epsilon " << opt.epsilon << ", termination "
-           << (opt.termination == mesh::Termination::kCover ? "cover" : "epsilon") << ")\n"
+           << "min angle        " << min_angle << " degrees";
+    if (sweep) {
+      report << " (no bound claimed: the sweep without its local refinement)\n"
+             << "sweep            critical points " << swept.before.min << "/" << swept.before.saddle
+             << "/" << swept.before.max << " min/saddle/max, " << swept.after.min << "/"
+             << swept.after.saddle << "/" << swept.after.max << " after " << swept.contracted_pairs
+             << " contractions; " << swept.creations << " bowls, " << swept.creeps << " creeps, "
+             << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
+             << " seals; " << swept.flips << " flips, " << swept.moves << " moves\n";
+    } else {
+      report << " (bound " << r.angle_bound_deg << " for gamma " << opt.gamma << ", epsilon "
+             << opt.epsilon << ", termination "
+             << (opt.termination == mesh::Termination::kCover ? "cover" : "epsilon") << ")\n";
+    }
+    report
            << "angle histogram  [0,20) " << hist.bins[0] << "  [20,30) " << hist.bins[1]
            << "  [30,50) " << hist.bins[2] << "  [50,60] " << hist.bins[3] << "\n"
            << "area, volume     " << total_area << " A^2, " << total_volume << " A^3\n";

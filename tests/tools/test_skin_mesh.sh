@@ -54,7 +54,40 @@ stl=$(python3 -c 'import struct,sys; d=open(sys.argv[1],"rb").read(); print(stru
 "$tool" "$dir/two.xyzr" -o "$dir/msms.vert" >/dev/null 2>&1 && [ -s "$dir/msms.vert" ] && [ -s "$dir/msms.face" ] && ok || bad "MSMS writes .vert and .face"
 ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 
-check sweep 2 "not built yet" -- "$dir/one.xyzr" --algorithm sweep
+# --algorithm sweep (Chapter 3, in part): certified meshes of a sphere, the peanut (along y with
+# its two saddles, along x without), the ring (a torus) and the hollow cube (a cavity), with the
+# critical points before and after the contraction; a set of spheres the sweep cannot finish
+# (the 2nd of tools/morse-table's random sets: two fronts collide outside a join) exits 1 with
+# the reason and the advice, and leaves an existing file as it was.
+sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
+jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' -- "$dir/one.xyzr" --algorithm sweep
+jrun sweep_two "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 2, "saddle": 2, "max": 2}' -- "$dir/two.xyzr" --algorithm sweep
+jrun sweep_two_x "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 1, "saddle": 0, "max": 1}' -- "$dir/two.xyzr" --algorithm sweep --height-axis x
+python3 -c '
+import math
+for k in range(12):
+    a = 2 * math.pi * k / 12
+    print(3 * math.cos(a), 3 * math.sin(a), 0, 1)' >"$dir/ring.xyzr"
+jrun sweep_ring "$sw" 'j["components"] == 1 and j["euler"] == 0' -- "$dir/ring.xyzr" --algorithm sweep
+jrun sweep_cube "$sw" 'j["components"] == 2 and j["euler"] == 4' \
+  'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr" --algorithm sweep
+jrun sample_no_sweep 'j["algorithm"] == "sample" and j["sweep"] is None' -- "$dir/one.xyzr"
+python3 - "$dir/collide.xyzr" <<'PY'
+import random, sys
+rng = random.Random(1)
+for k in range(2):
+    n = rng.randint(20, 100)
+    side = 1.1 * n ** (1 / 3)
+    rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side),
+                                rng.uniform(0.4, 1.0)) for _ in range(n)]
+open(sys.argv[1], "w").writelines(rows)
+PY
+echo "keep" >"$dir/kept.off"
+check sweep_fails 1 "use --algorithm sample" -- "$dir/collide.xyzr" --algorithm sweep -o "$dir/kept.off"
+[ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_fails: the existing file was changed"
+check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove
+check height_alone 2 "--height-axis" -- "$dir/one.xyzr" --height-axis x
+check height_bad 2 "--height-axis" -- "$dir/one.xyzr" --algorithm sweep --height-axis w
 check algorithm 2 "--algorithm" -- "$dir/one.xyzr" --algorithm fast
 check epsilon 2 "epsilon" -- "$dir/one.xyzr" --epsilon 0.3
 check gamma 2 "gamma" -- "$dir/one.xyzr" --gamma 0.2

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// The sweeping mesher of the thesis's Chapter 3 (§3.4, Algorithms 3.1-3.3), first part: the
+// initialization (the critical points, the Morse-Smale complex and its contraction of noisy
+// pairs, morse/simplify.hpp) and an advancing front that sweeps each skin component from its
+// minima upwards, always from the lowest front vertex.
+//
+// The front is the set of boundary edges of the partial mesh, each directed as its triangle
+// has it (counter-clockwise seen from outside), so that the unmeshed surface lies on its right;
+// the front edges form loops, each edge knowing the next. A vertex may lie on the front more
+// than once (after two fronts touched there). The operations:
+// - creation (§3.4.2): at each minimum left after the contraction, a bowl of six triangles
+//   whose other vertices are the points of the tangent disk of radius r = 0.208 rho at 60
+//   degrees, projected onto the skin along the normal;
+// - creep: at the lowest front vertex v, between its front neighbours u (before) and w
+//   (after), the unmeshed angle at v (counter-clockwise from u to w in the tangent plane) is
+//   split into n = round(angle / 60 degrees) parts, the n - 1 new vertices at distance r(v)
+//   projected onto the skin, and the fan of n triangles added; for an angle below 75 degrees
+//   (the wing of §3.4.2) the single triangle (v, u, w);
+// - bridge and seal, in the general form of an advancing front's merge: when another front
+//   vertex z lies within 1.5 r of v inside the unmeshed angle at v (and v inside the one at
+//   z), the triangle (v, z, w) or (v, u, z) joins the two places of the front, which merges
+//   two loops (a bridge at a saddle) or splits one; a loop of three edges is closed by its
+//   triangle (the seal at a maximum).
+// What is not built yet: the protecting spheres' control of where fronts meet, and the
+// local refinement by flips, contractions and insertions to Conditions [L] and [U] (§3.4.4);
+// the mesher returns its mesh and the caller certifies it (mesh_certificate.hpp).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "skinmesh/morse/critical_points.hpp"
+#include "skinmesh/mesh/surface_mesh.hpp"
+#include "skinmesh/skin/skin.hpp"
+
+namespace skinmesh::mesh {
+
+struct SweepOptions {
+  Vec3 direction{0, 1, 0};    // the height (count_critical_points tilts it when degenerate)
+  double disk_factor = 0.208; // the tangent disks' radius, times rho (§3.4.3)
+  std::size_t max_triangles = 50'000'000;
+};
+
+struct SweepResult {
+  SurfaceMesh mesh;  // positions, normals, rho and triangles
+  bool ok = false;   // the sweep closed every front (the mesh is still to be certified)
+  std::string status;  // "ok" or why the sweep stopped
+  morse::CriticalCounts before, after;  // the critical points before and after contraction
+  std::size_t contracted_pairs = 0;
+  std::size_t creations = 0, creeps = 0, wings = 0, joins = 0, seals = 0;
+  std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
+};
+
+SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options = {});
+
+}  // namespace skinmesh::mesh

@@ -1,0 +1,466 @@
+// SPDX-License-Identifier: MIT
+// The sweeping mesher (thesis §3.4); the plan is in sweep_mesher.hpp.
+#include "skinmesh/mesh/sweep_mesher.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <queue>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
+
+#include "skinmesh/morse/morse_smale.hpp"
+#include "skinmesh/morse/simplify.hpp"
+#include "surface_improve.hpp"
+
+namespace skinmesh::mesh {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kWingAngle = 75 * kPi / 180;  // below it the front angle is closed by one triangle
+constexpr double kJoinReach = 1.5;             // times r: another front vertex this near is joined
+constexpr double kClearance = 0.5;             // times r: a new vertex keeps this far from the front
+constexpr double kJoinSlack = 30 * kPi / 180;  // a collision's join: v this far outside z's angle
+constexpr std::uint32_t kNone = ~std::uint32_t{0};
+
+Vec3 unit(Vec3 v) {
+  const double l = norm(v);
+  return l > 0 ? v / l : Vec3{};
+}
+
+double min_angle(const Point3& a, const Point3& b, const Point3& c) {
+  auto angle = [](const Point3& p, const Point3& q, const Point3& r) {
+    const Vec3 u = q - p, v = r - p;
+    return std::atan2(norm(cross(u, v)), dot(u, v));
+  };
+  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+}
+
+struct Vertex {
+  Point3 p;
+  Vec3 n;
+  double rho = 0;
+  skin::MixedCell cell;
+};
+
+struct Edge {
+  std::uint32_t a = kNone, b = kNone;  // directed as its triangle has it
+  std::uint32_t prev = kNone, next = kNone;
+  bool live = false;
+};
+
+class Sweep {
+ public:
+  Sweep(const skin::Skin& skin, const SweepOptions& o, SweepResult& r) : skin_(skin), o_(o), r_(r) {}
+
+  bool run(const morse::MorseSmaleComplex& msc, const morse::SimplifiedComplex& simple) {
+    double rsum = 0;
+    std::size_t minima = 0;
+    for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
+      if (!simple.alive[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
+      rsum += o_.disk_factor * skin_.local_length_scale_in(msc.vertices[v].cell, msc.vertices[v].point);
+      ++minima;
+    }
+    cell_ = minima > 0 && rsum > 0 ? 2 * rsum / static_cast<double>(minima) : 1.0;
+    for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
+      if (!simple.alive[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
+      if (!create(msc.vertices[v])) return false;
+    }
+    while (!queue_.empty()) {
+      const auto [h, v] = queue_.top();
+      queue_.pop();
+      const std::uint32_t e = out_edge(v);
+      if (e == kNone || h != height(v)) continue;
+      if (!advance(v, e)) return false;
+      if (r_.mesh.triangles.size() > o_.max_triangles) {
+        r_.status = "the sweep made more than " + std::to_string(o_.max_triangles) + " triangles";
+        return false;
+      }
+    }
+    for (const Edge& e : edges_) {
+      if (e.live) {
+        r_.status = "a front was left open";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void fill(SurfaceMesh& m) const {
+    for (const Vertex& v : verts_) {
+      m.positions.push_back(v.p);
+      m.normals.push_back(v.n);
+      m.rho.push_back(v.rho);
+    }
+  }
+
+ private:
+  double height(std::uint32_t v) const { return dot(o_.direction, verts_[v].p - Point3{}); }
+  double radius(std::uint32_t v) const { return o_.disk_factor * verts_[v].rho; }
+
+  std::uint32_t add_vertex(const Point3& p, skin::MixedCell cell) {
+    Vertex v;
+    v.p = p;
+    v.cell = cell;
+    v.n = skin_.normal(p);
+    v.rho = skin_.local_length_scale_in(cell, p);
+    verts_.push_back(v);
+    out_.emplace_back();
+    const auto id = static_cast<std::uint32_t>(verts_.size() - 1);
+    grid_[key(cell_of(p))].push_back(id);
+    return id;
+  }
+
+  // The tangent-plane basis at v, (t1, t2, n) right-handed: angles counter-clockwise seen from
+  // outside.
+  std::array<Vec3, 2> basis(std::uint32_t v) const {
+    const Vec3 n = verts_[v].n;
+    const Vec3 helper = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 t1 = unit(cross(helper, n));
+    return {t1, cross(n, t1)};
+  }
+  double angle_at(std::uint32_t v, const Point3& x) const {
+    const auto [t1, t2] = basis(v);
+    const Vec3 d = x - verts_[v].p;
+    return std::atan2(dot(d, t2), dot(d, t1));
+  }
+  // The counter-clockwise angle from direction a to direction b, in (0, 2 pi].
+  static double ccw(double a, double b) {
+    double d = b - a;
+    while (d <= 0) d += 2 * kPi;
+    while (d > 2 * kPi) d -= 2 * kPi;
+    return d;
+  }
+
+  std::optional<skin::Crossing> onto_skin(std::uint32_t v, const Point3& q) const {
+    const auto c = skin_.project(q, verts_[v].n, verts_[v].cell);
+    if (!c || !(norm(c->point - q) <= radius(v))) return std::nullopt;
+    return c;
+  }
+
+  std::uint32_t new_edge(std::uint32_t a, std::uint32_t b) {
+    edges_.push_back({a, b, kNone, kNone, true});
+    const auto id = static_cast<std::uint32_t>(edges_.size() - 1);
+    out_[a].push_back(id);
+    return id;
+  }
+  void kill(std::uint32_t e) {
+    edges_[e].live = false;
+    auto& o = out_[edges_[e].a];
+    o.erase(std::remove(o.begin(), o.end(), e), o.end());
+  }
+  void link(std::uint32_t x, std::uint32_t y) {
+    edges_[x].next = y;
+    edges_[y].prev = x;
+  }
+  std::uint32_t out_edge(std::uint32_t v) const {
+    for (const std::uint32_t e : out_[v])
+      if (edges_[e].live) return e;
+    return kNone;
+  }
+  std::uint32_t find_edge(std::uint32_t a, std::uint32_t b) const {
+    for (const std::uint32_t e : out_[a])
+      if (edges_[e].live && edges_[e].b == b) return e;
+    return kNone;
+  }
+  void push(std::uint32_t v) { queue_.push({height(v), v}); }
+
+  void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    r_.mesh.triangles.push_back({a, b, c});
+  }
+
+  // A new front edge a -> b that meets a live b -> a: the two are no front any more, and
+  // the loops are linked past them.
+  void zip(std::uint32_t ab) {
+    const std::uint32_t ba = find_edge(edges_[ab].b, edges_[ab].a);
+    if (ba == kNone) return;
+    const std::uint32_t P = edges_[ab].prev, Q = edges_[ab].next;
+    const std::uint32_t R = edges_[ba].prev, S = edges_[ba].next;
+    kill(ab);
+    kill(ba);
+    if (Q == ba && P == ba) return;  // a loop of the two
+    if (Q == ba) {
+      link(P, S);
+    } else if (S == ab) {
+      link(R, Q);
+    } else {
+      link(P, S);
+      link(R, Q);
+    }
+  }
+
+  bool create(const morse::CriticalPoint& m) {
+    const std::uint32_t c = add_vertex(m.point, m.cell);
+    const auto [t1, t2] = basis(c);
+    std::array<std::uint32_t, 6> ring{};
+    for (int k = 0; k < 6; ++k) {
+      const double a = k * kPi / 3;
+      const Point3 q = m.point + radius(c) * (std::cos(a) * t1 + std::sin(a) * t2);
+      const auto on = onto_skin(c, q);
+      if (!on) {
+        r_.status = "the bowl at a minimum found no skin point along the normal";
+        return false;
+      }
+      ring[static_cast<std::size_t>(k)] = add_vertex(on->point, on->cell);
+    }
+    std::array<std::uint32_t, 6> e{};
+    for (std::size_t k = 0; k < 6; ++k) {
+      triangle(c, ring[k], ring[(k + 1) % 6]);
+      e[k] = new_edge(ring[k], ring[(k + 1) % 6]);
+    }
+    for (std::size_t k = 0; k < 6; ++k) link(e[k], e[(k + 1) % 6]);
+    for (const std::uint32_t v : ring) push(v);
+    ++r_.creations;
+    return true;
+  }
+
+  // How far (radians) the direction to x lies outside the unmeshed angle at z, at the place of
+  // z on the front where it is least (0 inside), and that place's outgoing edge.
+  double outside_open_angle(std::uint32_t z, const Point3& x, std::uint32_t& place) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const std::uint32_t e : out_[z]) {
+      if (!edges_[e].live) continue;
+      const std::uint32_t y = edges_[edges_[e].prev].a, t = edges_[e].b;
+      const double ay = angle_at(z, verts_[y].p);
+      const double open = ccw(ay, angle_at(z, verts_[t].p));
+      const double ax = ccw(ay, angle_at(z, x));
+      const double out = ax < open ? 0.0 : std::min(ax - open, 2 * kPi - ax);
+      if (out < best) best = out, place = e;
+    }
+    return best;
+  }
+
+  // Whether x lies in the unmeshed angle at front vertex z (counter-clockwise from its
+  // incoming edge's tail to its outgoing edge's head), for some place of z on the front.
+  bool in_open_angle(std::uint32_t z, const Point3& x, std::uint32_t* out = nullptr) const {
+    for (const std::uint32_t e : out_[z]) {
+      if (!edges_[e].live) continue;
+      const std::uint32_t y = edges_[edges_[e].prev].a, t = edges_[e].b;
+      const double ay = angle_at(z, verts_[y].p);
+      const double open = ccw(ay, angle_at(z, verts_[t].p));
+      if (ccw(ay, angle_at(z, x)) < open) {
+        if (out) *out = e;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Front vertices within `reach` of x other than those listed.
+  template <class F>
+  void near(const Point3& x, double reach, F&& f) const {
+    const auto c = cell_of(x);
+    const auto rings = static_cast<long long>(std::ceil(reach / cell_));
+    for (long long i = -rings; i <= rings; ++i)
+      for (long long j = -rings; j <= rings; ++j)
+        for (long long k = -rings; k <= rings; ++k) {
+          const auto it = grid_.find(key({c[0] + i, c[1] + j, c[2] + k}));
+          if (it == grid_.end()) continue;
+          for (const std::uint32_t z : it->second)
+            if (out_edge(z) != kNone && norm(verts_[z].p - x) <= reach) f(z);
+        }
+  }
+
+  bool advance(std::uint32_t v, std::uint32_t vw) {
+    const std::uint32_t uv = edges_[vw].prev;
+    const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
+    // A loop of three edges: the seal.
+    const std::uint32_t wx = edges_[vw].next;
+    if (edges_[wx].next == uv) {
+      triangle(v, u, w);
+      kill(uv);
+      kill(vw);
+      kill(wx);
+      ++r_.seals;
+      return true;
+    }
+    const double au = angle_at(v, verts_[u].p);
+    const double open = ccw(au, angle_at(v, verts_[w].p));
+    const double r = radius(v);
+    // Another place of the front near v, in the open angle: join it.
+    std::uint32_t best = kNone;
+    double best_d = std::numeric_limits<double>::infinity();
+    near(verts_[v].p, kJoinReach * r, [&](std::uint32_t z) {
+      if (z == u || z == v || z == w) return;
+      if (!(ccw(au, angle_at(v, verts_[z].p)) < open)) return;
+      if (!in_open_angle(z, verts_[v].p)) return;
+      const double d = norm(verts_[z].p - verts_[v].p);
+      if (d < best_d) best_d = d, best = z;
+    });
+    if (best != kNone) {
+      std::uint32_t place = kNone;
+      in_open_angle(best, verts_[v].p, &place);
+      return join(v, u, w, uv, vw, best, place);
+    }
+    if (open < kWingAngle) {
+      // The wing: one triangle closes the angle.
+      triangle(v, u, w);
+      const std::uint32_t uw = new_edge(u, w);
+      link(edges_[uv].prev, uw);
+      link(uw, edges_[vw].next);
+      kill(uv);
+      kill(vw);
+      zip(uw);
+      push(u);
+      push(w);
+      ++r_.wings;
+      return true;
+    }
+    // The creep: a fan of n triangles, the new vertices at distance r.
+    const int n = std::max(2, static_cast<int>(std::lround(open / (kPi / 3))));
+    const auto [t1, t2] = basis(v);
+    std::vector<std::uint32_t> fan{u};
+    for (int k = 1; k < n; ++k) {
+      const double a = au + open * k / n;
+      const Point3 q = verts_[v].p + r * (std::cos(a) * t1 + std::sin(a) * t2);
+      const auto on = onto_skin(v, q);
+      if (!on) {
+        r_.status = "a creep step found no skin point along the normal";
+        return false;
+      }
+      // A new vertex too near another place of the front: join v to that place instead,
+      // when v and it see each other across their open angles.
+      std::uint32_t hit = kNone;
+      double hit_d = std::numeric_limits<double>::infinity();
+      bool clear = true;
+      std::uint32_t hit_place = kNone;
+      near(on->point, kClearance * r, [&](std::uint32_t z) {
+        if (z == u || z == w || z == v) return;
+        clear = false;
+        std::uint32_t place = kNone;
+        if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
+            !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
+          return;
+        const double d = norm(verts_[z].p - verts_[v].p);
+        if (d < hit_d) hit_d = d, hit = z, hit_place = place;
+      });
+      if (!clear) {
+        if (hit != kNone) {
+          // (the vertices made for this fan so far are left unused: they are no front)
+          return join(v, u, w, uv, vw, hit, hit_place);
+        }
+        r_.status = "a new vertex came within " + std::to_string(kClearance) +
+                    " r of a front it could not join (fronts collide outside a join)";
+        return false;
+      }
+      fan.push_back(add_vertex(on->point, on->cell));
+    }
+    fan.push_back(w);
+    std::vector<std::uint32_t> fe;
+    for (std::size_t k = 0; k + 1 < fan.size(); ++k) {
+      triangle(v, fan[k], fan[k + 1]);
+      fe.push_back(new_edge(fan[k], fan[k + 1]));
+    }
+    link(edges_[uv].prev, fe.front());
+    for (std::size_t k = 0; k + 1 < fe.size(); ++k) link(fe[k], fe[k + 1]);
+    link(fe.back(), edges_[vw].next);
+    kill(uv);
+    kill(vw);
+    zip(fe.front());
+    zip(fe.back());
+    for (const std::uint32_t x : fan) push(x);
+    ++r_.creeps;
+    return true;
+  }
+
+  // The triangle (v, u, z) or (v, z, w), whichever has the larger least angle: it joins the
+  // two places of the front at v and z (two loops merge, or one splits).
+  bool join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
+            std::uint32_t z, std::uint32_t zt) {
+    const std::uint32_t yz = edges_[zt].prev;
+    const double left = min_angle(verts_[v].p, verts_[u].p, verts_[z].p);
+    const double right = min_angle(verts_[v].p, verts_[z].p, verts_[w].p);
+    if (left >= right) {
+      // (v, u, z): new front edges u -> z and z -> v.
+      triangle(v, u, z);
+      const std::uint32_t uz = new_edge(u, z), zv = new_edge(z, v);
+      link(edges_[uv].prev, uz);
+      link(uz, zt);
+      link(yz, zv);
+      link(zv, vw);
+      kill(uv);
+      zip(uz);
+      zip(zv);
+    } else {
+      // (v, z, w): new front edges v -> z and z -> w.
+      triangle(v, z, w);
+      const std::uint32_t vz = new_edge(v, z), zw = new_edge(z, w);
+      link(uv, vz);
+      link(vz, zt);
+      link(yz, zw);
+      link(zw, edges_[vw].next);
+      kill(vw);
+      zip(vz);
+      zip(zw);
+    }
+    push(u);
+    push(v);
+    push(w);
+    push(z);
+    ++r_.joins;
+    return true;
+  }
+
+  std::array<long long, 3> cell_of(const Point3& p) const {
+    return {static_cast<long long>(std::floor(p.x / cell_)),
+            static_cast<long long>(std::floor(p.y / cell_)),
+            static_cast<long long>(std::floor(p.z / cell_))};
+  }
+  static std::uint64_t key(const std::array<long long, 3>& c) {
+    return (static_cast<std::uint64_t>(c[0]) * 73856093u) ^
+           (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
+           (static_cast<std::uint64_t>(c[2]) * 83492791u);
+  }
+
+  const skin::Skin& skin_;
+  const SweepOptions& o_;
+  SweepResult& r_;
+  std::vector<Vertex> verts_;
+  std::vector<Edge> edges_;
+  std::vector<std::vector<std::uint32_t>> out_;  // per vertex, its front edges (live or not)
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue_;
+  double cell_ = 1;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
+};
+
+}  // namespace
+
+SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
+  SweepResult r;
+  const morse::EulerCheck euler = morse::check_euler(skin, options.direction);
+  if (!euler.holds) {
+    r.status = euler.reason;
+    return r;
+  }
+  const morse::MorseSmaleComplex msc = morse::morse_smale_complex(skin, options.direction);
+  const morse::SimplifiedComplex simple = morse::simplify_morse_smale(skin, msc);
+  r.before = simple.before;
+  r.after = simple.after;
+  r.contracted_pairs = simple.contracted_min + simple.contracted_max;
+  if (!simple.ok) {
+    r.status = simple.status;
+    return r;
+  }
+  SweepOptions o = options;
+  o.direction = msc.direction;
+  Sweep sweep(skin, o, r);
+  r.ok = sweep.run(msc, simple);
+  sweep.fill(r.mesh);
+  if (r.ok) {
+    const detail::ImproveCounts c = detail::improve_surface(skin, r.mesh);
+    r.flips = c.flips;
+    r.moves = c.moves;
+    r.status = "ok";
+  }
+  return r;
+}
+
+}  // namespace skinmesh::mesh

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+// The sweeping mesher (thesis §3.4, in part: mesh/sweep_mesher.hpp). Oracles independent of the
+// sweep: the certificate (closed, manifold, oriented, the skin's Euler characteristic and
+// components, no self-intersection by exact predicates), every vertex on the skin by the
+// definitional value (support/skin_oracle) for the small inputs, the counts of the critical
+// points of shapes with known structure, and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "skinmesh/mesh/mesh_certificate.hpp"
+#include "skinmesh/mesh/sweep_mesher.hpp"
+#include "skinmesh/skin/molecule_io.hpp"
+#include "skinmesh/skin/skin.hpp"
+#include "support/skin_inputs.hpp"
+#include "support/skin_oracle.hpp"
+
+namespace skinmesh {
+namespace {
+
+using skin::Skin;
+
+mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
+  mesh::SweepOptions o;
+  o.direction = d;
+  const auto r = mesh::sweep_mesh(sk, o);
+  EXPECT_TRUE(r.ok) << r.status;
+  if (!r.ok) return r;
+  mesh::MeshClaims claims;
+  claims.components = sk.components().size();
+  claims.euler = sk.euler();
+  const auto cert = mesh::certify(r.mesh, claims);
+  EXPECT_TRUE(cert.holds()) << cert.reason();
+  EXPECT_FALSE(cert.self_intersections);
+  std::printf("[ figures  ] %zu vertices, %zu triangles, min angle %.2f, %zu bowls %zu creeps "
+              "%zu wings %zu joins %zu seals, %zu flips %zu moves\n",
+              r.mesh.vertex_count(), r.mesh.triangle_count(), cert.min_angle_deg, r.creations,
+              r.creeps, r.wings, r.joins, r.seals, r.flips, r.moves);
+  // Every vertex on the skin: the library's value everywhere, the oracle's on small inputs.
+  const bool small = sk.spheres().size() <= 12;
+  for (std::size_t v = 0; v < r.mesh.vertex_count(); ++v) {
+    const Point3 p = r.mesh.positions[v];
+    const double rho = sk.local_length_scale(p);
+    EXPECT_LE(std::abs(sk.value(p)), 1e-9 * rho * rho) << "vertex " << v;
+    if (small && v % 7 == 0) {
+      EXPECT_LE(std::abs(test::skin_oracle_value(sk.spheres(), sk.shrink(), p)), 1e-9 * rho * rho)
+          << "vertex " << v;
+    }
+  }
+  return r;
+}
+
+TEST(SweepMesher, OneSphere) {
+  const std::vector<WeightedPoint> one{WeightedPoint::from_radius({1, 2, 3}, 1.5)};
+  const Skin sk(one, {0.5});
+  const auto r = expect_certified(sk);
+  EXPECT_EQ(r.creations, 1u);
+  EXPECT_EQ(r.after.min + r.after.saddle + r.after.max, 2u);
+}
+
+TEST(SweepMesher, TwoSpheresAcrossAndAlongTheAxis) {
+  const std::vector<WeightedPoint> two{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+  const Skin sk(two, {0.5});
+  const auto across = expect_certified(sk, {0, 1, 0});
+  EXPECT_EQ(across.before.saddle, 2u);
+  EXPECT_EQ(across.creations, 2u);  // a bowl at each sphere's minimum, joined at the neck
+  EXPECT_GT(across.joins, 0u);
+  const auto along = expect_certified(sk, {1, 0, 0});
+  EXPECT_EQ(along.before.saddle, 0u);
+  EXPECT_EQ(along.creations, 1u);
+}
+
+TEST(SweepMesher, TorusRing) {
+  std::vector<WeightedPoint> ring;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * M_PI * k / 12;
+    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
+  }
+  const Skin sk(ring, {0.5});
+  ASSERT_EQ(sk.euler(), 0);
+  expect_certified(sk);
+}
+
+TEST(SweepMesher, CubeCornersWithACavity) {
+  const Skin sk(test::cube_corners(0.75), {0.5});
+  ASSERT_EQ(sk.components().size(), 2u);
+  expect_certified(sk);
+}
+
+TEST(SweepMesher, Deterministic) {
+  const Skin sk(test::cube_corners(0.9), {0.5});
+  const auto a = mesh::sweep_mesh(sk), b = mesh::sweep_mesh(sk);
+  ASSERT_TRUE(a.ok) << a.status;
+  EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+}
+
+TEST(SweepMesher, Molecules) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& p : {std::filesystem::path("/usr/share/pymol/data/demo/pept.pdb"),
+                        std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" /
+                            "pdb" / "1crn.pdb"})
+    if (std::filesystem::exists(p, ec)) files.push_back(p);
+  if (files.empty()) GTEST_SKIP() << "no pept.pdb (pymol-data) nor ../shared/data/pdb/1crn.pdb";
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    const Skin sk(skin::read_spheres_file(f.string(), {}), {0.5});
+    expect_certified(sk);
+  }
+}
+
+}  // namespace
+}  // namespace skinmesh
