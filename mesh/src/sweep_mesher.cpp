@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "skinmesh/base/cell_hash.hpp"
 #include "skinmesh/morse/morse_smale.hpp"
 #include "skinmesh/morse/simplify.hpp"
 #include "surface_improve.hpp"
@@ -408,16 +409,8 @@ class Sweep {
     return true;
   }
 
-  std::array<long long, 3> cell_of(const Point3& p) const {
-    return {static_cast<long long>(std::floor(p.x / cell_)),
-            static_cast<long long>(std::floor(p.y / cell_)),
-            static_cast<long long>(std::floor(p.z / cell_))};
-  }
-  static std::uint64_t key(const std::array<long long, 3>& c) {
-    return (static_cast<std::uint64_t>(c[0]) * 73856093u) ^
-           (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
-           (static_cast<std::uint64_t>(c[2]) * 83492791u);
-  }
+  std::array<long long, 3> cell_of(const Point3& p) const { return base::grid_cell(p, cell_); }
+  static std::uint64_t key(const std::array<long long, 3>& c) { return base::cell_hash(c); }
 
   const skin::Skin& skin_;
   const SweepOptions& o_;

@@ -3,6 +3,8 @@
 // the plan is in morse_smale.hpp.
 #include "skinmesh/morse/morse_smale.hpp"
 
+#include "skinmesh/base/cell_hash.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -486,16 +488,8 @@ class Tracer {
           for (const std::uint32_t v : it->second) f(v);
         }
   }
-  std::array<long long, 3> cell_of(const Point3& p) const {
-    return {static_cast<long long>(std::floor(p.x / cell_)),
-            static_cast<long long>(std::floor(p.y / cell_)),
-            static_cast<long long>(std::floor(p.z / cell_))};
-  }
-  static std::uint64_t key(const std::array<long long, 3>& c) {
-    return (static_cast<std::uint64_t>(c[0]) * 73856093u) ^
-           (static_cast<std::uint64_t>(c[1]) * 19349663u) ^
-           (static_cast<std::uint64_t>(c[2]) * 83492791u);
-  }
+  std::array<long long, 3> cell_of(const Point3& p) const { return base::grid_cell(p, cell_); }
+  static std::uint64_t key(const std::array<long long, 3>& c) { return base::cell_hash(c); }
 
   // The unit gradient of sigma h on the surface: the projection of d onto the tangent plane,
   // g = d - (d.n) n. Lemma 3.3.1's g = V/(n.V) - n is this vector divided by n.V: the same

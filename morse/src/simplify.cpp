@@ -3,6 +3,8 @@
 // the plan is in simplify.hpp.
 #include "skinmesh/morse/simplify.hpp"
 
+#include "skinmesh/base/cell_hash.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -34,10 +36,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> meeting_pairs(
   if (!(rmax > 0)) return out;
   const double cell = 2 * rmax;
   auto coord = [&](double x) { return static_cast<long long>(std::floor(x / cell)); };
-  auto key = [](long long i, long long j, long long k) {
-    return (static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u) ^
-           (static_cast<std::uint64_t>(k) * 83492791u);
-  };
+  auto key = [](long long i, long long j, long long k) { return base::cell_hash(i, j, k); };
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
   for (std::uint32_t v = 0; v < radius.size(); ++v) {
     if (!alive[v]) continue;

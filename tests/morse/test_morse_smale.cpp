@@ -23,6 +23,7 @@
 #include "skinmesh/skin/skin.hpp"
 #include "support/skin_inputs.hpp"
 #include "support/skin_oracle.hpp"
+#include "support/sentences.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh {
@@ -32,11 +33,8 @@ using morse::ArcKind;
 using morse::CriticalKind;
 using skin::Skin;
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
-}
+using test::any_contains;
+using test::joined;
 
 // The arcs' points on the skin (the oracle on every k-th point, the library's value on all:
 // |F| <= 1e-9 rho^2, F being a squared length) and h monotone along each arc.
@@ -74,11 +72,6 @@ std::vector<WeightedPoint> random_spheres(test::Rng& rng) {
   return sp;
 }
 
-bool any_contains(const std::vector<std::string>& v, const std::string& what) {
-  for (const auto& s : v)
-    if (s.find(what) != std::string::npos) return true;
-  return false;
-}
 
 // A complex that should be consistent: traced without failure, checks empty, the region count.
 morse::MorseSmaleComplex expect_consistent(const Skin& sk, Vec3 d, std::size_t every = 1) {

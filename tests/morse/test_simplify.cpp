@@ -19,6 +19,7 @@
 #include "skinmesh/morse/simplify.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "skinmesh/skin/skin.hpp"
+#include "support/sentences.hpp"
 #include "support/test_random.hpp"
 
 namespace skinmesh {
@@ -27,17 +28,9 @@ namespace {
 using morse::CriticalKind;
 using skin::Skin;
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
-}
+using test::any_contains;
+using test::joined;
 
-bool any_contains(const std::vector<std::string>& v, const std::string& what) {
-  for (const auto& s : v)
-    if (s.find(what) != std::string::npos) return true;
-  return false;
-}
 
 // Two unit spheres `apart` along x, the second lowered by `drop` along y (the height). For
 // apart = 1 the critical points go from 2 min, 2 saddle, 2 max to 1 min and 1 max between
