@@ -152,6 +152,7 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
       .number("wings", s.wings)
       .number("joins", s.joins)
       .number("seals", s.seals)
+      .number("postponed", s.postponed)
       .number("flips", s.flips)
       .number("moves", s.moves);
   return o.text();
@@ -453,7 +454,7 @@ int main(int argc, char** argv) {
              << swept.after.saddle << "/" << swept.after.max << " after " << swept.contracted_pairs
              << " contractions; " << swept.creations << " bowls, " << swept.creeps << " creeps, "
              << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
-             << " seals; " << swept.flips << " flips, " << swept.moves << " moves\n";
+             << " seals, " << swept.postponed << " postponed; " << swept.flips << " flips, " << swept.moves << " moves\n";
     } else {
       report << " (bound " << r.angle_bound_deg << " for gamma " << opt.gamma << ", epsilon "
              << opt.epsilon << ", termination "

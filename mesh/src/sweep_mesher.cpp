@@ -26,9 +26,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kWingAngle = 75 * kPi / 180;  // below it the front angle is closed by one triangle
-constexpr double kJoinReach = 1.5;             // times r: another front vertex this near is joined
+constexpr double kJoinReach = 1.3;             // times r: another front vertex this near is joined
 constexpr double kClearance = 0.5;             // times r: a new vertex keeps this far from the front
-constexpr double kJoinSlack = 30 * kPi / 180;  // a collision's join: v this far outside z's angle
+constexpr double kJoinSlack = 30 * kPi / 180;
+constexpr int kPostpone = 3;  // a collision's join: v this far outside z's angle
 constexpr std::uint32_t kNone = ~std::uint32_t{0};
 
 Vec3 unit(Vec3 v) {
@@ -78,7 +79,7 @@ class Sweep {
       const auto [h, v] = queue_.top();
       queue_.pop();
       const std::uint32_t e = out_edge(v);
-      if (e == kNone || h != height(v)) continue;
+      if (e == kNone || h != priority_[v]) continue;
       if (!advance(v, e)) return false;
       if (r_.mesh.triangles.size() > o_.max_triangles) {
         r_.status = "the sweep made more than " + std::to_string(o_.max_triangles) + " triangles";
@@ -114,6 +115,8 @@ class Sweep {
     v.rho = skin_.local_length_scale_in(cell, p);
     verts_.push_back(v);
     out_.emplace_back();
+    priority_.push_back(0);
+    postponed_.push_back(0);
     const auto id = static_cast<std::uint32_t>(verts_.size() - 1);
     grid_[key(cell_of(p))].push_back(id);
     return id;
@@ -171,7 +174,20 @@ class Sweep {
       if (edges_[e].live && edges_[e].b == b) return e;
     return kNone;
   }
-  void push(std::uint32_t v) { queue_.push({height(v), v}); }
+  void push(std::uint32_t v) {
+    priority_[v] = height(v);
+    queue_.push({priority_[v], v});
+  }
+  // A departure vertex whose fan would collide with a front it cannot join waits until the
+  // front around it has moved (up to kPostpone times in all, each a disk radius higher).
+  bool postpone(std::uint32_t v) {
+    if (postponed_[v] >= kPostpone) return false;
+    ++postponed_[v];
+    priority_[v] = height(v) + postponed_[v] * radius(v);
+    queue_.push({priority_[v], v});
+    ++r_.postponed;
+    return true;
+  }
 
   void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     r_.mesh.triangles.push_back({a, b, c});
@@ -298,7 +314,7 @@ class Sweep {
     if (best != kNone) {
       std::uint32_t place = kNone;
       in_open_angle(best, verts_[v].p, &place);
-      return join(v, u, w, uv, vw, best, place);
+      if (join(v, u, w, uv, vw, best, place)) return true;
     }
     if (open < kWingAngle) {
       // The wing: one triangle closes the angle.
@@ -317,7 +333,7 @@ class Sweep {
     // The creep: a fan of n triangles, the new vertices at distance r.
     const int n = std::max(2, static_cast<int>(std::lround(open / (kPi / 3))));
     const auto [t1, t2] = basis(v);
-    std::vector<std::uint32_t> fan{u};
+    std::vector<skin::Crossing> points;
     for (int k = 1; k < n; ++k) {
       const double a = au + open * k / n;
       const Point3 q = verts_[v].p + r * (std::cos(a) * t1 + std::sin(a) * t2);
@@ -327,11 +343,10 @@ class Sweep {
         return false;
       }
       // A new vertex too near another place of the front: join v to that place instead,
-      // when v and it see each other across their open angles.
-      std::uint32_t hit = kNone;
+      // when v lies in its open angle or not far outside it.
+      std::uint32_t hit = kNone, hit_place = kNone;
       double hit_d = std::numeric_limits<double>::infinity();
       bool clear = true;
-      std::uint32_t hit_place = kNone;
       near(on->point, kClearance * r, [&](std::uint32_t z) {
         if (z == u || z == w || z == v) return;
         clear = false;
@@ -343,16 +358,16 @@ class Sweep {
         if (d < hit_d) hit_d = d, hit = z, hit_place = place;
       });
       if (!clear) {
-        if (hit != kNone) {
-          // (the vertices made for this fan so far are left unused: they are no front)
-          return join(v, u, w, uv, vw, hit, hit_place);
-        }
+        if (hit != kNone && join(v, u, w, uv, vw, hit, hit_place)) return true;
+        if (postpone(v)) return true;
         r_.status = "a new vertex came within " + std::to_string(kClearance) +
                     " r of a front it could not join (fronts collide outside a join)";
         return false;
       }
-      fan.push_back(add_vertex(on->point, on->cell));
+      points.push_back(*on);
     }
+    std::vector<std::uint32_t> fan{u};
+    for (const skin::Crossing& c : points) fan.push_back(add_vertex(c.point, c.cell));
     fan.push_back(w);
     std::vector<std::uint32_t> fe;
     for (std::size_t k = 0; k + 1 < fan.size(); ++k) {
@@ -420,6 +435,8 @@ class Sweep {
   std::vector<std::vector<std::uint32_t>> out_;  // per vertex, its front edges (live or not)
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue_;
+  std::vector<double> priority_;  // per vertex: its live queue entry's priority
+  std::vector<int> postponed_;    // per vertex: how often it waited
   double cell_ = 1;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
 };

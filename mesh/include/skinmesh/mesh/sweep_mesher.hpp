@@ -17,10 +17,13 @@
 //   projected onto the skin, and the fan of n triangles added; for an angle below 75 degrees
 //   (the wing of §3.4.2) the single triangle (v, u, w);
 // - bridge and seal, in the general form of an advancing front's merge: when another front
-//   vertex z lies within 1.5 r of v inside the unmeshed angle at v (and v inside the one at
-//   z), the triangle (v, z, w) or (v, u, z) joins the two places of the front, which merges
-//   two loops (a bridge at a saddle) or splits one; a loop of three edges is closed by its
-//   triangle (the seal at a maximum).
+//   vertex z lies within 1.3 r of v inside the unmeshed angle at v (and v inside the one at
+//   z), or a new vertex of the fan would come within r/2 of z (and v lies at most 30 degrees
+//   outside z's angle), the triangle (v, z, w) or (v, u, z) joins the two places of the front,
+//   which merges two loops (a bridge at a saddle) or splits one; a loop of three edges is
+//   closed by its triangle (the seal at a maximum);
+// - a departure whose fan would come within r/2 of a front it cannot join is put off, its
+//   priority raised by r (at most 3 times per vertex): the front around it moves first.
 // What is not built yet: the protecting spheres' control of where fronts meet, and the
 // local refinement by flips, contractions and insertions to Conditions [L] and [U] (§3.4.4);
 // the mesher returns its mesh and the caller certifies it (mesh_certificate.hpp).
@@ -48,6 +51,7 @@ struct SweepResult {
   morse::CriticalCounts before, after;  // the critical points before and after contraction
   std::size_t contracted_pairs = 0;
   std::size_t creations = 0, creeps = 0, wings = 0, joins = 0, seals = 0;
+  std::size_t postponed = 0;  // departures put off because the fan would collide
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
 };
 
