@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
   const auto t3 = clock::now();
   // The contraction of noisy pairs (thesis §3.3, simplify.hpp), on a consistent complex only.
   const morse::SimplifiedComplex simple =
-      complex_consistent ? morse::simplify_morse_smale(sk, msc) : morse::SimplifiedComplex{};
+      complex_consistent ? morse::simplify_morse_smale(sk, msc, morse::kProtectingFactor, &problems)
+                         : morse::SimplifiedComplex{};
   const auto t4 = clock::now();
 
   const auto cells = sk.mixed_cells();

@@ -238,8 +238,10 @@ class Sweep {
     return true;
   }
 
-  // How far (radians) the direction to x lies outside the unmeshed angle at z, at the place of
-  // z on the front where it is least (0 inside), and that place's outgoing edge.
+  // How far (radians) the direction to x lies outside the unmeshed angle at front vertex z
+  // (counter-clockwise from its incoming edge's tail to its outgoing edge's head), at the place
+  // of z on the front where it is least (0 inside: the first such place), and that place's
+  // outgoing edge.
   double outside_open_angle(std::uint32_t z, const Point3& x, std::uint32_t& place) const {
     double best = std::numeric_limits<double>::infinity();
     for (const std::uint32_t e : out_[z]) {
@@ -252,22 +254,6 @@ class Sweep {
       if (out < best) best = out, place = e;
     }
     return best;
-  }
-
-  // Whether x lies in the unmeshed angle at front vertex z (counter-clockwise from its
-  // incoming edge's tail to its outgoing edge's head), for some place of z on the front.
-  bool in_open_angle(std::uint32_t z, const Point3& x, std::uint32_t* out = nullptr) const {
-    for (const std::uint32_t e : out_[z]) {
-      if (!edges_[e].live) continue;
-      const std::uint32_t y = edges_[edges_[e].prev].a, t = edges_[e].b;
-      const double ay = angle_at(z, verts_[y].p);
-      const double open = ccw(ay, angle_at(z, verts_[t].p));
-      if (ccw(ay, angle_at(z, x)) < open) {
-        if (out) *out = e;
-        return true;
-      }
-    }
-    return false;
   }
 
   // Front vertices within `reach` of x other than those listed.
@@ -302,19 +288,20 @@ class Sweep {
     const double open = ccw(au, angle_at(v, verts_[w].p));
     const double r = radius(v);
     // Another place of the front near v, in the open angle: join it.
-    std::uint32_t best = kNone;
+    std::uint32_t best = kNone, best_place = kNone;
     double best_d = std::numeric_limits<double>::infinity();
     near(verts_[v].p, kJoinReach * r, [&](std::uint32_t z) {
       if (z == u || z == v || z == w) return;
-      if (!(ccw(au, angle_at(v, verts_[z].p)) < open)) return;
-      if (!in_open_angle(z, verts_[v].p)) return;
+      std::uint32_t place = kNone;
+      if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
+          outside_open_angle(z, verts_[v].p, place) != 0)
+        return;
       const double d = norm(verts_[z].p - verts_[v].p);
-      if (d < best_d) best_d = d, best = z;
+      if (d < best_d) best_d = d, best = z, best_place = place;
     });
     if (best != kNone) {
-      std::uint32_t place = kNone;
-      in_open_angle(best, verts_[v].p, &place);
-      if (join(v, u, w, uv, vw, best, place)) return true;
+      join(v, u, w, uv, vw, best, best_place);
+      return true;
     }
     if (open < kWingAngle) {
       // The wing: one triangle closes the angle.
@@ -358,7 +345,10 @@ class Sweep {
         if (d < hit_d) hit_d = d, hit = z, hit_place = place;
       });
       if (!clear) {
-        if (hit != kNone && join(v, u, w, uv, vw, hit, hit_place)) return true;
+        if (hit != kNone) {
+          join(v, u, w, uv, vw, hit, hit_place);
+          return true;
+        }
         if (postpone(v)) return true;
         r_.status = "a new vertex came within " + std::to_string(kClearance) +
                     " r of a front it could not join (fronts collide outside a join)";
@@ -388,7 +378,7 @@ class Sweep {
 
   // The triangle (v, u, z) or (v, z, w), whichever has the larger least angle: it joins the
   // two places of the front at v and z (two loops merge, or one splits).
-  bool join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
+  void join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
             std::uint32_t z, std::uint32_t zt) {
     const std::uint32_t yz = edges_[zt].prev;
     const double left = min_angle(verts_[v].p, verts_[u].p, verts_[z].p);
@@ -421,7 +411,6 @@ class Sweep {
     push(w);
     push(z);
     ++r_.joins;
-    return true;
   }
 
   std::array<long long, 3> cell_of(const Point3& p) const { return base::grid_cell(p, cell_); }

@@ -88,13 +88,14 @@ struct Candidate {
 }  // namespace
 
 SimplifiedComplex simplify_morse_smale(const skin::Skin& skin, const MorseSmaleComplex& m,
-                                       double protecting_factor) {
+                                       double protecting_factor,
+                                       const std::vector<std::string>* checked) {
   SimplifiedComplex s;
   const std::size_t V = m.vertices.size();
   s.alive.assign(V, 1);
   s.before = count_live(m, s.alive);
   s.after = s.before;
-  const std::vector<std::string> problems = check_morse_smale(skin, m);
+  const std::vector<std::string> problems = checked ? *checked : check_morse_smale(skin, m);
   if (!problems.empty()) {
     s.status = "the traced Morse-Smale complex is not consistent: " + problems.front();
     return s;

@@ -67,9 +67,11 @@ struct SimplifiedComplex {
 };
 
 // Requires a complex check_morse_smale finds consistent (otherwise returns ok = false with the
-// reason and no contraction). Checks its result with check_simplified.
+// reason and no contraction); `checked`, when given, is that check's result for msc, which is
+// then not run again. Checks its result with check_simplified.
 SimplifiedComplex simplify_morse_smale(const skin::Skin& skin, const MorseSmaleComplex& msc,
-                                       double protecting_factor = kProtectingFactor);
+                                       double protecting_factor = kProtectingFactor,
+                                       const std::vector<std::string>* checked = nullptr);
 
 // Sentences for what is wrong with a simplified complex (empty: consistent), from its arcs and
 // rotations only: each live saddle has two ascending and two descending arcs, each ending at a
