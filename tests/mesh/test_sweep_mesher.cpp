@@ -3,15 +3,19 @@
 // sweep: the certificate (closed, manifold, oriented, the skin's Euler characteristic and
 // components, no self-intersection by exact predicates), every vertex on the skin by the
 // definitional value (support/skin_oracle) for the small inputs, the counts of the critical
-// points of shapes with known structure, and determinism.
+// points of shapes with known structure, and determinism; the quality pass on a spoiled mesh.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <utility>
 #include <vector>
 
+#include "../../mesh/src/surface_improve.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
+#include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/mesh/sweep_mesher.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "skinmesh/skin/skin.hpp"
@@ -112,6 +116,65 @@ TEST(SweepMesher, Molecules) {
     const Skin sk(skin::read_spheres_file(f.string(), {}), {0.5});
     expect_certified(sk);
   }
+}
+
+}  // namespace
+}  // namespace skinmesh
+
+namespace skinmesh {
+namespace {
+
+// The quality pass alone (surface_improve.hpp), on the sample mesher's mesh of two spheres
+// spoiled by flipping every third interior edge whatever its angles: it keeps the vertices on
+// the skin and the topology (the certificate, the vertex count), and raises the least angle.
+TEST(SurfaceImprove, MendsASpoiledMeshWithoutChangingItsTopology) {
+  const std::vector<WeightedPoint> two{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+  const Skin sk(two, {0.5});
+  mesh::SurfaceMesh m = mesh::sample_mesh(sk).mesh;
+  mesh::MeshClaims claims;
+  claims.components = 1;
+  claims.euler = 2;
+  ASSERT_TRUE(mesh::certify(m, claims).holds());
+  // Spoil: flip the edge ab of triangle t1 (a, b, c) and t2 (b, a, d) to cd, for every third
+  // triangle whose edge is not flipped already, when cd is no edge yet.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> edge;
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      edge[{m.triangles[t][static_cast<std::size_t>(k)], m.triangles[t][static_cast<std::size_t>((k + 1) % 3)]}] = t;
+  std::vector<char> touched(m.triangles.size(), 0);
+  for (std::uint32_t t1 = 0; t1 < m.triangles.size(); t1 += 3) {
+    if (touched[t1]) continue;
+    const auto T1 = m.triangles[t1];
+    const std::uint32_t a = T1[0], b = T1[1], c = T1[2];
+    const auto it = edge.find({b, a});
+    if (it == edge.end() || touched[it->second]) continue;
+    const std::uint32_t t2 = it->second;
+    std::uint32_t d = 0;
+    for (const std::uint32_t x : m.triangles[t2])
+      if (x != a && x != b) d = x;
+    if (edge.count({c, d}) || edge.count({d, c})) continue;
+    m.triangles[t1] = {a, d, c};
+    m.triangles[t2] = {d, b, c};
+    touched[t1] = touched[t2] = 1;
+    edge[{c, d}] = edge[{d, c}] = t1;  // (only to refuse a second cd)
+  }
+  const auto spoiled = mesh::certify(m, claims);
+  ASSERT_TRUE(spoiled.topology.closed_oriented_manifold());
+  const std::size_t vertices = m.vertex_count();
+  const auto counts = mesh::detail::improve_surface(sk, m);
+  const auto mended = mesh::certify(m, claims);
+  EXPECT_TRUE(mended.holds()) << mended.reason();
+  EXPECT_EQ(m.vertex_count(), vertices);
+  EXPECT_GT(counts.flips, 0u);
+  EXPECT_GT(mended.min_angle_deg, spoiled.min_angle_deg + 5);
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const Point3 p = m.positions[v];
+    const double rho = sk.local_length_scale(p);
+    EXPECT_LE(std::abs(test::skin_oracle_value(sk.spheres(), sk.shrink(), p)), 1e-9 * rho * rho);
+  }
+  std::printf("[ figures  ] least angle spoiled %.2f, mended %.2f (%zu flips, %zu moves)\n",
+              spoiled.min_angle_deg, mended.min_angle_deg, counts.flips, counts.moves);
 }
 
 }  // namespace
