@@ -14,16 +14,19 @@ namespace skinmesh::mesh::detail {
 namespace {
 
 constexpr double kNormalCos = 0.7071;  // a triangle within 45 degrees of its vertices' normals
-constexpr double kGain = 1e-9;         // radians: a move must raise the least angle by more
+constexpr double kGain = 1e-12;        // a move must raise least()'s value by more
 
 using Tri = std::array<std::uint32_t, 3>;
 
-double angle(const Point3& p, const Point3& q, const Point3& r) {
-  const Vec3 u = q - p, v = r - p;
-  return std::atan2(norm(cross(u, v)), dot(u, v));
-}
+// The least angle's order without its arc cosine: minus the largest cosine of the three angles
+// (larger is better; only compared).
 double least(const Point3& a, const Point3& b, const Point3& c) {
-  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+  const Vec3 ab = b - a, bc = c - b, ca = a - c;
+  const double lab = norm(ab), lbc = norm(bc), lca = norm(ca);
+  if (!(lab > 0 && lbc > 0 && lca > 0)) return -1;
+  const double ca_ = -dot(ab, ca) / (lab * lca), cb = -dot(bc, ab) / (lbc * lab),
+               cc = -dot(ca, bc) / (lca * lbc);
+  return -std::max({ca_, cb, cc});
 }
 
 std::uint64_t key(std::uint32_t a, std::uint32_t b) {
@@ -47,14 +50,24 @@ class Improver {
     return least(m_.positions[t[0]], m_.positions[t[1]], m_.positions[t[2]]);
   }
 
-  std::size_t flip_pass() {
-    std::unordered_map<std::uint64_t, std::uint32_t> edge;  // directed edge -> triangle
-    edge.reserve(3 * m_.triangles.size());
+  // The directed edges' triangles, built once and kept through the flips.
+  void index_edges() {
+    edge_.reserve(3 * m_.triangles.size());
     for (std::uint32_t t = 0; t < m_.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k)
-        edge[key(m_.triangles[t][static_cast<std::size_t>(k)], m_.triangles[t][static_cast<std::size_t>((k + 1) % 3)])] = t;
+      for (int j = 0; j < 3; ++j) edge_[side(m_.triangles[t], j)] = t;
+  }
+  static std::uint64_t side(const Tri& t, int j) {
+    return key(t[static_cast<std::size_t>(j)], t[static_cast<std::size_t>((j + 1) % 3)]);
+  }
+
+  // Flips until none raises the least angle, starting from the triangles in `work`: each flip
+  // puts its two new triangles back on it (the flips raise the sorted angles, so this ends).
+  std::size_t flip_all(std::vector<std::uint32_t> work) {
+    auto& edge = edge_;
     std::size_t flips = 0;
-    for (std::uint32_t t1 = 0; t1 < m_.triangles.size(); ++t1) {
+    while (!work.empty()) {
+      const std::uint32_t t1 = work.back();
+      work.pop_back();
       for (int k = 0; k < 3; ++k) {
         const Tri T1 = m_.triangles[t1];
         const std::uint32_t a = T1[static_cast<std::size_t>(k)], b = T1[static_cast<std::size_t>((k + 1) % 3)],
@@ -72,25 +85,27 @@ class Improver {
         const double after = std::min(least_of(N1), least_of(N2));
         if (!(after > before + kGain) || !faces_out(N1) || !faces_out(N2)) continue;
         for (const Tri& T : {T1, T2})
-          for (int j = 0; j < 3; ++j) edge.erase(key(T[static_cast<std::size_t>(j)], T[static_cast<std::size_t>((j + 1) % 3)]));
+          for (int j = 0; j < 3; ++j) edge.erase(side(T, j));
         m_.triangles[t1] = N1;
         m_.triangles[t2] = N2;
         for (const std::uint32_t t : {t1, t2})
-          for (int j = 0; j < 3; ++j)
-            edge[key(m_.triangles[t][static_cast<std::size_t>(j)], m_.triangles[t][static_cast<std::size_t>((j + 1) % 3)])] = t;
+          for (int j = 0; j < 3; ++j) edge[side(m_.triangles[t], j)] = t;
         ++flips;
-        break;  // T1 changed: its edges are looked at again next pass
+        work.push_back(t2);
+        work.push_back(t1);
+        break;  // t1 is looked at again, whole
       }
     }
     return flips;
   }
 
-  std::size_t move_pass() {
+  // Moves every vertex once; returns the triangles of the vertices moved (for the next flips).
+  std::vector<std::uint32_t> move_pass() {
     const std::size_t V = m_.positions.size();
     std::vector<std::vector<std::uint32_t>> star(V);
     for (std::uint32_t t = 0; t < m_.triangles.size(); ++t)
       for (const std::uint32_t v : m_.triangles[t]) star[v].push_back(t);
-    std::size_t moves = 0;
+    std::vector<std::uint32_t> touched;
     for (std::uint32_t v = 0; v < V; ++v) {
       if (star[v].empty()) continue;
       Vec3 sum{};
@@ -122,18 +137,25 @@ class Improver {
       }
       if (ok && after > before + kGain) {
         if (!m_.rho.empty()) m_.rho[v] = skin_.local_length_scale_in(on->cell, on->point);
-        ++moves;
+        ++moves_;
+        touched.insert(touched.end(), star[v].begin(), star[v].end());
       } else {
         m_.positions[v] = p;
         m_.normals[v] = n;
       }
     }
-    return moves;
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    std::reverse(touched.begin(), touched.end());  // (popped from the back: in order)
+    return touched;
   }
+  std::size_t moves() const { return moves_; }
 
  private:
   const skin::Skin& skin_;
   SurfaceMesh& m_;
+  std::unordered_map<std::uint64_t, std::uint32_t> edge_;  // directed edge -> triangle
+  std::size_t moves_ = 0;
 };
 
 }  // namespace
@@ -141,16 +163,15 @@ class Improver {
 ImproveCounts improve_surface(const skin::Skin& skin, SurfaceMesh& mesh, int rounds) {
   ImproveCounts c;
   Improver im(skin, mesh);
-  for (int r = 0; r < rounds; ++r) {
-    std::size_t f = 0, step = 0;
-    while ((step = im.flip_pass()) > 0 && f < 64 * mesh.triangles.size()) f += step;
-    const std::size_t m = im.move_pass();
-    c.flips += f;
-    c.moves += m;
-    if (f == 0 && m == 0) break;
+  im.index_edges();
+  std::vector<std::uint32_t> work(mesh.triangles.size());
+  for (std::uint32_t t = 0; t < work.size(); ++t) work[t] = static_cast<std::uint32_t>(work.size() - 1 - t);
+  for (int r = 0; r < rounds && !work.empty(); ++r) {
+    c.flips += im.flip_all(std::move(work));
+    work = im.move_pass();
   }
-  std::size_t step = 0;
-  while ((step = im.flip_pass()) > 0) c.flips += step;
+  c.flips += im.flip_all(std::move(work));
+  c.moves = im.moves();
   return c;
 }
 
