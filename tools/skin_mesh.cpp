@@ -277,6 +277,10 @@ int main(int argc, char** argv) {
       sweep_options.max_triangles = so.max_triangles > 0
                                         ? static_cast<std::size_t>(so.max_triangles)
                                         : ~std::size_t{0};
+      // (the sweep has no progress lines of its own yet: one line before a long run)
+      if (!so.quiet && spheres.size() > 2000)
+        std::cerr << kTool << ": the sweep: Morse-Smale complex, contraction and front of "
+                  << spheres.size() << " spheres...\n";
       swept = mesh::sweep_mesh(sk, sweep_options);
       if (!swept.ok) {
         std::cerr << kTool << ": the sweep could not finish: " << swept.status
