@@ -6,7 +6,10 @@
 //   build/release/bench/bench_mesh --benchmark_filter=1hpv
 // Each molecule four times: with the scaffold (the default: sphere centres and points outside
 // the body), with the centres alone (/inner) and without (/plain), the gains they give; and
-// with the scaffold and the epsilon termination (/epsilon), the cost of the cover.
+// with the scaffold and the epsilon termination (/epsilon), the cost of the cover. And the
+// sweeping mesher (Chapter 3 in part, BM_SweepMesh) on the same molecules, for Table 6.2's
+// comparison at the two meshers' own densities (a molecule the sweep cannot finish reports 0
+// triangles).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -17,6 +20,7 @@
 #include "molecules.hpp"
 #include "skinmesh/mesh/mesh_quality.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
+#include "skinmesh/mesh/sweep_mesher.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "skinmesh/skin/skin.hpp"
 
@@ -57,6 +61,25 @@ void mesh_molecule(benchmark::State& state, const std::string& path, Scaffold sc
   state.counters["peak_rss_per_vertex"] = peak_rss_bytes() / static_cast<double>(vertices);
 }
 
+void sweep_molecule(benchmark::State& state, const std::string& path) {
+  const std::vector<WeightedPoint> spheres = skin::read_spheres_file(path, {});
+  const skin::Skin sk(spheres, {0.5});
+  std::size_t triangles = 0;
+  double min_angle = 0;
+  for (auto _ : state) {
+    const mesh::SweepResult r = mesh::sweep_mesh(sk);
+    triangles = r.ok ? r.mesh.triangle_count() : 0;
+    min_angle = r.ok ? mesh::min_angle_deg(r.mesh) : 0;
+    benchmark::DoNotOptimize(triangles);
+  }
+  state.counters["atoms"] = static_cast<double>(spheres.size());
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["triangles_per_second"] =
+      benchmark::Counter(static_cast<double>(triangles) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["min_angle_deg"] = min_angle;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,6 +105,15 @@ int main(int argc, char** argv) {
           ->Iterations(1)
           ->UseRealTime();
     }
+  }
+  for (const auto& f : files) {
+    if (!std::filesystem::exists(f, ec)) continue;
+    const std::string name = "BM_SweepMesh/" + f.filename().string();
+    benchmark::RegisterBenchmark(name.c_str(),
+                                 [p = f.string()](benchmark::State& s) { sweep_molecule(s, p); })
+        ->Unit(benchmark::kSecond)
+        ->Iterations(1)
+        ->UseRealTime();
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
