@@ -36,6 +36,16 @@ double peak_rss_bytes() {
 
 enum class Scaffold { kFull, kInner, kNone, kEpsilon };
 
+// The counters both meshers' benchmarks report.
+void report(benchmark::State& state, std::size_t atoms, std::size_t triangles, double min_angle) {
+  state.counters["atoms"] = static_cast<double>(atoms);
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["triangles_per_second"] =
+      benchmark::Counter(static_cast<double>(triangles) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["min_angle_deg"] = min_angle;
+}
+
 void mesh_molecule(benchmark::State& state, const std::string& path, Scaffold scaffold) {
   const std::vector<WeightedPoint> spheres = skin::read_spheres_file(path, {});
   const skin::Skin sk(spheres, {0.5});
@@ -52,12 +62,7 @@ void mesh_molecule(benchmark::State& state, const std::string& path, Scaffold sc
     min_angle = mesh::min_angle_deg(r.mesh);
     benchmark::DoNotOptimize(triangles);
   }
-  state.counters["atoms"] = static_cast<double>(spheres.size());
-  state.counters["triangles"] = static_cast<double>(triangles);
-  state.counters["triangles_per_second"] =
-      benchmark::Counter(static_cast<double>(triangles) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
-  state.counters["min_angle_deg"] = min_angle;
+  report(state, spheres.size(), triangles, min_angle);
   state.counters["peak_rss_per_vertex"] = peak_rss_bytes() / static_cast<double>(vertices);
 }
 
@@ -72,12 +77,7 @@ void sweep_molecule(benchmark::State& state, const std::string& path) {
     min_angle = r.ok ? mesh::min_angle_deg(r.mesh) : 0;
     benchmark::DoNotOptimize(triangles);
   }
-  state.counters["atoms"] = static_cast<double>(spheres.size());
-  state.counters["triangles"] = static_cast<double>(triangles);
-  state.counters["triangles_per_second"] =
-      benchmark::Counter(static_cast<double>(triangles) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
-  state.counters["min_angle_deg"] = min_angle;
+  report(state, spheres.size(), triangles, min_angle);
 }
 
 }  // namespace
