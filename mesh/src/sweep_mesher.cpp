@@ -55,7 +55,6 @@ struct Vertex {
 struct Edge {
   std::uint32_t a = kNone, b = kNone;  // directed as its triangle has it
   std::uint32_t prev = kNone, next = kNone;
-  bool live = false;
 };
 
 class Sweep {
@@ -86,8 +85,8 @@ class Sweep {
         return false;
       }
     }
-    for (const Edge& e : edges_) {
-      if (e.live) {
+    for (const auto& o : out_) {
+      if (!o.empty()) {
         r_.status = "a front was left open";
         return false;
       }
@@ -150,13 +149,13 @@ class Sweep {
   }
 
   std::uint32_t new_edge(std::uint32_t a, std::uint32_t b) {
-    edges_.push_back({a, b, kNone, kNone, true});
+    edges_.push_back({a, b, kNone, kNone});
     const auto id = static_cast<std::uint32_t>(edges_.size() - 1);
     out_[a].push_back(id);
     return id;
   }
+  // An edge leaves the front: out of its tail's list (the lists hold the front edges only).
   void kill(std::uint32_t e) {
-    edges_[e].live = false;
     auto& o = out_[edges_[e].a];
     o.erase(std::remove(o.begin(), o.end(), e), o.end());
   }
@@ -164,14 +163,10 @@ class Sweep {
     edges_[x].next = y;
     edges_[y].prev = x;
   }
-  std::uint32_t out_edge(std::uint32_t v) const {
-    for (const std::uint32_t e : out_[v])
-      if (edges_[e].live) return e;
-    return kNone;
-  }
+  std::uint32_t out_edge(std::uint32_t v) const { return out_[v].empty() ? kNone : out_[v].front(); }
   std::uint32_t find_edge(std::uint32_t a, std::uint32_t b) const {
     for (const std::uint32_t e : out_[a])
-      if (edges_[e].live && edges_[e].b == b) return e;
+      if (edges_[e].b == b) return e;
     return kNone;
   }
   void push(std::uint32_t v) {
@@ -245,7 +240,6 @@ class Sweep {
   double outside_open_angle(std::uint32_t z, const Point3& x, std::uint32_t& place) const {
     double best = std::numeric_limits<double>::infinity();
     for (const std::uint32_t e : out_[z]) {
-      if (!edges_[e].live) continue;
       const std::uint32_t y = edges_[edges_[e].prev].a, t = edges_[e].b;
       const double ay = angle_at(z, verts_[y].p);
       const double open = ccw(ay, angle_at(z, verts_[t].p));
@@ -421,7 +415,7 @@ class Sweep {
   SweepResult& r_;
   std::vector<Vertex> verts_;
   std::vector<Edge> edges_;
-  std::vector<std::vector<std::uint32_t>> out_;  // per vertex, its front edges (live or not)
+  std::vector<std::vector<std::uint32_t>> out_;  // per vertex, its front edges
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue_;
   std::vector<double> priority_;  // per vertex: its live queue entry's priority
