@@ -153,6 +153,7 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
       .number("joins", s.joins)
       .number("seals", s.seals)
       .number("postponed", s.postponed)
+      .number("covers", s.covers)
       .number("flips", s.flips)
       .number("moves", s.moves);
   return o.text();

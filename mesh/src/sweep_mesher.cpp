@@ -265,6 +265,84 @@ class Sweep {
         }
   }
 
+  // Front vertices whose vertex or front edge the triangle (v, a, b) would cover, seen in v's
+  // tangent plane: a front vertex strictly inside it, or a front edge crossing one of its
+  // sides (edges sharing a corner with it are tested against the opposite side only). The
+  // new vertices' clearance alone misses a front passing between them (an edge of 1.3 r has
+  // its midpoint 0.65 r from its ends; an equilateral fan triangle of side r, its centre
+  // 0.58 r from its corners), and fronts that have passed each other are found only later,
+  // as a collision no join can mend. `ia`, `ib`: a's and b's vertex ids (kNone if new).
+  template <class F>
+  void covered(std::uint32_t v, const Point3& a, std::uint32_t ia, const Point3& b,
+               std::uint32_t ib, F&& f) const {
+    const auto [t1, t2] = basis(v);
+    const Point3& o = verts_[v].p;
+    using P2 = std::array<double, 2>;
+    const auto flat = [&](const Point3& x) {
+      const Vec3 d = x - o;
+      return P2{dot(d, t1), dot(d, t2)};
+    };
+    const double r = radius(v);
+    const P2 tri[3] = {P2{0, 0}, flat(a), flat(b)};
+    const std::uint32_t ids[3] = {v, ia, ib};
+    const auto orient = [](const P2& p, const P2& q, const P2& x) {
+      return (q[0] - p[0]) * (x[1] - p[1]) - (q[1] - p[1]) * (x[0] - p[0]);
+    };
+    const double area = orient(tri[0], tri[1], tri[2]);
+    if (!(std::abs(area) > 0)) return;
+    const double eps = 1e-9 * r * r;
+    const double sgn = area > 0 ? 1.0 : -1.0;
+    const auto inside = [&](const P2& x) {
+      for (int k = 0; k < 3; ++k)
+        if (!(sgn * orient(tri[k], tri[(k + 1) % 3], x) > eps)) return false;
+      return true;
+    };
+    const auto cross = [&](const P2& p, const P2& q, const P2& x, const P2& y) {
+      const double a1 = orient(p, q, x), a2 = orient(p, q, y);
+      const double b1 = orient(x, y, p), b2 = orient(x, y, q);
+      return ((a1 > eps && a2 < -eps) || (a1 < -eps && a2 > eps)) &&
+             ((b1 > eps && b2 < -eps) || (b1 < -eps && b2 > eps));
+    };
+    const auto corner = [&](std::uint32_t z) {
+      for (int k = 0; k < 3; ++k)
+        if (ids[k] == z) return k;
+      return -1;
+    };
+    const Vec3 n = verts_[v].n;
+    const auto on_sheet = [&](std::uint32_t z) {
+      return dot(verts_[z].n, n) > 0 && std::abs(dot(verts_[z].p - o, n)) <= r;
+    };
+    near(o, 3 * r, [&](std::uint32_t z) {
+      if (!on_sheet(z)) return;
+      const int cz = corner(z);
+      const P2 pz = flat(verts_[z].p);
+      if (cz < 0 && inside(pz)) {
+        f(z);
+        return;
+      }
+      for (const std::uint32_t e : out_[z]) {
+        const std::uint32_t t = edges_[e].b;
+        const int ct = corner(t);
+        if (cz >= 0 && ct >= 0) continue;  // a side of the triangle, or the front edge on it
+        const P2 pt = flat(verts_[t].p);
+        bool hit = false;
+        if (cz < 0 && ct < 0) {
+          for (int k = 0; k < 3 && !hit; ++k) hit = cross(pz, pt, tri[k], tri[(k + 1) % 3]);
+        } else {
+          // One end is a corner c: the edge covers the triangle when it leaves c into it
+          // (its other end inside, or across the side opposite c).
+          const int c = cz >= 0 ? cz : ct;
+          const P2& free_end = cz >= 0 ? pt : pz;
+          hit = inside(free_end) || cross(pz, pt, tri[(c + 1) % 3], tri[(c + 2) % 3]);
+        }
+        if (hit) {
+          f(cz < 0 ? z : t);
+          return;
+        }
+      }
+    });
+  }
+
   bool advance(std::uint32_t v, std::uint32_t vw) {
     const std::uint32_t uv = edges_[vw].prev;
     const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
@@ -349,6 +427,40 @@ class Sweep {
         return false;
       }
       points.push_back(*on);
+    }
+    {
+      // The fan's triangles must not cover the front (see covered()): join a front vertex
+      // they cover, as for a collision, or wait.
+      std::vector<Point3> ps{verts_[u].p};
+      std::vector<std::uint32_t> is{u};
+      for (const skin::Crossing& c : points) ps.push_back(c.point), is.push_back(kNone);
+      ps.push_back(verts_[w].p);
+      is.push_back(w);
+      std::uint32_t hit = kNone, hit_place = kNone;
+      double hit_d = std::numeric_limits<double>::infinity();
+      bool clear = true;
+      for (std::size_t k = 0; k + 1 < ps.size(); ++k) {
+        covered(v, ps[k], is[k], ps[k + 1], is[k + 1], [&](std::uint32_t z) {
+          if (z == u || z == w || z == v) return;
+          clear = false;
+          std::uint32_t place = kNone;
+          if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
+              !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
+            return;
+          const double d = norm(verts_[z].p - verts_[v].p);
+          if (d < hit_d) hit_d = d, hit = z, hit_place = place;
+        });
+      }
+      if (!clear) {
+        ++r_.covers;
+        if (hit != kNone) {
+          join(v, u, w, uv, vw, hit, hit_place);
+          return true;
+        }
+        if (postpone(v)) return true;
+        r_.status = "a fan would cover a front it could not join (fronts collide outside a join)";
+        return false;
+      }
     }
     std::vector<std::uint32_t> fan{u};
     for (const skin::Crossing& c : points) fan.push_back(add_vertex(c.point, c.cell));

@@ -56,8 +56,10 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 
 # --algorithm sweep (Chapter 3, in part): certified meshes of a sphere, the peanut (along y with
 # its two saddles, along x without), the ring (a torus) and the hollow cube (a cavity), with the
-# critical points before and after the contraction; a set of spheres the sweep cannot finish
-# (the 2nd of tools/morse-table's random sets: two fronts collide outside a join) exits 1 with
+# critical points before and after the contraction; the 2nd of tools/morse-table's random
+# sets, where a fan would cover another front (fronts passing each other unseen, which
+# stopped the sweep with a collision before the fans were checked for it), is certified; a set
+# the sweep cannot finish (the 98th: its traced Morse-Smale complex crosses itself) exits 1 with
 # the reason and the advice, and leaves an existing file as it was.
 sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
 jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' -- "$dir/one.xyzr" --algorithm sweep
@@ -72,18 +74,20 @@ jrun sweep_ring "$sw" 'j["components"] == 1 and j["euler"] == 0' -- "$dir/ring.x
 jrun sweep_cube "$sw" 'j["components"] == 2 and j["euler"] == 4' \
   'sorted(c["kind"] for c in j["component_list"]) == ["cavity", "outer"]' -- "$dir/cube.xyzr" --algorithm sweep
 jrun sample_no_sweep 'j["algorithm"] == "sample" and j["sweep"] is None' -- "$dir/one.xyzr"
-python3 - "$dir/collide.xyzr" <<'PY'
+python3 - "$dir" <<'PY'
 import random, sys
 rng = random.Random(1)
-for k in range(2):
+for k in range(1, 99):
     n = rng.randint(20, 100)
     side = 1.1 * n ** (1 / 3)
     rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side),
                                 rng.uniform(0.4, 1.0)) for _ in range(n)]
-open(sys.argv[1], "w").writelines(rows)
+    if k in (2, 98):
+        open(sys.argv[1] + ("/covering.xyzr" if k == 2 else "/crossing.xyzr"), "w").writelines(rows)
 PY
+jrun sweep_covering "$sw" 'j["sweep"]["covers"] > 0' -- "$dir/covering.xyzr" --algorithm sweep
 echo "keep" >"$dir/kept.off"
-check sweep_fails 1 "use --algorithm sample" -- "$dir/collide.xyzr" --algorithm sweep -o "$dir/kept.off"
+check sweep_fails 1 "use --algorithm sample" -- "$dir/crossing.xyzr" --algorithm sweep -o "$dir/kept.off"
 [ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_fails: the existing file was changed"
 check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove
 check height_alone 2 "--height-axis" -- "$dir/one.xyzr" --height-axis x

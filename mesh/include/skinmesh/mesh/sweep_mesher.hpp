@@ -22,6 +22,9 @@
 //   outside z's angle), the triangle (v, z, w) or (v, u, z) joins the two places of the front,
 //   which merges two loops (a bridge at a saddle) or splits one; a loop of three edges is
 //   closed by its triangle (the seal at a maximum);
+// - a fan must also leave the rest of the front uncovered: no front vertex inside one of its
+//   triangles and no front edge across one (in v's tangent plane, for the front on v's side of
+//   the skin); a covered vertex is joined as a near one is, and otherwise v waits;
 // - a departure whose fan would come within r/2 of a front it cannot join is put off, its
 //   priority raised by r (at most 3 times per vertex): the front around it moves first.
 // What is not built yet: the protecting spheres' control of where fronts meet, and the
@@ -52,6 +55,7 @@ struct SweepResult {
   std::size_t contracted_pairs = 0;
   std::size_t creations = 0, creeps = 0, wings = 0, joins = 0, seals = 0;
   std::size_t postponed = 0;  // departures put off because the fan would collide
+  std::size_t covers = 0;     // fans that would have covered a front edge or vertex
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
 };
 
