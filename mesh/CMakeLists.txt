@@ -21,6 +21,7 @@ add_library(skinmesh_mesh STATIC
   src/size_estimate.cpp
   src/surface_improve.cpp
   src/surface_mesh.cpp
+  src/sweep_fallback.cpp
   src/sweep_mesher.cpp)
 add_library(skinmesh::mesh ALIAS skinmesh_mesh)
 target_include_directories(skinmesh_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -56,6 +56,9 @@ constexpr const char* kOptions =
     R"(--algorithm A    sample (Chapter 4; the default) or sweep (Chapter 3, in part; every skin
                  component, so --cavities keep only; gamma and epsilon do not apply)
 --height-axis X  x, y (default) or z: the sweep's height direction
+--fallback sample  with the sweep: a component the sweep cannot finish, or a sweep mesh that
+                 fails the certificate, is meshed by the sample mesher instead (the report
+                 says which and why; the mesh is certified as a whole)
 -o FILE          write the mesh; the format follows the extension: .off, .ply (binary
                  doubles, with normals), .obj, .stl (binary, float32 by definition), .vtk
                  (legacy) and .vtu (XML; both with normals, rho, component, atom and skin
@@ -147,6 +150,8 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
   o.add("critical_points", counts(s.before))
       .add("critical_points_simplified", counts(s.after))
       .number("contracted_pairs", s.contracted_pairs)
+      .boolean("complex_consistent", s.complex_consistent)
+      .string("complex_problem", s.complex_consistent ? "" : s.complex_status)
       .number("creations", s.creations)
       .number("creeps", s.creeps)
       .number("wings", s.wings)
@@ -154,6 +159,16 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
       .number("seals", s.seals)
       .number("postponed", s.postponed)
       .number("covers", s.covers)
+      .add("fallback", [&] {
+        if (s.fallback_components.empty()) return std::string("[]");
+        std::string list = "[";
+        for (std::size_t k = 0; k < s.fallback_components.size(); ++k) {
+          cli::JsonObject f;
+          f.number("component", s.fallback_components[k]).string("reason", s.fallback_reasons[k]);
+          list += (k ? ", " : "") + f.text();
+        }
+        return list + "]";
+      }())
       .number("flips", s.flips)
       .number("moves", s.moves);
   return o.text();
@@ -173,7 +188,7 @@ int main(int argc, char** argv) {
   bool json = false;
   cli::SurfaceOptions so;
   std::string output, output_format;
-  bool sweep = false, height_given = false;
+  bool sweep = false, height_given = false, fallback = false;
   Vec3 height{0, 1, 0};
   mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
@@ -190,6 +205,10 @@ int main(int argc, char** argv) {
           } else if (v != "sample") {
             cli::usage_error(kTool, "--algorithm needs sample or sweep, got '" + v + "'.");
           }
+        } else if (a == "--fallback") {
+          const std::string v = value();
+          if (v != "sample") cli::usage_error(kTool, "--fallback needs sample, got '" + v + "'.");
+          fallback = true;
         } else if (a == "--height-axis") {
           const std::string v = value();
           if (v == "x") {
@@ -224,6 +243,7 @@ int main(int argc, char** argv) {
       });
   so.check(kTool);
   if (height_given && !sweep) cli::usage_error(kTool, "--height-axis needs --algorithm sweep.");
+  if (fallback && !sweep) cli::usage_error(kTool, "--fallback needs --algorithm sweep.");
   if (sweep && opt.cavities != mesh::Cavities::kKeep)
     cli::usage_error(kTool, "--algorithm sweep meshes every skin component: --cavities remove and "
                             "only need --algorithm sample.");
@@ -282,7 +302,30 @@ int main(int argc, char** argv) {
       if (!so.quiet && spheres.size() > 2000)
         std::cerr << kTool << ": the sweep: Morse-Smale complex, contraction and front of "
                   << spheres.size() << " spheres...\n";
-      swept = mesh::sweep_mesh(sk, sweep_options);
+      swept = fallback ? mesh::sweep_mesh_or_sample(sk, sweep_options, opt)
+                       : mesh::sweep_mesh(sk, sweep_options);
+      if (fallback) {
+        // A sweep mesh the certificate would refuse (self-intersections the front's checks
+        // missed): the sample mesher's for every component. Checked here in the mesher's
+        // frame; the certificate below is taken again on the coordinates written.
+        mesh::MeshClaims pre;
+        pre.components = mesh::meshed_components(sk, opt.cavities);
+        pre.euler = sk.euler();
+        const mesh::MeshCertificate c = mesh::certify(swept.mesh, pre);
+        if (!c.holds()) {
+          mesh::SampleResult all = mesh::sample_mesh(sk, opt);
+          swept.mesh = std::move(all.mesh);
+          swept.mesh.component.clear();
+          swept.mesh.atom.clear();
+          swept.mesh.patch.clear();
+          swept.fallback_components.clear();
+          swept.fallback_reasons.clear();
+          for (std::uint32_t k = 0; k < all.components.size(); ++k) {
+            swept.fallback_components.push_back(k);
+            swept.fallback_reasons.push_back("the sweep's mesh is not certified: " + c.reason());
+          }
+        }
+      }
       if (!swept.ok) {
         std::cerr << kTool << ": the sweep could not finish: " << swept.status
                   << "; use --algorithm sample. Nothing was written.\n";
@@ -460,6 +503,12 @@ int main(int argc, char** argv) {
              << " contractions; " << swept.creations << " bowls, " << swept.creeps << " creeps, "
              << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
              << " seals, " << swept.postponed << " postponed; " << swept.flips << " flips, " << swept.moves << " moves\n";
+      if (!swept.complex_consistent)
+        report << "                 the complex is not consistent (" << swept.complex_status
+               << "): the bowls start at the minima its arcs leave\n";
+      for (std::size_t k = 0; k < swept.fallback_components.size(); ++k)
+        report << "fallback         component " << swept.fallback_components[k]
+               << " meshed by the sample mesher: " << swept.fallback_reasons[k] << "\n";
     } else {
       report << " (bound " << r.angle_bound_deg << " for gamma " << opt.gamma << ", epsilon "
              << opt.epsilon << ", termination "

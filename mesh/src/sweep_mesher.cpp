@@ -61,37 +61,45 @@ class Sweep {
  public:
   Sweep(const skin::Skin& skin, const SweepOptions& o, SweepResult& r) : skin_(skin), o_(o), r_(r) {}
 
-  bool run(const morse::MorseSmaleComplex& msc, const morse::SimplifiedComplex& simple) {
+  // `seeds`: per vertex of the complex, whether a minimum there starts a bowl.
+  bool run(const morse::MorseSmaleComplex& msc, const std::vector<char>& seeds) {
     double rsum = 0;
     std::size_t minima = 0;
     for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
-      if (!simple.alive[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
+      if (!seeds[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
       rsum += o_.disk_factor * skin_.local_length_scale_in(msc.vertices[v].cell, msc.vertices[v].point);
       ++minima;
     }
     cell_ = minima > 0 && rsum > 0 ? 2 * rsum / static_cast<double>(minima) : 1.0;
     for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
-      if (!simple.alive[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
-      if (!create(msc.vertices[v])) return false;
+      if (!seeds[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
+      if (o_.skip_seed && o_.skip_seed(msc.vertices[v].point)) continue;
+      if (!create(msc.vertices[v])) return fail_at(msc.vertices[v].point);
     }
     while (!queue_.empty()) {
       const auto [h, v] = queue_.top();
       queue_.pop();
       const std::uint32_t e = out_edge(v);
       if (e == kNone || h != priority_[v]) continue;
-      if (!advance(v, e)) return false;
+      if (!advance(v, e)) return fail_at(verts_[v].p);
       if (r_.mesh.triangles.size() > o_.max_triangles) {
         r_.status = "the sweep made more than " + std::to_string(o_.max_triangles) + " triangles";
         return false;
       }
     }
-    for (const auto& o : out_) {
-      if (!o.empty()) {
+    for (std::size_t v = 0; v < out_.size(); ++v) {
+      if (!out_[v].empty()) {
         r_.status = "a front was left open";
-        return false;
+        return fail_at(verts_[v].p);
       }
     }
     return true;
+  }
+
+  bool fail_at(const Point3& p) {
+    r_.failed_at = p;
+    r_.failed_at_known = true;
+    return false;
   }
 
   void fill(SurfaceMesh& m) const {
@@ -550,14 +558,35 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   r.before = simple.before;
   r.after = simple.after;
   r.contracted_pairs = simple.contracted_min + simple.contracted_max;
+  r.complex_consistent = simple.ok;
+  r.complex_status = simple.status;
+  // The front needs the complex only for where to start: one bowl per minimum left after the
+  // contraction. A traced complex that is not consistent (the thesis's failure on bumpy
+  // surfaces, §4.1) cannot be simplified with its regions, but its arcs still pair the noisy
+  // minima with their saddles (contract_by_arc_ends), and the front started at the minima left
+  // covers each component (its lowest point is among them) whatever the regions: the sweep
+  // goes on from those.
+  std::vector<char> seeds = simple.alive;
   if (!simple.ok) {
-    r.status = simple.status;
-    return r;
+    seeds = morse::contract_by_arc_ends(skin, msc);
+    r.after = {};
+    r.contracted_pairs = 0;
+    for (std::size_t v = 0; v < seeds.size(); ++v) {
+      if (!seeds[v]) {
+        r.contracted_pairs += msc.vertices[v].kind != morse::CriticalKind::kSaddle;
+        continue;
+      }
+      switch (msc.vertices[v].kind) {
+        case morse::CriticalKind::kMin: ++r.after.min; break;
+        case morse::CriticalKind::kSaddle: ++r.after.saddle; break;
+        case morse::CriticalKind::kMax: ++r.after.max; break;
+      }
+    }
   }
   SweepOptions o = options;
   o.direction = msc.direction;
   Sweep sweep(skin, o, r);
-  r.ok = sweep.run(msc, simple);
+  r.ok = sweep.run(msc, seeds);
   sweep.fill(r.mesh);
   if (r.ok) {
     const detail::ImproveCounts c = detail::improve_surface(skin, r.mesh);

@@ -263,4 +263,53 @@ std::vector<std::string> check_simplified(const skin::Skin& skin, const MorseSma
   return out;
 }
 
+std::vector<char> contract_by_arc_ends(const skin::Skin& skin, const MorseSmaleComplex& m,
+                                       double protecting_factor) {
+  const std::size_t V = m.vertices.size();
+  std::vector<char> alive(V, 1);
+  std::vector<double> radius(V);
+  for (std::size_t v = 0; v < V; ++v)
+    radius[v] = protecting_factor * skin.local_length_scale_in(m.vertices[v].cell, m.vertices[v].point);
+  // Per arc its present extremum; per saddle its arcs; per extremum the arcs ending there.
+  std::vector<std::uint32_t> end(m.arcs.size());
+  std::vector<std::vector<std::uint32_t>> of_saddle(V), into(V);
+  for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
+    end[a] = m.arcs[a].extremum;
+    if (m.arcs[a].saddle < V) of_saddle[m.arcs[a].saddle].push_back(a);
+    if (end[a] < V) into[end[a]].push_back(a);
+  }
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+  auto offer = [&](std::uint32_t a) {
+    const std::uint32_t x = m.arcs[a].saddle, b = end[a];
+    if (x >= V || b >= V) return;
+    const double d = distance(m.vertices[x].point, m.vertices[b].point);
+    const double sum = radius[x] + radius[b];
+    if (d < sum) queue.push({d / sum, x, a, b});
+  };
+  for (std::uint32_t a = 0; a < m.arcs.size(); ++a) offer(a);
+  while (!queue.empty()) {
+    const Candidate top = queue.top();
+    queue.pop();
+    const std::uint32_t a = top.saddle, id = top.arc, b = top.extremum;
+    if (!alive[a] || end[id] != b) continue;  // gone, or extended since it was queued
+    std::uint32_t id2 = kNoVertex;
+    for (const std::uint32_t x : of_saddle[a])
+      if (x != id && m.arcs[x].kind == m.arcs[id].kind) id2 = x;
+    if (id2 == kNoVertex || end[id2] >= V || end[id2] == b) continue;
+    const std::uint32_t c = end[id2];
+    for (const std::uint32_t x : of_saddle[a]) end[x] = kNoVertex;  // a's arcs go with it
+    std::vector<std::uint32_t> moved;
+    for (const std::uint32_t x : into[b])
+      if (end[x] == b) moved.push_back(x);
+    for (const std::uint32_t x : moved) {
+      end[x] = c;
+      into[c].push_back(x);
+    }
+    into[b].clear();
+    alive[a] = alive[b] = 0;
+    for (const std::uint32_t x : moved) offer(x);
+  }
+  return alive;
+}
+
 }  // namespace skinmesh::morse

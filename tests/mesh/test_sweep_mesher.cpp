@@ -39,6 +39,9 @@ mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
   const auto cert = mesh::certify(r.mesh, claims);
   EXPECT_TRUE(cert.holds()) << cert.reason();
   EXPECT_FALSE(cert.self_intersections);
+  // The floor wherever the sweep succeeds (measured: no bound is proved without the
+  // local refinement of §3.4.4).
+  EXPECT_GE(cert.min_angle_deg, 21.0);
   std::printf("[ figures  ] %zu vertices, %zu triangles, min angle %.2f, %zu bowls %zu creeps "
               "%zu wings %zu joins %zu seals, %zu flips %zu moves\n",
               r.mesh.vertex_count(), r.mesh.triangle_count(), cert.min_angle_deg, r.creations,
@@ -76,6 +79,27 @@ TEST(SweepMesher, TwoSpheresAcrossAndAlongTheAxis) {
   const auto along = expect_certified(sk, {1, 0, 0});
   EXPECT_EQ(along.before.saddle, 0u);
   EXPECT_EQ(along.creations, 1u);
+}
+
+// The fallback's hook: no bowl where skip_seed says so. Two spheres apart are two components;
+// without the bowl on the second, the sweep meshes the first alone (its fronts never reach the
+// other) and finishes.
+TEST(SweepMesher, SkippedSeedsLeaveTheirComponentUnmeshed) {
+  const std::vector<WeightedPoint> apart{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                         WeightedPoint::from_radius({6, 0, 0}, 1)};
+  const Skin sk(apart, {0.5});
+  ASSERT_EQ(sk.components().size(), 2u);
+  mesh::SweepOptions o;
+  o.skip_seed = [](const Point3& p) { return p.x > 3; };
+  const auto r = mesh::sweep_mesh(sk, o);
+  ASSERT_TRUE(r.ok) << r.status;
+  EXPECT_EQ(r.creations, 1u);
+  ASSERT_GT(r.mesh.vertex_count(), 0u);
+  for (const Point3& p : r.mesh.positions) EXPECT_LT(p.x, 3);
+  mesh::MeshClaims claims;
+  claims.components = 1;
+  claims.euler = 2;
+  EXPECT_TRUE(mesh::certify(r.mesh, claims).holds());
 }
 
 TEST(SweepMesher, TorusRing) {

@@ -221,6 +221,9 @@ TEST(Simplify, RandomSetsAndMolecules) {
                 k, s.before.min, s.before.saddle, s.before.max, s.after.min, s.after.saddle,
                 s.after.max, s.meeting_before, s.meeting_after, s.shrunk, s.refused);
     expect_simplified(sk, m, s);
+    // The contraction from the arcs' ends alone (the sweep's, on complexes that do not check)
+    // leaves the same vertices as the one that keeps the rotations.
+    EXPECT_EQ(morse::contract_by_arc_ends(sk, m), s.alive);
     ++simplified;
   }
   EXPECT_GE(simplified, 3);

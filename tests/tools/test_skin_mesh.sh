@@ -58,9 +58,11 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 # its two saddles, along x without), the ring (a torus) and the hollow cube (a cavity), with the
 # critical points before and after the contraction; the 2nd of tools/morse-table's random
 # sets, where a fan would cover another front (fronts passing each other unseen, which
-# stopped the sweep with a collision before the fans were checked for it), is certified; a set
-# the sweep cannot finish (the 98th: its traced Morse-Smale complex crosses itself) exits 1 with
-# the reason and the advice, and leaves an existing file as it was.
+# stopped the sweep with a collision before the fans were checked for it), is certified; so is
+# the 98th, whose traced Morse-Smale complex crosses itself (its bowls then start where the
+# arcs' ends leave minima). The 54th set of seed 2, where two fronts still collide, exits 1
+# with the reason and the advice and leaves an existing file as it was; with --fallback sample
+# its component is the sample mesher's, as the report says, and the whole is certified.
 sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
 jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' -- "$dir/one.xyzr" --algorithm sweep
 jrun sweep_two "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 2, "saddle": 2, "max": 2}' -- "$dir/two.xyzr" --algorithm sweep
@@ -76,19 +78,29 @@ jrun sweep_cube "$sw" 'j["components"] == 2 and j["euler"] == 4' \
 jrun sample_no_sweep 'j["algorithm"] == "sample" and j["sweep"] is None' -- "$dir/one.xyzr"
 python3 - "$dir" <<'PY'
 import random, sys
-rng = random.Random(1)
-for k in range(1, 99):
-    n = rng.randint(20, 100)
-    side = 1.1 * n ** (1 / 3)
-    rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side),
-                                rng.uniform(0.4, 1.0)) for _ in range(n)]
-    if k in (2, 98):
-        open(sys.argv[1] + ("/covering.xyzr" if k == 2 else "/crossing.xyzr"), "w").writelines(rows)
+def sets(seed, wanted):
+    rng = random.Random(seed)
+    for k in range(1, max(wanted) + 1):
+        n = rng.randint(20, 100)
+        side = 1.1 * n ** (1 / 3)
+        rows = ["%r %r %r %r\n" % (rng.uniform(0, side), rng.uniform(0, side),
+                                    rng.uniform(0, side), rng.uniform(0.4, 1.0)) for _ in range(n)]
+        if k in wanted:
+            open("%s/%s.xyzr" % (sys.argv[1], wanted[k]), "w").writelines(rows)
+sets(1, {2: "covering", 98: "crossing"})
+sets(2, {54: "collide"})
 PY
-jrun sweep_covering "$sw" 'j["sweep"]["covers"] > 0' -- "$dir/covering.xyzr" --algorithm sweep
+jrun sweep_covering "$sw" 'j["sweep"]["covers"] > 0 and j["sweep"]["complex_consistent"]' -- "$dir/covering.xyzr" --algorithm sweep
+jrun sweep_crossing "$sw" 'not j["sweep"]["complex_consistent"] and "not consistent" in j["sweep"]["complex_problem"]' \
+  'j["sweep"]["fallback"] == []' -- "$dir/crossing.xyzr" --algorithm sweep
 echo "keep" >"$dir/kept.off"
-check sweep_fails 1 "use --algorithm sample" -- "$dir/crossing.xyzr" --algorithm sweep -o "$dir/kept.off"
+check sweep_fails 1 "use --algorithm sample" -- "$dir/collide.xyzr" --algorithm sweep -o "$dir/kept.off"
 [ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_fails: the existing file was changed"
+jrun sweep_fallback "$sw" 'len(j["sweep"]["fallback"]) == 1 and "collide" in j["sweep"]["fallback"][0]["reason"]' \
+  'j["components"] == 2' -- "$dir/collide.xyzr" --algorithm sweep --fallback sample
+check_out sweep_fallback_text 0 "meshed by the sample mesher" -- "$dir/collide.xyzr" --algorithm sweep --fallback sample
+check fallback_alone 2 "--fallback needs --algorithm sweep" -- "$dir/one.xyzr" --fallback sample
+check fallback_bad 2 "--fallback needs sample" -- "$dir/one.xyzr" --algorithm sweep --fallback sweep
 check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove
 check height_alone 2 "--height-axis" -- "$dir/one.xyzr" --height-axis x
 check height_bad 2 "--height-axis" -- "$dir/one.xyzr" --algorithm sweep --height-axis w

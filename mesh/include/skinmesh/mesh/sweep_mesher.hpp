@@ -27,15 +27,20 @@
 //   the skin); a covered vertex is joined as a near one is, and otherwise v waits;
 // - a departure whose fan would come within r/2 of a front it cannot join is put off, its
 //   priority raised by r (at most 3 times per vertex): the front around it moves first.
-// What is not built yet: the protecting spheres' control of where fronts meet, and the
-// local refinement by flips, contractions and insertions to Conditions [L] and [U] (§3.4.4);
-// the mesher returns its mesh and the caller certifies it (mesh_certificate.hpp).
+// The complex serves only to place the bowls: when it is not consistent they start at the
+// minima contract_by_arc_ends leaves (morse/simplify.hpp). What is not built yet: the
+// protecting spheres' control of where fronts meet, and the local refinement by flips,
+// contractions and insertions to Conditions [L] and [U] (§3.4.4); the mesher returns its mesh
+// and the caller certifies it (mesh_certificate.hpp).
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "skinmesh/morse/critical_points.hpp"
+#include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/mesh/surface_mesh.hpp"
 #include "skinmesh/skin/skin.hpp"
 
@@ -45,6 +50,8 @@ struct SweepOptions {
   Vec3 direction{0, 1, 0};    // the height (count_critical_points tilts it when degenerate)
   double disk_factor = 0.208; // the tangent disks' radius, times rho (§3.4.3)
   std::size_t max_triangles = 50'000'000;
+  // When set, no bowl starts at a minimum it accepts (the fallback's components).
+  std::function<bool(const Point3&)> skip_seed;
 };
 
 struct SweepResult {
@@ -53,12 +60,34 @@ struct SweepResult {
   std::string status;  // "ok" or why the sweep stopped
   morse::CriticalCounts before, after;  // the critical points before and after contraction
   std::size_t contracted_pairs = 0;
+  // Whether the traced Morse-Smale complex (and its contraction) checked; when not, the
+  // bowls start at every minimum and complex_status says what was wrong.
+  bool complex_consistent = false;
+  std::string complex_status;
   std::size_t creations = 0, creeps = 0, wings = 0, joins = 0, seals = 0;
   std::size_t postponed = 0;  // departures put off because the fan would collide
   std::size_t covers = 0;     // fans that would have covered a front edge or vertex
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
+  // Where the front stopped, when it stopped at a place (a collision, a front left open).
+  bool failed_at_known = false;
+  Point3 failed_at;
+  // sweep_mesh_or_sample: the components (the sample mesher's numbering, skin::Skin's) meshed by
+  // the sample mesher instead, each with the reason the sweep gave up on it.
+  std::vector<std::uint32_t> fallback_components;
+  std::vector<std::string> fallback_reasons;
 };
 
 SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options = {});
+
+// skin-mesh --fallback sample (beyond the thesis): the sweep, and where it stops, the sample
+// mesher's mesh of the component it stopped in. That component is the one of the sample
+// mesher's vertex nearest to where the front stopped; the sweep is run again without the bowls
+// in it (its fronts never reach another component), until it finishes or every component it
+// started on has fallen back. A finished sweep whose triangles intersect (exactly,
+// find_self_intersections) has the components of those triangles fall back the same way. The mesh is the sweep's components and the sample mesher's
+// others, each component's vertices and triangles together (the caller certifies it as a
+// whole). ok is false only when the sample mesher itself fails (it throws then).
+SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& options,
+                                 const SampleOptions& sample_options);
 
 }  // namespace skinmesh::mesh

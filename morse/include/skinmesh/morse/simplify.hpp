@@ -73,6 +73,16 @@ SimplifiedComplex simplify_morse_smale(const skin::Skin& skin, const MorseSmaleC
                                        double protecting_factor = kProtectingFactor,
                                        const std::vector<std::string>* checked = nullptr);
 
+// Which vertices the contraction leaves, from the arcs' ends alone (no rotations, polylines
+// or checks), for a traced complex that is not consistent: the same pairs in the same order
+// as simplify_morse_smale (nearest first; a saddle whose two arcs of the kind end at the same
+// extremum refused; the arcs into a removed extremum ending at the saddle's other one
+// since), which on a consistent complex leaves the same vertices (tests/morse). An arc whose
+// tracing failed contracts nothing. For the sweep's bowls: where the complex's regions cannot
+// be trusted, its minima and their noisy pairs still can, where the arcs reach them.
+std::vector<char> contract_by_arc_ends(const skin::Skin& skin, const MorseSmaleComplex& msc,
+                                       double protecting_factor = kProtectingFactor);
+
 // Sentences for what is wrong with a simplified complex (empty: consistent), from its arcs and
 // rotations only: each live saddle has two ascending and two descending arcs, each ending at a
 // live extremum of its kind with a polyline from the one to the other; check_regions on the
