@@ -17,6 +17,7 @@ constexpr double kNormalCos = 0.7071;  // a triangle within 45 degrees of its ve
 constexpr double kGain = 1e-12;        // a move must raise least()'s value by more
 
 using Tri = std::array<std::uint32_t, 3>;
+constexpr std::uint32_t kNone = ~std::uint32_t{0};
 
 // The least angle's order without its arc cosine: minus the largest cosine of the three angles
 // (larger is better; only compared).
@@ -50,46 +51,98 @@ class Improver {
     return least(m_.positions[t[0]], m_.positions[t[1]], m_.positions[t[2]]);
   }
 
-  // The directed edges' triangles, built once and kept through the flips.
+  // The sides' neighbours and the vertices' neighbours, built once and kept through the
+  // flips: side j of triangle t runs from t[j] to t[j + 1], and opp_[3t + j] is the side
+  // running back along it (kNone on a boundary). Arrays, not a hash of the directed edges,
+  // whose lookups missed the cache on every side tested (half of a large sweep's time).
   void index_edges() {
-    edge_.reserve(3 * m_.triangles.size());
-    for (std::uint32_t t = 0; t < m_.triangles.size(); ++t)
-      for (int j = 0; j < 3; ++j) edge_[side(m_.triangles[t], j)] = t;
+    const std::size_t T = m_.triangles.size();
+    opp_.assign(3 * T, kNone);
+    std::unordered_map<std::uint64_t, std::uint32_t> side_of;
+    side_of.reserve(3 * T);
+    for (std::uint32_t t = 0; t < T; ++t)
+      for (std::uint32_t j = 0; j < 3; ++j) side_of[side(m_.triangles[t], j)] = 3 * t + j;
+    for (std::uint32_t h = 0; h < 3 * T; ++h) {
+      const Tri& t = m_.triangles[h / 3];
+      const auto it = side_of.find(key(t[(h % 3 + 1) % 3], t[h % 3]));
+      if (it != side_of.end()) opp_[h] = it->second;
+    }
+    near_.assign(m_.positions.size(), {});
+    for (const Tri& t : m_.triangles)
+      for (std::uint32_t j = 0; j < 3; ++j) {
+        auto& n = near_[t[j]];
+        if (std::find(n.begin(), n.end(), t[(j + 1) % 3]) == n.end()) n.push_back(t[(j + 1) % 3]);
+        auto& o = near_[t[(j + 1) % 3]];
+        if (std::find(o.begin(), o.end(), t[j]) == o.end()) o.push_back(t[j]);
+      }
   }
-  static std::uint64_t side(const Tri& t, int j) {
-    return key(t[static_cast<std::size_t>(j)], t[static_cast<std::size_t>((j + 1) % 3)]);
+  static std::uint64_t side(const Tri& t, std::uint32_t j) { return key(t[j], t[(j + 1) % 3]); }
+  bool adjacent(std::uint32_t u, std::uint32_t v) const {
+    return std::find(near_[u].begin(), near_[u].end(), v) != near_[u].end();
+  }
+  void forget(std::uint32_t u, std::uint32_t v) {
+    auto& n = near_[u];
+    n.erase(std::remove(n.begin(), n.end(), v), n.end());
+  }
+
+  // Edge ab of t1 = (a, b, c) and t2 = (b, a, d) becomes cd: t1 = (a, d, c), t2 = (d, b, c),
+  // the sides' neighbours relinked.
+  void flip(std::uint32_t t1, std::uint32_t k, std::uint32_t t2, std::uint32_t k2) {
+    // The four outer sides, by their directed edge, with the side across each.
+    std::array<std::pair<std::uint64_t, std::uint32_t>, 4> outer{};
+    std::size_t n = 0;
+    for (const auto& [t, j0] : {std::pair{t1, k}, std::pair{t2, k2}})
+      for (std::uint32_t j = 1; j < 3; ++j) {
+        const std::uint32_t jj = (j0 + j) % 3;
+        outer[n++] = {side(m_.triangles[t], jj), opp_[3 * t + jj]};
+      }
+    const Tri T1 = m_.triangles[t1], T2 = m_.triangles[t2];
+    const std::uint32_t a = T1[k], b = T1[(k + 1) % 3], c = T1[(k + 2) % 3], d = T2[(k2 + 2) % 3];
+    m_.triangles[t1] = {a, d, c};
+    m_.triangles[t2] = {d, b, c};
+    for (const std::uint32_t t : {t1, t2})
+      for (std::uint32_t j = 0; j < 3; ++j) {
+        const std::uint32_t h = 3 * t + j;
+        const std::uint64_t e = side(m_.triangles[t], j);
+        if (e == key(d, c)) {
+          opp_[h] = 3 * t2 + 2;  // (t2's side c -> d)
+        } else if (e == key(c, d)) {
+          opp_[h] = 3 * t1 + 1;  // (t1's side d -> c)
+        } else {
+          for (const auto& [oe, across] : outer)
+            if (oe == e) {
+              opp_[h] = across;
+              if (across != kNone) opp_[across] = h;
+            }
+        }
+      }
+    forget(a, b);
+    forget(b, a);
+    near_[c].push_back(d);
+    near_[d].push_back(c);
   }
 
   // Flips until none raises the least angle, starting from the triangles in `work`: each flip
   // puts its two new triangles back on it (the flips raise the sorted angles, so this ends).
   std::size_t flip_all(std::vector<std::uint32_t> work) {
-    auto& edge = edge_;
     std::size_t flips = 0;
     while (!work.empty()) {
       const std::uint32_t t1 = work.back();
       work.pop_back();
-      for (int k = 0; k < 3; ++k) {
+      for (std::uint32_t k = 0; k < 3; ++k) {
+        const std::uint32_t across = opp_[3 * t1 + k];
+        if (across == kNone) continue;
         const Tri T1 = m_.triangles[t1];
-        const std::uint32_t a = T1[static_cast<std::size_t>(k)], b = T1[static_cast<std::size_t>((k + 1) % 3)],
-                            c = T1[static_cast<std::size_t>((k + 2) % 3)];
-        const auto it = edge.find(key(b, a));
-        if (it == edge.end()) continue;
-        const std::uint32_t t2 = it->second;
+        const std::uint32_t c = T1[(k + 2) % 3];
+        const std::uint32_t t2 = across / 3, k2 = across % 3;
         const Tri T2 = m_.triangles[t2];
-        std::uint32_t d = T2[0];
-        for (const std::uint32_t x : T2)
-          if (x != a && x != b) d = x;
-        if (c == d || edge.count(key(c, d)) || edge.count(key(d, c))) continue;
-        const Tri N1{a, d, c}, N2{d, b, c};
+        const std::uint32_t d = T2[(k2 + 2) % 3];
+        if (c == d || adjacent(c, d)) continue;
+        const Tri N1{T1[k], d, c}, N2{d, T1[(k + 1) % 3], c};
         const double before = std::min(least_of(T1), least_of(T2));
         const double after = std::min(least_of(N1), least_of(N2));
         if (!(after > before + kGain) || !faces_out(N1) || !faces_out(N2)) continue;
-        for (const Tri& T : {T1, T2})
-          for (int j = 0; j < 3; ++j) edge.erase(side(T, j));
-        m_.triangles[t1] = N1;
-        m_.triangles[t2] = N2;
-        for (const std::uint32_t t : {t1, t2})
-          for (int j = 0; j < 3; ++j) edge[side(m_.triangles[t], j)] = t;
+        flip(t1, k, t2, k2);
         ++flips;
         work.push_back(t2);
         work.push_back(t1);
@@ -154,7 +207,8 @@ class Improver {
  private:
   const skin::Skin& skin_;
   SurfaceMesh& m_;
-  std::unordered_map<std::uint64_t, std::uint32_t> edge_;  // directed edge -> triangle
+  std::vector<std::uint32_t> opp_;                  // per side, the side across it
+  std::vector<std::vector<std::uint32_t>> near_;    // per vertex, its neighbours
   std::size_t moves_ = 0;
 };
 
