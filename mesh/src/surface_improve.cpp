@@ -2,11 +2,13 @@
 // Edge flips and tangential moves on a mesh of the skin; the plan is in surface_improve.hpp.
 #include "surface_improve.hpp"
 
+#include "skinmesh/mesh/half_edges.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <span>
 #include <vector>
 
 namespace skinmesh::mesh::detail {
@@ -58,23 +60,34 @@ class Improver {
   void index_edges() {
     const std::size_t T = m_.triangles.size();
     opp_.assign(3 * T, kNone);
-    std::unordered_map<std::uint64_t, std::uint32_t> side_of;
-    side_of.reserve(3 * T);
-    for (std::uint32_t t = 0; t < T; ++t)
-      for (std::uint32_t j = 0; j < 3; ++j) side_of[side(m_.triangles[t], j)] = 3 * t + j;
-    for (std::uint32_t h = 0; h < 3 * T; ++h) {
-      const Tri& t = m_.triangles[h / 3];
-      const auto it = side_of.find(key(t[(h % 3 + 1) % 3], t[h % 3]));
-      if (it != side_of.end()) opp_[h] = it->second;
-    }
-    near_.assign(m_.positions.size(), {});
-    for (const Tri& t : m_.triangles)
-      for (std::uint32_t j = 0; j < 3; ++j) {
-        auto& n = near_[t[j]];
-        if (std::find(n.begin(), n.end(), t[(j + 1) % 3]) == n.end()) n.push_back(t[(j + 1) % 3]);
-        auto& o = near_[t[(j + 1) % 3]];
-        if (std::find(o.begin(), o.end(), t[j]) == o.end()) o.push_back(t[j]);
+    // The half-edges grouped by edge (half_edges.hpp): an edge of two sides pairs them (an
+    // edge of more, on a mesh that is not manifold there, is left without flips).
+    const std::vector<HalfEdge> halves = sorted_half_edges(m_.triangles, m_.positions.size());
+    const auto side_index = [&](const HalfEdge& h) {
+      const Tri& t = m_.triangles[h.triangle];
+      const std::uint32_t from = h.forward ? h.lo : h.hi;
+      std::uint32_t j = 0;
+      while (j < 3 && t[j] != from) ++j;
+      return 3 * h.triangle + j;
+    };
+    for (std::size_t i = 0; i < halves.size();) {
+      std::size_t e = i;
+      while (e < halves.size() && halves[e].lo == halves[i].lo && halves[e].hi == halves[i].hi) ++e;
+      if (e - i == 2 && halves[i].forward != halves[i + 1].forward) {
+        const std::uint32_t x = side_index(halves[i]), y = side_index(halves[i + 1]);
+        opp_[x] = y;
+        opp_[y] = x;
       }
+      i = e;
+    }
+    dirty_.assign(m_.positions.size(), 1);
+    near_.assign(m_.positions.size(), {});
+    for (const HalfEdge& h : halves) {
+      auto& n = near_[h.lo];
+      if (std::find(n.begin(), n.end(), h.hi) == n.end()) n.push_back(h.hi);
+      auto& o = near_[h.hi];
+      if (std::find(o.begin(), o.end(), h.lo) == o.end()) o.push_back(h.lo);
+    }
   }
   static std::uint64_t side(const Tri& t, std::uint32_t j) { return key(t[j], t[(j + 1) % 3]); }
   bool adjacent(std::uint32_t u, std::uint32_t v) const {
@@ -118,6 +131,7 @@ class Improver {
       }
     forget(a, b);
     forget(b, a);
+    for (const std::uint32_t x : {a, b, c, d}) dirty_[x] = 1;
     near_[c].push_back(d);
     near_[d].push_back(c);
   }
@@ -155,16 +169,26 @@ class Improver {
   // Moves every vertex once; returns the triangles of the vertices moved (for the next flips).
   std::vector<std::uint32_t> move_pass() {
     const std::size_t V = m_.positions.size();
-    std::vector<std::vector<std::uint32_t>> star(V);
-    for (std::uint32_t t = 0; t < m_.triangles.size(); ++t)
-      for (const std::uint32_t v : m_.triangles[t]) star[v].push_back(t);
+    // The vertices' stars in one array (offsets by a counting pass; no list per vertex).
+    std::vector<std::uint32_t> first(V + 1, 0), star_of(3 * m_.triangles.size());
+    for (const Tri& t : m_.triangles)
+      for (const std::uint32_t v : t) ++first[v + 1];
+    for (std::size_t v = 0; v < V; ++v) first[v + 1] += first[v];
+    {
+      std::vector<std::uint32_t> at(first.begin(), first.end() - 1);
+      for (std::uint32_t t = 0; t < m_.triangles.size(); ++t)
+        for (const std::uint32_t v : m_.triangles[t]) star_of[at[v]++] = t;
+    }
     std::vector<std::uint32_t> touched;
     for (std::uint32_t v = 0; v < V; ++v) {
-      if (star[v].empty()) continue;
+      const std::span<const std::uint32_t> star(star_of.data() + first[v], first[v + 1] - first[v]);
+      // A vertex whose star has not changed since its last move was refused would be refused
+      // again (the same positions give the same centroid and projection): skipped.
+      if (star.empty() || !dirty_[v]) continue;
       Vec3 sum{};
       std::size_t count = 0;
       double before = 4;
-      for (const std::uint32_t t : star[v]) {
+      for (const std::uint32_t t : star) {
         before = std::min(before, least_of(m_.triangles[t]));
         for (const std::uint32_t x : m_.triangles[t])
           if (x != v) {
@@ -184,17 +208,20 @@ class Improver {
       m_.normals[v] = n_new;
       bool ok = norm(n_new) > 0.5;
       double after = 4;
-      for (const std::uint32_t t : star[v]) {
+      for (const std::uint32_t t : star) {
         ok = ok && faces_out(m_.triangles[t]);
         after = std::min(after, least_of(m_.triangles[t]));
       }
       if (ok && after > before + kGain) {
         if (!m_.rho.empty()) m_.rho[v] = skin_.local_length_scale_in(on->cell, on->point);
         ++moves_;
-        touched.insert(touched.end(), star[v].begin(), star[v].end());
+        touched.insert(touched.end(), star.begin(), star.end());
+        for (const std::uint32_t t : star)
+          for (const std::uint32_t x : m_.triangles[t]) dirty_[x] = 1;
       } else {
         m_.positions[v] = p;
         m_.normals[v] = n;
+        dirty_[v] = 0;
       }
     }
     std::sort(touched.begin(), touched.end());
@@ -209,6 +236,7 @@ class Improver {
   SurfaceMesh& m_;
   std::vector<std::uint32_t> opp_;                  // per side, the side across it
   std::vector<std::vector<std::uint32_t>> near_;    // per vertex, its neighbours
+  std::vector<char> dirty_;  // per vertex: its star changed since its last move was refused
   std::size_t moves_ = 0;
 };
 

@@ -70,7 +70,9 @@ class Sweep {
       rsum += o_.disk_factor * skin_.local_length_scale_in(msc.vertices[v].cell, msc.vertices[v].point);
       ++minima;
     }
-    cell_ = minima > 0 && rsum > 0 ? 2 * rsum / static_cast<double>(minima) : 1.0;
+    // The front grid's cells: three disk radii (at the minima, on average), so that the widest
+    // search, covered()'s 3 r, looks at 3 x 3 x 3 cells where the radii are near that average.
+    cell_ = minima > 0 && rsum > 0 ? 3 * rsum / static_cast<double>(minima) : 1.0;
     for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
       if (!seeds[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
       if (o_.skip_seed && o_.skip_seed(msc.vertices[v].point)) continue;
