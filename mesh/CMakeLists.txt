@@ -20,6 +20,7 @@ add_library(skinmesh_mesh STATIC
   src/self_intersections.cpp
   src/size_estimate.cpp
   src/surface_improve.cpp
+  src/surface_refine.cpp
   src/surface_mesh.cpp
   src/sweep_fallback.cpp
   src/sweep_mesher.cpp)

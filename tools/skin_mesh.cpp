@@ -45,10 +45,11 @@ homeomorphic to the skin and has no angle below arcsin(gamma (1 - epsilon) / (2 
 The mesh is written only when it is certified: closed, manifold, oriented, free of
 self-intersections, one component per skin component, the skin's Euler characteristic, no
 angle below the bound -- all checked on the coordinates as the file stores them.
---algorithm sweep is the thesis's Chapter 3 in part: the Morse-Smale complex of the height,
-its noisy pairs contracted, and an advancing front from the minima upwards (without the
-local refinement of its Section 3.4.4: flips and moves raise the angles instead, and no angle
-bound is claimed). When it cannot finish it exits 1 and says why.
+--algorithm sweep is the thesis's Chapter 3: the Morse-Smale complex of the height, its noisy
+pairs contracted, an advancing front from the minima upwards, flips and moves for the angles,
+then the local refinement of its Section 3.4.4 to Conditions [L] and [U]; where both hold
+everywhere the bound arcsin(1/1.65^2) = 21.55 degrees is claimed (and checked), otherwise no
+bound. When it cannot finish it exits 1 and says why.
 
 )";
 
@@ -134,7 +135,11 @@ skinmesh::mesh::SampleResult sweep_result(skinmesh::mesh::SweepResult& s) {
   const std::vector<mesh::Measures> m = mesh::measures_by_component(r.mesh);
   for (mesh::ComponentSummary& c : comps) c.cavity = c.component < m.size() && m[c.component].volume < 0;
   r.components = std::move(comps);
-  r.angle_bound_deg = 0;  // no bound is proved without the local refinement (§3.4.4)
+  // The bound of Conditions [L] and [U] (surface_refine.hpp) when the refinement left none
+  // failing and the sweep meshed every component; otherwise none is claimed.
+  r.angle_bound_deg = s.conditions_hold() && s.fallback_components.empty()
+                          ? mesh::sweep_angle_bound_deg()
+                          : 0;
   return r;
 }
 
@@ -168,6 +173,18 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
           list += (k ? ", " : "") + f.text();
         }
         return list + "]";
+      }())
+      .add("refinement", [&] {
+        cli::JsonObject f;
+        f.number("flips", s.refine_flips)
+            .number("contractions", s.contractions)
+            .number("insertions", s.insertions)
+            .boolean("finished", s.refine_finished)
+            .boolean("undone", s.refine_undone)
+            .number("short_edges", s.short_edges)
+            .number("large_triangles", s.large_triangles)
+            .boolean("conditions_hold", s.conditions_hold());
+        return f.text();
       }())
       .number("flips", s.flips)
       .number("moves", s.moves);
@@ -496,13 +513,23 @@ int main(int argc, char** argv) {
            << " components, euler " << topo.euler << " (skin " << sk.euler() << ")\n"
            << "min angle        " << min_angle << " degrees";
     if (sweep) {
-      report << " (no bound claimed: the sweep without its local refinement)\n"
-             << "sweep            critical points " << swept.before.min << "/" << swept.before.saddle
+      if (r.angle_bound_deg > 0) {
+        report << " (bound " << r.angle_bound_deg << ": Conditions [L] and [U] hold)\n";
+      } else {
+        report << " (no bound claimed: " << swept.short_edges << " edges fail [L], "
+               << swept.large_triangles << " triangles [U]"
+               << (swept.fallback_components.empty() ? "" : ", components fell back") << ")\n";
+      }
+      report << "sweep            critical points " << swept.before.min << "/" << swept.before.saddle
              << "/" << swept.before.max << " min/saddle/max, " << swept.after.min << "/"
              << swept.after.saddle << "/" << swept.after.max << " after " << swept.contracted_pairs
              << " contractions; " << swept.creations << " bowls, " << swept.creeps << " creeps, "
              << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
-             << " seals, " << swept.postponed << " postponed; " << swept.flips << " flips, " << swept.moves << " moves\n";
+             << " seals, " << swept.postponed << " postponed; " << swept.flips << " flips, " << swept.moves << " moves\n"
+             << "refinement       " << swept.refine_flips << " flips, " << swept.contractions
+             << " contractions, " << swept.insertions << " insertions"
+             << (swept.refine_finished ? "" : " (stopped at its operation limit)")
+             << (swept.refine_undone ? " (undone: its triangles intersected)" : "") << "\n";
       if (!swept.complex_consistent)
         report << "                 the complex is not consistent (" << swept.complex_status
                << "): the bowls start at the minima its arcs leave\n";

@@ -2,6 +2,7 @@
 // Edge flips and tangential moves on a mesh of the skin; the plan is in surface_improve.hpp.
 #include "surface_improve.hpp"
 
+#include "mesh_normals.hpp"
 #include "skinmesh/mesh/half_edges.hpp"
 
 #include <algorithm>
@@ -15,7 +16,6 @@ namespace skinmesh::mesh::detail {
 
 namespace {
 
-constexpr double kNormalCos = 0.7071;  // a triangle within 45 degrees of its vertices' normals
 constexpr double kGain = 1e-12;        // a move must raise least()'s value by more
 
 using Tri = std::array<std::uint32_t, 3>;
@@ -40,15 +40,7 @@ class Improver {
  public:
   Improver(const skin::Skin& skin, SurfaceMesh& m) : skin_(skin), m_(m) {}
 
-  bool faces_out(const Tri& t) const {
-    const Point3 &a = m_.positions[t[0]], &b = m_.positions[t[1]], &c = m_.positions[t[2]];
-    const Vec3 n = cross(b - a, c - a);
-    const double l = norm(n);
-    if (!(l > 0)) return false;
-    for (const std::uint32_t v : t)
-      if (!(dot(n, m_.normals[v]) > kNormalCos * l)) return false;
-    return true;
-  }
+  bool faces_out(const Tri& t) const { return faces_normals(m_, t); }
   double least_of(const Tri& t) const {
     return least(m_.positions[t[0]], m_.positions[t[1]], m_.positions[t[2]]);
   }

@@ -18,7 +18,9 @@
 #include "skinmesh/base/cell_hash.hpp"
 #include "skinmesh/morse/morse_smale.hpp"
 #include "skinmesh/morse/simplify.hpp"
+#include "skinmesh/mesh/self_intersections.hpp"
 #include "surface_improve.hpp"
+#include "surface_refine.hpp"
 
 namespace skinmesh::mesh {
 
@@ -353,6 +355,26 @@ class Sweep {
     });
   }
 
+  // A front vertex in the way of v's fan (too near a new vertex, or covered by a triangle),
+  // and of those the one to join: the nearest in v's open angle (from direction au, `open`
+  // wide) with v at most kJoinSlack outside its own.
+  struct Obstacle {
+    bool clear = true;
+    std::uint32_t z = kNone, place = kNone;
+    double d = std::numeric_limits<double>::infinity();
+  };
+  void offer(Obstacle& o, std::uint32_t z, std::uint32_t v, std::uint32_t u, std::uint32_t w,
+             double au, double open) const {
+    if (z == u || z == w || z == v) return;
+    o.clear = false;
+    std::uint32_t place = kNone;
+    if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
+        !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
+      return;
+    const double d = norm(verts_[z].p - verts_[v].p);
+    if (d < o.d) o.d = d, o.z = z, o.place = place;
+  }
+
   bool advance(std::uint32_t v, std::uint32_t vw) {
     const std::uint32_t uv = edges_[vw].prev;
     const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
@@ -382,10 +404,12 @@ class Sweep {
       if (d < best_d) best_d = d, best = z, best_place = place;
     });
     if (best != kNone) {
-      join(v, u, w, uv, vw, best, best_place);
-      return true;
+      if (join(v, u, w, uv, vw, best, best_place)) return true;
+      if (postpone(v)) return true;
+      r_.status = "a join would turn its triangle over (fronts meet at a fold)";
+      return false;
     }
-    if (open < kWingAngle) {
+    if (open < kWingAngle && faces_out(v, u, w)) {
       // The wing: one triangle closes the angle.
       triangle(v, u, w);
       const std::uint32_t uw = new_edge(u, w);
@@ -413,24 +437,10 @@ class Sweep {
       }
       // A new vertex too near another place of the front: join v to that place instead,
       // when v lies in its open angle or not far outside it.
-      std::uint32_t hit = kNone, hit_place = kNone;
-      double hit_d = std::numeric_limits<double>::infinity();
-      bool clear = true;
-      near(on->point, kClearance * r, [&](std::uint32_t z) {
-        if (z == u || z == w || z == v) return;
-        clear = false;
-        std::uint32_t place = kNone;
-        if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
-            !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
-          return;
-        const double d = norm(verts_[z].p - verts_[v].p);
-        if (d < hit_d) hit_d = d, hit = z, hit_place = place;
-      });
-      if (!clear) {
-        if (hit != kNone) {
-          join(v, u, w, uv, vw, hit, hit_place);
-          return true;
-        }
+      Obstacle hit;
+      near(on->point, kClearance * r, [&](std::uint32_t z) { offer(hit, z, v, u, w, au, open); });
+      if (!hit.clear) {
+        if (hit.z != kNone && join(v, u, w, uv, vw, hit.z, hit.place)) return true;
         if (postpone(v)) return true;
         r_.status = "a new vertex came within " + std::to_string(kClearance) +
                     " r of a front it could not join (fronts collide outside a join)";
@@ -446,27 +456,13 @@ class Sweep {
       for (const skin::Crossing& c : points) ps.push_back(c.point), is.push_back(kNone);
       ps.push_back(verts_[w].p);
       is.push_back(w);
-      std::uint32_t hit = kNone, hit_place = kNone;
-      double hit_d = std::numeric_limits<double>::infinity();
-      bool clear = true;
-      for (std::size_t k = 0; k + 1 < ps.size(); ++k) {
-        covered(v, ps[k], is[k], ps[k + 1], is[k + 1], [&](std::uint32_t z) {
-          if (z == u || z == w || z == v) return;
-          clear = false;
-          std::uint32_t place = kNone;
-          if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
-              !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
-            return;
-          const double d = norm(verts_[z].p - verts_[v].p);
-          if (d < hit_d) hit_d = d, hit = z, hit_place = place;
-        });
-      }
-      if (!clear) {
+      Obstacle hit;
+      for (std::size_t k = 0; k + 1 < ps.size(); ++k)
+        covered(v, ps[k], is[k], ps[k + 1], is[k + 1],
+                [&](std::uint32_t z) { offer(hit, z, v, u, w, au, open); });
+      if (!hit.clear) {
         ++r_.covers;
-        if (hit != kNone) {
-          join(v, u, w, uv, vw, hit, hit_place);
-          return true;
-        }
+        if (hit.z != kNone && join(v, u, w, uv, vw, hit.z, hit.place)) return true;
         if (postpone(v)) return true;
         r_.status = "a fan would cover a front it could not join (fronts collide outside a join)";
         return false;
@@ -494,12 +490,25 @@ class Sweep {
 
   // The triangle (v, u, z) or (v, z, w), whichever has the larger least angle: it joins the
   // two places of the front at v and z (two loops merge, or one splits).
-  void join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
+  // Whether triangle (a, b, c) faces the way the skin's normals at its corners do (a triangle
+  // turned over is a fold the certificate cannot see: consistently oriented, intersecting
+  // nothing, but covering the skin twice there).
+  bool faces_out(std::uint32_t a, std::uint32_t b, std::uint32_t c) const {
+    const Vec3 n = cross(verts_[b].p - verts_[a].p, verts_[c].p - verts_[a].p);
+    for (const std::uint32_t x : {a, b, c})
+      if (!(dot(n, verts_[x].n) > 0)) return false;
+    return true;
+  }
+
+  // False (nothing changed) when neither triangle faces out.
+  bool join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
             std::uint32_t z, std::uint32_t zt) {
     const std::uint32_t yz = edges_[zt].prev;
+    const bool left_out = faces_out(v, u, z), right_out = faces_out(v, z, w);
+    if (!left_out && !right_out) return false;
     const double left = min_angle(verts_[v].p, verts_[u].p, verts_[z].p);
     const double right = min_angle(verts_[v].p, verts_[z].p, verts_[w].p);
-    if (left >= right) {
+    if (left_out && (left >= right || !right_out)) {
       // (v, u, z): new front edges u -> z and z -> v.
       triangle(v, u, z);
       const std::uint32_t uz = new_edge(u, z), zv = new_edge(z, v);
@@ -527,6 +536,7 @@ class Sweep {
     push(w);
     push(z);
     ++r_.joins;
+    return true;
   }
 
   std::array<long long, 3> cell_of(const Point3& p) const { return base::grid_cell(p, cell_); }
@@ -547,6 +557,10 @@ class Sweep {
 };
 
 }  // namespace
+
+double sweep_angle_bound_deg() {
+  return std::asin(1 / (detail::kConditionQ * detail::kConditionQ)) * 180 / kPi;
+}
 
 SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   SweepResult r;
@@ -594,6 +608,23 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
     const detail::ImproveCounts c = detail::improve_surface(skin, r.mesh);
     r.flips = c.flips;
     r.moves = c.moves;
+    // The local refinement (§3.4.4, surface_refine.hpp), after the quality pass, whose moves
+    // and flips would not keep the Conditions. Its operations are checked for the skin's
+    // normals only; a refined mesh whose triangles intersect (exactly) is given up for the
+    // mesh before it, so that the refinement never costs a certificate.
+    SurfaceMesh unrefined = r.mesh;
+    const detail::RefineCounts rc = detail::refine_to_conditions(skin, r.mesh);
+    r.refine_flips = rc.flips;
+    r.contractions = rc.contractions;
+    r.insertions = rc.insertions;
+    r.refine_finished = rc.finished;
+    if (!find_self_intersections(r.mesh, 1).empty()) {
+      r.mesh = std::move(unrefined);
+      r.refine_undone = true;
+    }
+    const detail::ConditionCheck cc = detail::check_conditions(r.mesh);
+    r.short_edges = cc.short_edges;
+    r.large_triangles = cc.large_triangles;
     r.status = "ok";
   }
   return r;

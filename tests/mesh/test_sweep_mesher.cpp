@@ -6,6 +6,7 @@
 // points of shapes with known structure, and determinism; the quality pass on a spoiled mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "../../mesh/src/surface_improve.hpp"
+#include "../../mesh/src/surface_refine.hpp"
 #include "skinmesh/mesh/mesh_certificate.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/mesh/sweep_mesher.hpp"
@@ -27,6 +29,25 @@ namespace {
 
 using skin::Skin;
 
+// Conditions [L] and [U] (thesis §3.4.3, C = 0.08, Q = 1.65), recomputed here from the
+// positions and rho: the edges [L] refuses and the triangles [U] refuses.
+std::pair<std::size_t, std::size_t> condition_failures(const mesh::SurfaceMesh& m) {
+  const double C = 0.08, Q = 1.65;
+  std::size_t short_edges = 0, large = 0;
+  for (const auto& t : m.triangles) {
+    const Point3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    const double la = norm(b - c), lb = norm(c - a), lc = norm(a - b);
+    const double R = la * lb * lc / (2 * norm(cross(b - a, c - a)));
+    if (!(R < C * Q * std::min({m.rho[t[0]], m.rho[t[1]], m.rho[t[2]]}))) ++large;
+    for (int j = 0; j < 3; ++j) {
+      const std::uint32_t u = t[static_cast<std::size_t>(j)], w = t[static_cast<std::size_t>((j + 1) % 3)];
+      if (u < w && !(norm(m.positions[u] - m.positions[w]) / 2 > C / Q * std::max(m.rho[u], m.rho[w])))
+        ++short_edges;
+    }
+  }
+  return {short_edges, large};
+}
+
 mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
   mesh::SweepOptions o;
   o.direction = d;
@@ -39,9 +60,21 @@ mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
   const auto cert = mesh::certify(r.mesh, claims);
   EXPECT_TRUE(cert.holds()) << cert.reason();
   EXPECT_FALSE(cert.self_intersections);
-  // The floor wherever the sweep succeeds (measured: no bound is proved without the
-  // local refinement of §3.4.4).
+  // The floor wherever the sweep succeeds; where the refinement left Conditions [L]
+  // and [U] holding (checked again here), the bound they prove.
   EXPECT_GE(cert.min_angle_deg, 21.0);
+  const auto [short_edges, large] = condition_failures(r.mesh);
+  EXPECT_EQ(short_edges, r.short_edges);
+  EXPECT_EQ(large, r.large_triangles);
+  if (r.conditions_hold()) {
+    EXPECT_GE(cert.min_angle_deg, std::asin(1 / (1.65 * 1.65)) * 180 / M_PI);
+  }
+  // No triangle turned over against the skin's normal at its corners (a fold).
+  for (const auto& t : r.mesh.triangles) {
+    const Vec3 n = cross(r.mesh.positions[t[1]] - r.mesh.positions[t[0]],
+                         r.mesh.positions[t[2]] - r.mesh.positions[t[0]]);
+    for (const std::uint32_t v : t) EXPECT_GT(dot(n, sk.normal(r.mesh.positions[v])), 0);
+  }
   std::printf("[ figures  ] %zu vertices, %zu triangles, min angle %.2f, %zu bowls %zu creeps "
               "%zu wings %zu joins %zu seals, %zu flips %zu moves\n",
               r.mesh.vertex_count(), r.mesh.triangle_count(), cert.min_angle_deg, r.creations,
@@ -64,6 +97,7 @@ TEST(SweepMesher, OneSphere) {
   const std::vector<WeightedPoint> one{WeightedPoint::from_radius({1, 2, 3}, 1.5)};
   const Skin sk(one, {0.5});
   const auto r = expect_certified(sk);
+  EXPECT_TRUE(r.conditions_hold());
   EXPECT_EQ(r.creations, 1u);
   EXPECT_EQ(r.after.min + r.after.saddle + r.after.max, 2u);
 }
@@ -130,9 +164,11 @@ TEST(SweepMesher, Deterministic) {
 TEST(SweepMesher, Molecules) {
   std::vector<std::filesystem::path> files;
   std::error_code ec;
+  // 2cfa: a join there turned a triangle over (a fold the certificate cannot see) before the
+  // sweep's triangles had to face out.
+  const auto shared = std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" / "pdb";
   for (const auto& p : {std::filesystem::path("/usr/share/pymol/data/demo/pept.pdb"),
-                        std::filesystem::path(SKINMESH_SOURCE_DIR) / ".." / "shared" / "data" /
-                            "pdb" / "1crn.pdb"})
+                        shared / "1crn.pdb", shared / "2cfa.pdb"})
     if (std::filesystem::exists(p, ec)) files.push_back(p);
   if (files.empty()) GTEST_SKIP() << "no pept.pdb (pymol-data) nor ../shared/data/pdb/1crn.pdb";
   for (const auto& f : files) {
@@ -147,6 +183,42 @@ TEST(SweepMesher, Molecules) {
 
 namespace skinmesh {
 namespace {
+
+// The local refinement alone (surface_refine.hpp), on the sample mesher's mesh of the peanut,
+// where [U] fails on many triangles (the sample mesher's edges are not sized to it): after it
+// both Conditions hold (recomputed here), the least angle is above arcsin(1 / Q^2), the
+// topology is kept and every vertex lies on the skin.
+TEST(SurfaceRefine, EnforcesConditionsLAndU) {
+  const std::vector<WeightedPoint> two{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+  const Skin sk(two, {0.5});
+  mesh::SurfaceMesh m = mesh::sample_mesh(sk).mesh;
+  ASSERT_TRUE(m.has_rho());
+  const auto before = condition_failures(m);
+  EXPECT_GT(before.second, 0u);  // the test would not show anything otherwise
+  const auto counts = mesh::detail::refine_to_conditions(sk, m);
+  EXPECT_TRUE(counts.finished);
+  EXPECT_GT(counts.insertions, 0u);
+  const auto after = condition_failures(m);
+  EXPECT_EQ(after.first, 0u);
+  EXPECT_EQ(after.second, 0u);
+  const auto check = mesh::detail::check_conditions(m);
+  EXPECT_TRUE(check.holds());
+  mesh::MeshClaims claims;
+  claims.components = 1;
+  claims.euler = 2;
+  claims.angle_bound_deg = std::asin(1 / (1.65 * 1.65)) * 180 / M_PI;
+  const auto cert = mesh::certify(m, claims);
+  EXPECT_TRUE(cert.holds()) << cert.reason();
+  for (std::size_t v = 0; v < m.vertex_count(); v += 5) {
+    const double rho = sk.local_length_scale(m.positions[v]);
+    EXPECT_LE(std::abs(test::skin_oracle_value(sk.spheres(), sk.shrink(), m.positions[v])), 1e-9 * rho * rho);
+  }
+  std::printf("[ figures  ] [U] failing on %zu triangles, [L] on %zu edges; after %zu flips, %zu "
+              "contractions, %zu insertions: %zu triangles, least angle %.2f\n",
+              before.second, before.first, counts.flips, counts.contractions, counts.insertions,
+              m.triangle_count(), cert.min_angle_deg);
+}
 
 // The quality pass alone (surface_improve.hpp), on the sample mesher's mesh of two spheres
 // spoiled by flipping every third interior edge whatever its angles: it keeps the vertices on

@@ -28,10 +28,11 @@
 // - a departure whose fan would come within r/2 of a front it cannot join is put off, its
 //   priority raised by r (at most 3 times per vertex): the front around it moves first.
 // The complex serves only to place the bowls: when it is not consistent they start at the
-// minima contract_by_arc_ends leaves (morse/simplify.hpp). What is not built yet: the
-// protecting spheres' control of where fronts meet, and the local refinement by flips,
-// contractions and insertions to Conditions [L] and [U] (§3.4.4); the mesher returns its mesh
-// and the caller certifies it (mesh_certificate.hpp).
+// minima contract_by_arc_ends leaves (morse/simplify.hpp). After the sweep and the quality
+// pass (surface_improve.hpp), the local refinement by flips, contractions and insertions to
+// Conditions [L] and [U] (§3.4.4; surface_refine.hpp), on the closed mesh. What is not built
+// yet: the protecting spheres' control of where fronts meet. The mesher returns its mesh and
+// the caller certifies it (mesh_certificate.hpp).
 #pragma once
 
 #include <cstddef>
@@ -68,6 +69,14 @@ struct SweepResult {
   std::size_t postponed = 0;  // departures put off because the fan would collide
   std::size_t covers = 0;     // fans that would have covered a front edge or vertex
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
+  // The local refinement after them (§3.4.4): its operations, whether its stacks ran empty,
+  // whether it was undone (its mesh had intersecting triangles), and the edges and triangles
+  // that fail Conditions [L] and [U] in the mesh returned. When none fails, the least angle
+  // is above arcsin(1 / Q^2) = 21.54 degrees (surface_refine.hpp).
+  std::size_t refine_flips = 0, contractions = 0, insertions = 0;
+  bool refine_finished = false, refine_undone = false;
+  std::size_t short_edges = 0, large_triangles = 0;
+  bool conditions_hold() const { return ok && short_edges == 0 && large_triangles == 0; }
   // Where the front stopped, when it stopped at a place (a collision, a front left open).
   bool failed_at_known = false;
   Point3 failed_at;
@@ -78,6 +87,10 @@ struct SweepResult {
 };
 
 SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options = {});
+
+// arcsin(1 / Q^2) in degrees for Q = 1.65 (21.54): the least angle of a mesh in which
+// Conditions [L] and [U] hold everywhere (SweepResult::conditions_hold).
+double sweep_angle_bound_deg();
 
 // skin-mesh --fallback sample (beyond the thesis): the sweep, and where it stops, the sample
 // mesher's mesh of the component it stopped in. That component is the one of the sample
