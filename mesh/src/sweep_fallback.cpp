@@ -85,11 +85,15 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
   // The sample mesher runs only when something falls back.
   std::optional<SampleResult> sample;
   std::optional<NearestComponent> nearest;
-  const auto component_of = [&](const Point3& p) {
+  const auto sampled = [&]() -> const SampleResult& {
     if (!sample) {
       sample = sample_mesh(skin, sample_options);
       nearest.emplace(sample->mesh);
     }
+    return *sample;
+  };
+  const auto component_of = [&](const Point3& p) {
+    (void)sampled();
     return (*nearest)(p);
   };
   std::vector<std::uint32_t> fallen;
@@ -121,12 +125,11 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
       r = sweep_mesh(skin, o);
       continue;
     }
-    if (!r.failed_at_known) {
+    if (!r.failed_at) {
       // Not at a place (the triangle limit, the critical points): every component falls back.
       fallen.clear();
       reasons.clear();
-      (void)component_of(r.failed_at);  // (the sample mesh, for its components)
-      for (std::uint32_t k = 0; k < sample->components.size(); ++k) fall_back(k, r.status);
+      for (std::uint32_t k = 0; k < sampled().components.size(); ++k) fall_back(k, r.status);
       SweepResult none;  // (the critical points as the sweep found them, no mesh)
       none.before = r.before;
       none.after = r.after;
@@ -136,7 +139,7 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
       r = std::move(none);
       break;
     }
-    if (!fall_back(component_of(r.failed_at), r.status))
+    if (!fall_back(component_of(*r.failed_at), r.status))
       throw std::logic_error("the sweep stopped again in a component that fell back");
     r = sweep_mesh(skin, o);
   }

@@ -102,7 +102,6 @@ class Sweep {
 
   bool fail_at(const Point3& p) {
     r_.failed_at = p;
-    r_.failed_at_known = true;
     return false;
   }
 
@@ -585,19 +584,8 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   std::vector<char> seeds = simple.alive;
   if (!simple.ok) {
     seeds = morse::contract_by_arc_ends(skin, msc);
-    r.after = {};
-    r.contracted_pairs = 0;
-    for (std::size_t v = 0; v < seeds.size(); ++v) {
-      if (!seeds[v]) {
-        r.contracted_pairs += msc.vertices[v].kind != morse::CriticalKind::kSaddle;
-        continue;
-      }
-      switch (msc.vertices[v].kind) {
-        case morse::CriticalKind::kMin: ++r.after.min; break;
-        case morse::CriticalKind::kSaddle: ++r.after.saddle; break;
-        case morse::CriticalKind::kMax: ++r.after.max; break;
-      }
-    }
+    r.after = morse::count_live(msc, seeds);
+    r.contracted_pairs = r.before.saddle - r.after.saddle;  // (one saddle per pair)
   }
   SweepOptions o = options;
   o.direction = msc.direction;

@@ -63,6 +63,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> meeting_pairs(
   return out;
 }
 
+}  // namespace
+
 CriticalCounts count_live(const MorseSmaleComplex& m, const std::vector<char>& alive) {
   CriticalCounts c;
   c.direction = m.direction;
@@ -76,6 +78,8 @@ CriticalCounts count_live(const MorseSmaleComplex& m, const std::vector<char>& a
   }
   return c;
 }
+
+namespace {
 
 struct Candidate {
   double closeness;  // distance over the sum of the radii: below 1, the spheres meet

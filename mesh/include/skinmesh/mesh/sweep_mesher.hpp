@@ -37,6 +37,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,8 +79,7 @@ struct SweepResult {
   std::size_t short_edges = 0, large_triangles = 0;
   bool conditions_hold() const { return ok && short_edges == 0 && large_triangles == 0; }
   // Where the front stopped, when it stopped at a place (a collision, a front left open).
-  bool failed_at_known = false;
-  Point3 failed_at;
+  std::optional<Point3> failed_at;
   // sweep_mesh_or_sample: the components (the sample mesher's numbering, skin::Skin's) meshed by
   // the sample mesher instead, each with the reason the sweep gave up on it.
   std::vector<std::uint32_t> fallback_components;

@@ -73,6 +73,9 @@ SimplifiedComplex simplify_morse_smale(const skin::Skin& skin, const MorseSmaleC
                                        double protecting_factor = kProtectingFactor,
                                        const std::vector<std::string>* checked = nullptr);
 
+// The minima, saddles and maxima among the vertices marked alive.
+CriticalCounts count_live(const MorseSmaleComplex& msc, const std::vector<char>& alive);
+
 // Which vertices the contraction leaves, from the arcs' ends alone (no rotations, polylines
 // or checks), for a traced complex that is not consistent: the same pairs in the same order
 // as simplify_morse_smale (nearest first; a saddle whose two arcs of the kind end at the same
