@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Quality moves on a closed oriented mesh whose vertices lie on the skin (the sweeping
-// mesher's, until its local refinement of §3.4.4 is built): edge flips that raise the least
+// mesher's, before its local refinement, surface_refine.hpp): edge flips that raise the least
 // angle of the two triangles, and moves of a vertex towards the centroid of its neighbours in
 // its tangent plane, back onto the skin along its normal, kept when the least angle of its
 // star rises. A move is refused when a triangle it makes turns more than 45 degrees from the
