@@ -112,6 +112,7 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
     if (r.ok) {
       // Triangles of the sweep that intersect (a front's checks are local and in a tangent
       // plane; the certificate would refuse them): their components fall back too.
+      if (r.intersection_free) break;  // (checked by the sweep already)
       const std::vector<SelfIntersection> bad = find_self_intersections(r.mesh, 64);
       if (bad.empty()) break;
       bool more = false;

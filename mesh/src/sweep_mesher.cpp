@@ -609,6 +609,8 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
     if (!find_self_intersections(r.mesh, 1).empty()) {
       r.mesh = std::move(unrefined);
       r.refine_undone = true;
+    } else {
+      r.intersection_free = true;
     }
     const detail::ConditionCheck cc = detail::check_conditions(r.mesh);
     r.short_edges = cc.short_edges;

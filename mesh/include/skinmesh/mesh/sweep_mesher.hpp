@@ -76,6 +76,7 @@ struct SweepResult {
   // is above arcsin(1 / Q^2) = 21.54 degrees (surface_refine.hpp).
   std::size_t refine_flips = 0, contractions = 0, insertions = 0;
   bool refine_finished = false, refine_undone = false;
+  bool intersection_free = false;  // the mesh returned was found free of self-intersections
   std::size_t short_edges = 0, large_triangles = 0;
   bool conditions_hold() const { return ok && short_edges == 0 && large_triangles == 0; }
   // Where the front stopped, when it stopped at a place (a collision, a front left open).
