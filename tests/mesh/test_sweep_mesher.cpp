@@ -137,12 +137,7 @@ TEST(SweepMesher, SkippedSeedsLeaveTheirComponentUnmeshed) {
 }
 
 TEST(SweepMesher, TorusRing) {
-  std::vector<WeightedPoint> ring;
-  for (int k = 0; k < 12; ++k) {
-    const double a = 2 * M_PI * k / 12;
-    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
-  }
-  const Skin sk(ring, {0.5});
+  const Skin sk(test::torus_ring(), {0.5});
   ASSERT_EQ(sk.euler(), 0);
   expect_certified(sk);
 }

@@ -227,12 +227,7 @@ TEST(CriticalPoints, CubeCornersDegenerateAndTilted) {
 }
 
 TEST(CriticalPoints, TorusRing) {
-  std::vector<WeightedPoint> ring;
-  for (int k = 0; k < 12; ++k) {
-    const double a = 2 * M_PI * k / 12;
-    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
-  }
-  const Skin sk(ring, {0.5});
+  const Skin sk(test::torus_ring(), {0.5});
   EXPECT_EQ(sk.euler(), 0);
   for (const Vec3 d : {Vec3{0, 1, 0}, Vec3{0, 0, 1}, Vec3{0.2, 0.5, 0.9}}) {
     const auto c = morse::count_critical_points(sk, d);
@@ -240,7 +235,7 @@ TEST(CriticalPoints, TorusRing) {
     check_points(sk, d, false);
   }
   // lifted off the plane a little, so that the triangulation is 3D
-  std::vector<WeightedPoint> bumpy = ring;
+  std::vector<WeightedPoint> bumpy = test::torus_ring();
   test::Rng rng;
   for (auto& b : bumpy) b.p.z += rng.uniform(-0.05, 0.05);
   const Skin sk3(bumpy, {0.5});

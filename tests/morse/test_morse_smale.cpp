@@ -163,12 +163,7 @@ TEST(MorseSmale, TwoSpheres) {
 }
 
 TEST(MorseSmale, TorusRing) {
-  std::vector<WeightedPoint> ring;
-  for (int k = 0; k < 12; ++k) {
-    const double a = 2 * M_PI * k / 12;
-    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
-  }
-  const Skin sk(ring, {0.5});
+  const Skin sk(test::torus_ring(), {0.5});
   ASSERT_EQ(sk.euler(), 0);
   for (const Vec3 d : {Vec3{0, 1, 0}, Vec3{0.2, 0.5, 0.9}}) {
     const auto m = expect_consistent(sk, d, 5);

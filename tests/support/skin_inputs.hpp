@@ -24,6 +24,16 @@ inline std::vector<WeightedPoint> cube_corners(double r) {
   return s;
 }
 
+// 12 unit balls on a circle of radius 3 in the plane z = 0: a ring whose skin is a torus.
+inline std::vector<WeightedPoint> torus_ring() {
+  std::vector<WeightedPoint> ring;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * M_PI * k / 12;
+    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
+  }
+  return ring;
+}
+
 // n balls of radius `ball` on the sphere of the given radius around c (Fibonacci points).
 inline std::vector<WeightedPoint> ball_shell(double radius, double ball, int n, Point3 c = {}) {
   std::vector<WeightedPoint> s;

@@ -52,14 +52,6 @@ std::vector<WeightedPoint> one_sphere() { return {WeightedPoint::from_radius({1,
 std::vector<WeightedPoint> two_spheres() {
   return {WeightedPoint::from_radius({0, 0, 0}, 1), WeightedPoint::from_radius({1.5, 0, 0}, 1)};
 }
-std::vector<WeightedPoint> torus_ring() {
-  std::vector<WeightedPoint> ring;
-  for (int k = 0; k < 12; ++k) {
-    const double a = 2 * M_PI * k / 12;
-    ring.push_back(WeightedPoint::from_radius({3 * std::cos(a), 3 * std::sin(a), 0}, 1.0));
-  }
-  return ring;
-}
 // test_sample_mesher_inputs.cpp's hollow shell: an outer skin and a cavity (Betti 1, 0, 1).
 std::vector<WeightedPoint> hollow_shell() {
   return test::ball_shell(5, 1.6, 300, {0.5, -0.25, 0.125});
@@ -424,7 +416,7 @@ constexpr double kLeastDihedralTarget = 10;
 
 TEST(TetMesher, OneSphere) { check_input(one_sphere(), true); }
 TEST(TetMesher, TwoSpheres) { check_input(two_spheres(), true); }
-TEST(TetMesher, TorusRing) { check_input(torus_ring(), false); }
+TEST(TetMesher, TorusRing) { check_input(test::torus_ring(), false); }
 TEST(TetMesher, CubeCorners) { check_input(test::cube_corners(0.75), true); }
 TEST(TetMesher, HollowShell) { check_input(hollow_shell(), false); }
 
@@ -507,7 +499,7 @@ TEST(TetMesher, RefinedMeshIsDelaunay) {
 TEST(TetMesher, PumpedWeightsWithinTheBound) {
   TetOptions o;
   o.cleanup = false;
-  for (const auto& spheres : {one_sphere(), two_spheres(), torus_ring()}) {
+  for (const auto& spheres : {one_sphere(), two_spheres(), test::torus_ring()}) {
     const Skin sk(spheres, {0.5});
     const mesh::SampleOptions so;
     const Meshed a = run(sk, o, so);
