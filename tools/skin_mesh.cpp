@@ -57,9 +57,10 @@ constexpr const char* kOptions =
     R"(--algorithm A    sample (Chapter 4; the default) or sweep (Chapter 3, in part; every skin
                  component, so --cavities keep only; gamma and epsilon do not apply)
 --height-axis X  x, y (default) or z: the sweep's height direction
---fallback sample  with the sweep: a component the sweep cannot finish, or a sweep mesh that
-                 fails the certificate, is meshed by the sample mesher instead (the report
-                 says which and why; the mesh is certified as a whole)
+--fallback sample  with the sweep: a component the sweep cannot finish, or whose triangles
+                 intersect, is meshed by the sample mesher instead (all of them when the
+                 whole lacks the skin's topology; the report says which and why; the mesh is
+                 certified as a whole)
 -o FILE          write the mesh; the format follows the extension: .off, .ply (binary
                  doubles, with normals), .obj, .stl (binary, float32 by definition), .vtk
                  (legacy) and .vtu (XML; both with normals, rho, component, atom and skin
@@ -321,28 +322,6 @@ int main(int argc, char** argv) {
                   << spheres.size() << " spheres...\n";
       swept = fallback ? mesh::sweep_mesh_or_sample(sk, sweep_options, opt)
                        : mesh::sweep_mesh(sk, sweep_options);
-      if (fallback) {
-        // A sweep mesh the certificate would refuse (self-intersections the front's checks
-        // missed): the sample mesher's for every component. Checked here in the mesher's
-        // frame; the certificate below is taken again on the coordinates written.
-        mesh::MeshClaims pre;
-        pre.components = mesh::meshed_components(sk, opt.cavities);
-        pre.euler = sk.euler();
-        const mesh::MeshCertificate c = mesh::certify(swept.mesh, pre);
-        if (!c.holds()) {
-          mesh::SampleResult all = mesh::sample_mesh(sk, opt);
-          swept.mesh = std::move(all.mesh);
-          swept.mesh.component.clear();
-          swept.mesh.atom.clear();
-          swept.mesh.patch.clear();
-          swept.fallback_components.clear();
-          swept.fallback_reasons.clear();
-          for (std::uint32_t k = 0; k < all.components.size(); ++k) {
-            swept.fallback_components.push_back(k);
-            swept.fallback_reasons.push_back("the sweep's mesh is not certified: " + c.reason());
-          }
-        }
-      }
       if (!swept.ok) {
         std::cerr << kTool << ": the sweep could not finish: " << swept.status
                   << "; use --algorithm sample. Nothing was written.\n";

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "skinmesh/base/cell_hash.hpp"
+#include "skinmesh/mesh/mesh_topology.hpp"
 #include "skinmesh/mesh/self_intersections.hpp"
 #include "skinmesh/mesh/sweep_mesher.hpp"
 
@@ -66,6 +67,8 @@ void append_components(const SurfaceMesh& from, const std::vector<std::uint32_t>
   const auto wanted = [&](std::uint32_t v) {
     return std::find(components.begin(), components.end(), from.component[v]) != components.end();
   };
+  if (!from.has_normals() || !from.has_rho() || !from.has_component())
+    throw std::logic_error("sweep_mesh_or_sample: the sample mesh lacks its normals, rho or components");
   for (std::uint32_t v = 0; v < from.vertex_count(); ++v) {
     if (!wanted(v)) continue;
     id[v] = static_cast<std::uint32_t>(to.positions.size());
@@ -144,12 +147,30 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
       throw std::logic_error("the sweep stopped again in a component that fell back");
     r = sweep_mesh(skin, o);
   }
-  if (fallen.empty()) return r;
   // The sweep's components first, then the sample mesher's.
   SurfaceMesh& m = r.mesh;
-  if (m.normals.size() != m.positions.size() || m.rho.size() != m.positions.size() ||
-      !sample->mesh.has_normals() || !sample->mesh.has_rho() || !sample->mesh.has_component())
-    throw std::logic_error("sweep_mesh_or_sample: a mesh lacks its normals, rho or components");
+  if (m.normals.size() != m.positions.size() || m.rho.size() != m.positions.size())
+    throw std::logic_error("sweep_mesh_or_sample: the sweep's mesh lacks its normals or rho");
+  if (!fallen.empty()) append_components(sampled().mesh, fallen, m);
+  // The whole must have the skin's topology (the triangles were checked for intersections
+  // above; the certificate takes the rest); otherwise every component is the sample mesher's.
+  const MeshTopology t = analyse_topology(m);
+  std::string why;
+  if (!t.closed_oriented_manifold()) {
+    why = "the sweep's mesh is not a closed oriented manifold: " + t.problem;
+  } else if (t.components != skin.components().size() || t.euler != skin.euler()) {
+    why = "the sweep's mesh has " + std::to_string(t.components) +
+          " components and Euler characteristic " + std::to_string(t.euler) + ", the skin " +
+          std::to_string(skin.components().size()) + " and " + std::to_string(skin.euler());
+  }
+  if (!why.empty()) {
+    fallen.clear();
+    reasons.clear();
+    for (std::uint32_t k = 0; k < sampled().components.size(); ++k) fall_back(k, why);
+    m = SurfaceMesh{};
+    append_components(sample->mesh, fallen, m);
+  }
+  if (fallen.empty()) return r;
   std::vector<std::size_t> order(fallen.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return fallen[a] < fallen[b]; });
@@ -157,7 +178,6 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
     r.fallback_components.push_back(fallen[i]);
     r.fallback_reasons.push_back(reasons[i]);
   }
-  append_components(sample->mesh, r.fallback_components, m);
   r.ok = true;
   r.status = "ok";
   return r;

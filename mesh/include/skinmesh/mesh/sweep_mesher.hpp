@@ -98,7 +98,9 @@ double sweep_angle_bound_deg();
 // mesher's vertex nearest to where the front stopped; the sweep is run again without the bowls
 // in it (its fronts never reach another component), until it finishes or every component it
 // started on has fallen back. A finished sweep whose triangles intersect (exactly,
-// find_self_intersections) has the components of those triangles fall back the same way. The mesh is the sweep's components and the sample mesher's
+// find_self_intersections) has the components of those triangles fall back the same way. A
+// whole that is not a closed oriented manifold with the skin's components and Euler
+// characteristic is the sample mesher's for every component. The mesh is the sweep's components and the sample mesher's
 // others, each component's vertices and triangles together (the caller certifies it as a
 // whole). ok is false only when the sample mesher itself fails (it throws then).
 SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& options,
