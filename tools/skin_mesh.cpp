@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -188,7 +189,15 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
         return f.text();
       }())
       .number("flips", s.flips)
-      .number("moves", s.moves);
+      .number("moves", s.moves)
+      .add("seconds", [&] {
+        cli::JsonObject f;
+        f.number("complex", s.seconds_complex)
+            .number("front", s.seconds_front)
+            .number("improve", s.seconds_improve)
+            .number("refine", s.seconds_refine);
+        return f.text();
+      }());
   return o.text();
 }
 
@@ -335,34 +344,47 @@ int main(int argc, char** argv) {
     std::cerr << kTool << ": the mesher failed: " << e.what() << "; nothing was written.\n";
     return 1;
   }
-  if (!so.local_frame && (frame.exponent != 0 || !(frame.offset == Vec3{}))) {
-    for (Point3& p : r.mesh.positions) p = frame.to_input(p);
-    for (double& rho : r.mesh.rho) rho = frame.length_to_input(rho);
-  }
-  const auto t2 = clock::now();
-
   // The certificate, on the mesh as the file stores it (float32 PLY and STL, MSMS's three
   // decimals: a reader sees the rounded coordinates, so the report gives their quality).
   write_options.msms_probe = in.molecular_radii ? in.molecule.probe : 0;
   write_options.msms_spheres = spheres.size();
   const bool exact = output.empty() || mesh::writes_exactly(format, write_options);
   mesh::SurfaceMesh rounded;
-  if (!exact) {
-    try {
-      rounded = mesh::as_written(r.mesh, format, write_options);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << kTool << ": the mesh cannot be stored as " << mesh::to_string(format)
-                << " (" << e.what() << "); nothing was written.\n";
-      return 1;
-    }
-  }
-  const mesh::SurfaceMesh& written = exact ? r.mesh : rounded;
   const std::size_t expected = mesh::meshed_components(sk, opt.cavities);
-  mesh::MeshClaims claims;
-  claims.components = expected;
-  if (opt.cavities == mesh::Cavities::kKeep) claims.euler = sk.euler();
-  claims.angle_bound_deg = r.angle_bound_deg;
-  const mesh::MeshCertificate cert = mesh::certify(written, claims, exact ? &r.topology : nullptr);
+  // The mesh in the input's coordinates, rounded as stored, and certified (nullopt when the
+  // format cannot store it).
+  const auto certify_result = [&]() -> std::optional<mesh::MeshCertificate> {
+    if (!so.local_frame && (frame.exponent != 0 || !(frame.offset == Vec3{}))) {
+      for (Point3& p : r.mesh.positions) p = frame.to_input(p);
+      for (double& rho : r.mesh.rho) rho = frame.length_to_input(rho);
+    }
+    if (!exact) {
+      try {
+        rounded = mesh::as_written(r.mesh, format, write_options);
+      } catch (const std::invalid_argument& e) {
+        std::cerr << kTool << ": the mesh cannot be stored as " << mesh::to_string(format)
+                  << " (" << e.what() << "); nothing was written.\n";
+        return std::nullopt;
+      }
+    }
+    mesh::MeshClaims claims;
+    claims.components = expected;
+    if (opt.cavities == mesh::Cavities::kKeep) claims.euler = sk.euler();
+    claims.angle_bound_deg = r.angle_bound_deg;
+    return mesh::certify(exact ? r.mesh : rounded, claims, exact ? &r.topology : nullptr);
+  };
+  const auto t2 = clock::now();
+  std::optional<mesh::MeshCertificate> certified = certify_result();
+  if (!certified) return 1;
+  // The sweep's refinement is checked against the skin's normals only: when the refined
+  // triangles intersect, the mesh before the refinement is certified instead (sweep_mesher.hpp).
+  if (sweep && certified->self_intersections && mesh::undo_refinement(swept)) {
+    r = sweep_result(swept);
+    certified = certify_result();
+    if (!certified) return 1;
+  }
+  const mesh::MeshCertificate& cert = *certified;
+  const mesh::SurfaceMesh& written = exact ? r.mesh : rounded;
   const mesh::MeshTopology& topo = cert.topology;
   const mesh::AngleHistogram& hist = cert.histogram;
   const double min_angle = cert.min_angle_deg;

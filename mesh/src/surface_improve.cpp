@@ -44,6 +44,9 @@ class Improver {
   double least_of(const Tri& t) const {
     return least(m_.positions[t[0]], m_.positions[t[1]], m_.positions[t[2]]);
   }
+  // least_of of triangle t as it stands, kept through the flips and moves (each triangle's
+  // value was computed three times per flip test and once per star it is in, per move).
+  double quality(std::uint32_t t) const { return quality_[t]; }
 
   // The sides' neighbours and the vertices' neighbours, built once and kept through the
   // flips: side j of triangle t runs from t[j] to t[j + 1], and opp_[3t + j] is the side
@@ -72,7 +75,10 @@ class Improver {
       }
       i = e;
     }
+    quality_.resize(T);
+    for (std::size_t t = 0; t < T; ++t) quality_[t] = least_of(m_.triangles[t]);
     dirty_.assign(m_.positions.size(), 1);
+    cell_.assign(m_.positions.size(), skin::MixedCell{});
     near_.assign(m_.positions.size(), {});
     for (const HalfEdge& h : halves) {
       auto& n = near_[h.lo];
@@ -92,7 +98,8 @@ class Improver {
 
   // Edge ab of t1 = (a, b, c) and t2 = (b, a, d) becomes cd: t1 = (a, d, c), t2 = (d, b, c),
   // the sides' neighbours relinked.
-  void flip(std::uint32_t t1, std::uint32_t k, std::uint32_t t2, std::uint32_t k2) {
+  void flip(std::uint32_t t1, std::uint32_t k, std::uint32_t t2, std::uint32_t k2, double q1,
+            double q2) {
     // The four outer sides, by their directed edge, with the side across each.
     std::array<std::pair<std::uint64_t, std::uint32_t>, 4> outer{};
     std::size_t n = 0;
@@ -105,6 +112,8 @@ class Improver {
     const std::uint32_t a = T1[k], b = T1[(k + 1) % 3], c = T1[(k + 2) % 3], d = T2[(k2 + 2) % 3];
     m_.triangles[t1] = {a, d, c};
     m_.triangles[t2] = {d, b, c};
+    quality_[t1] = q1;
+    quality_[t2] = q2;
     for (const std::uint32_t t : {t1, t2})
       for (std::uint32_t j = 0; j < 3; ++j) {
         const std::uint32_t h = 3 * t + j;
@@ -145,10 +154,12 @@ class Improver {
         const std::uint32_t d = T2[(k2 + 2) % 3];
         if (c == d || adjacent(c, d)) continue;
         const Tri N1{T1[k], d, c}, N2{d, T1[(k + 1) % 3], c};
-        const double before = std::min(least_of(T1), least_of(T2));
-        const double after = std::min(least_of(N1), least_of(N2));
-        if (!(after > before + kGain) || !faces_out(N1) || !faces_out(N2)) continue;
-        flip(t1, k, t2, k2);
+        const double before = std::min(quality(t1), quality(t2));
+        const double q1 = least_of(N1);
+        if (!(q1 > before + kGain)) continue;
+        const double q2 = least_of(N2);
+        if (!(q2 > before + kGain) || !faces_out(N1) || !faces_out(N2)) continue;
+        flip(t1, k, t2, k2, q1, q2);
         ++flips;
         work.push_back(t2);
         work.push_back(t1);
@@ -181,7 +192,7 @@ class Improver {
       std::size_t count = 0;
       double before = 4;
       for (const std::uint32_t t : star) {
-        before = std::min(before, least_of(m_.triangles[t]));
+        before = std::min(before, quality(t));
         for (const std::uint32_t x : m_.triangles[t])
           if (x != v) {
             sum = sum + (m_.positions[x] - Point3{});
@@ -193,18 +204,26 @@ class Improver {
       const Point3 centroid = Point3{} + sum / static_cast<double>(count);
       const Vec3 d = centroid - p;
       const Point3 q = p + (d - dot(d, n) * n);
-      const auto on = skin_.project(q, n);
-      if (!on || !(norm(on->point - q) <= norm(d) + 1e-12)) continue;
+      // The walks start at the patch of v's last projection (a few steps away, where a walk
+      // from the location grid takes dozens), and the normal is the gradient of the crossing's
+      // own patch (the skin is C^1: the neighbouring patch's differs by rounding only).
+      const auto on = skin_.project(q, n, cell_[v]);
+      if (!on) continue;
+      cell_[v] = on->cell;  // (near v, moved or not)
+      if (!(norm(on->point - q) <= norm(d) + 1e-12)) continue;
       m_.positions[v] = on->point;
-      const Vec3 n_new = skin_.normal(on->point);
+      const Vec3 n_new = skin_.normal_in(on->cell, on->point);
       m_.normals[v] = n_new;
       bool ok = norm(n_new) > 0.5;
       double after = 4;
+      scratch_.clear();
       for (const std::uint32_t t : star) {
         ok = ok && faces_out(m_.triangles[t]);
-        after = std::min(after, least_of(m_.triangles[t]));
+        scratch_.push_back(least_of(m_.triangles[t]));
+        after = std::min(after, scratch_.back());
       }
       if (ok && after > before + kGain) {
+        for (std::size_t i = 0; i < star.size(); ++i) quality_[star[i]] = scratch_[i];
         if (!m_.rho.empty()) m_.rho[v] = skin_.local_length_scale_in(on->cell, on->point);
         ++moves_;
         touched.insert(touched.end(), star.begin(), star.end());
@@ -229,6 +248,9 @@ class Improver {
   std::vector<std::uint32_t> opp_;                  // per side, the side across it
   std::vector<std::vector<std::uint32_t>> near_;    // per vertex, its neighbours
   std::vector<char> dirty_;  // per vertex: its star changed since its last move was refused
+  std::vector<skin::MixedCell> cell_;  // per vertex: the patch of its last projection
+  std::vector<double> quality_;  // per triangle, least_of
+  std::vector<double> scratch_;  // a star's new values during a move
   std::size_t moves_ = 0;
 };
 

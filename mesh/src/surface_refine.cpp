@@ -142,7 +142,7 @@ class Refiner {
   bool faces_out(const Tri& t) const { return faces_normals(m_, t); }
   std::uint32_t add_vertex(const skin::Crossing& c) {
     m_.positions.push_back(c.point);
-    m_.normals.push_back(skin_.normal(c.point));
+    m_.normals.push_back(skin_.normal_in(c.cell, c.point));
     m_.rho.push_back(skin_.local_length_scale_in(c.cell, c.point));
     star_.emplace_back();
     return static_cast<std::uint32_t>(m_.positions.size() - 1);

@@ -115,8 +115,9 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
     if (r.ok) {
       // Triangles of the sweep that intersect (a front's checks are local and in a tangent
       // plane; the certificate would refuse them): their components fall back too.
-      if (r.intersection_free) break;  // (checked by the sweep already)
-      const std::vector<SelfIntersection> bad = find_self_intersections(r.mesh, 64);
+      // A refined mesh is given up for the unrefined one first (undo_refinement).
+      std::vector<SelfIntersection> bad = find_self_intersections(r.mesh, 64);
+      if (!bad.empty() && undo_refinement(r)) bad = find_self_intersections(r.mesh, 64);
       if (bad.empty()) break;
       bool more = false;
       for (const SelfIntersection& x : bad) {
@@ -147,7 +148,9 @@ SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& opt
       throw std::logic_error("the sweep stopped again in a component that fell back");
     r = sweep_mesh(skin, o);
   }
-  // The sweep's components first, then the sample mesher's.
+  // The sweep's components first, then the sample mesher's. (The triangles were searched for
+  // intersections above: no unrefined mesh is kept for the certificate.)
+  r.unrefined.reset();
   SurfaceMesh& m = r.mesh;
   if (m.normals.size() != m.positions.size() || m.rho.size() != m.positions.size())
     throw std::logic_error("sweep_mesh_or_sample: the sweep's mesh lacks its normals or rho");

@@ -3,6 +3,7 @@
 #include "skinmesh/mesh/sweep_mesher.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "skinmesh/base/cell_hash.hpp"
+#include "skinmesh/base/flat_map.hpp"
 #include "skinmesh/morse/morse_smale.hpp"
 #include "skinmesh/morse/simplify.hpp"
 #include "skinmesh/mesh/self_intersections.hpp"
@@ -30,9 +32,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kWingAngle = 75 * kPi / 180;  // below it the front angle is closed by one triangle
 constexpr double kJoinReach = 1.3;             // times r: another front vertex this near is joined
 constexpr double kClearance = 0.5;             // times r: a new vertex keeps this far from the front
-constexpr double kJoinSlack = 30 * kPi / 180;
-constexpr int kPostpone = 3;  // a collision's join: v this far outside z's angle
+constexpr double kJoinSlack = 30 * kPi / 180;  // a collision's join: v this far outside z's angle
+constexpr int kPostpone = 3;  // a departure is put off at most this often
 constexpr std::uint32_t kNone = ~std::uint32_t{0};
+constexpr int kQualityRounds = 2;  // of the quality pass after the sweep (surface_improve.hpp)
 
 Vec3 unit(Vec3 v) {
   const double l = norm(v);
@@ -121,14 +124,15 @@ class Sweep {
     Vertex v;
     v.p = p;
     v.cell = cell;
-    v.n = skin_.normal(p);
+    v.n = skin_.normal_in(cell, p);
     v.rho = skin_.local_length_scale_in(cell, p);
     verts_.push_back(v);
     out_.emplace_back();
     priority_.push_back(0);
     postponed_.push_back(0);
     const auto id = static_cast<std::uint32_t>(verts_.size() - 1);
-    grid_[key(cell_of(p))].push_back(id);
+    in_grid_.push_back(0);
+    enter(id);
     return id;
   }
 
@@ -163,6 +167,7 @@ class Sweep {
     edges_.push_back({a, b, kNone, kNone});
     const auto id = static_cast<std::uint32_t>(edges_.size() - 1);
     out_[a].push_back(id);
+    enter(a);
     return id;
   }
   // An edge leaves the front: out of its tail's list (the lists hold the front edges only).
@@ -261,7 +266,16 @@ class Sweep {
     return best;
   }
 
-  // Front vertices within `reach` of x other than those listed.
+  // The grid holds the front's vertices: a vertex enters it when made and whenever it gets a
+  // front edge, and leaves it when a search finds it without one (the meshed vertices, most
+  // of them, would otherwise be passed over in every search).
+  void enter(std::uint32_t v) {
+    if (in_grid_[v]) return;
+    in_grid_[v] = 1;
+    grid_.emplace(key(cell_of(verts_[v].p))).first->push_back(v);
+  }
+
+  // Front vertices within `reach` of x.
   template <class F>
   void near(const Point3& x, double reach, F&& f) const {
     const auto c = cell_of(x);
@@ -269,10 +283,21 @@ class Sweep {
     for (long long i = -rings; i <= rings; ++i)
       for (long long j = -rings; j <= rings; ++j)
         for (long long k = -rings; k <= rings; ++k) {
-          const auto it = grid_.find(key({c[0] + i, c[1] + j, c[2] + k}));
-          if (it == grid_.end()) continue;
-          for (const std::uint32_t z : it->second)
-            if (out_edge(z) != kNone && norm(verts_[z].p - x) <= reach) f(z);
+          std::vector<std::uint32_t>* found = grid_.find(key({c[0] + i, c[1] + j, c[2] + k}));
+          if (!found) continue;
+          std::vector<std::uint32_t>& cell = *found;
+          std::size_t kept = 0;
+          for (std::size_t q = 0; q < cell.size(); ++q) {
+            const std::uint32_t z = cell[q];
+            if (out_[z].empty()) {
+              in_grid_[z] = 0;
+              continue;
+            }
+            cell[kept++] = z;
+          }
+          cell.resize(kept);
+          for (const std::uint32_t z : cell)
+            if (norm(verts_[z].p - x) <= reach) f(z);
         }
   }
 
@@ -283,9 +308,10 @@ class Sweep {
   // its midpoint 0.65 r from its ends; an equilateral fan triangle of side r, its centre
   // 0.58 r from its corners), and fronts that have passed each other are found only later,
   // as a collision no join can mend. `ia`, `ib`: a's and b's vertex ids (kNone if new).
+  // `around`: the front vertices within 3 r of v (near(), gathered once per fan).
   template <class F>
   void covered(std::uint32_t v, const Point3& a, std::uint32_t ia, const Point3& b,
-               std::uint32_t ib, F&& f) const {
+               std::uint32_t ib, const std::vector<std::uint32_t>& around, F&& f) const {
     const auto [t1, t2] = basis(v);
     const Point3& o = verts_[v].p;
     using P2 = std::array<double, 2>;
@@ -323,13 +349,13 @@ class Sweep {
     const auto on_sheet = [&](std::uint32_t z) {
       return dot(verts_[z].n, n) > 0 && std::abs(dot(verts_[z].p - o, n)) <= r;
     };
-    near(o, 3 * r, [&](std::uint32_t z) {
-      if (!on_sheet(z)) return;
+    for (const std::uint32_t z : around) {
+      if (!on_sheet(z)) continue;
       const int cz = corner(z);
       const P2 pz = flat(verts_[z].p);
       if (cz < 0 && inside(pz)) {
         f(z);
-        return;
+        continue;
       }
       for (const std::uint32_t e : out_[z]) {
         const std::uint32_t t = edges_[e].b;
@@ -348,10 +374,10 @@ class Sweep {
         }
         if (hit) {
           f(cz < 0 ? z : t);
-          return;
+          break;
         }
       }
-    });
+    }
   }
 
   // A front vertex in the way of v's fan (too near a new vertex, or covered by a triangle),
@@ -456,8 +482,10 @@ class Sweep {
       ps.push_back(verts_[w].p);
       is.push_back(w);
       Obstacle hit;
+      around_.clear();
+      near(verts_[v].p, 3 * r, [&](std::uint32_t z) { around_.push_back(z); });
       for (std::size_t k = 0; k + 1 < ps.size(); ++k)
-        covered(v, ps[k], is[k], ps[k + 1], is[k + 1],
+        covered(v, ps[k], is[k], ps[k + 1], is[k + 1], around_,
                 [&](std::uint32_t z) { offer(hit, z, v, u, w, au, open); });
       if (!hit.clear) {
         ++r_.covers;
@@ -552,7 +580,13 @@ class Sweep {
   std::vector<double> priority_;  // per vertex: its live queue entry's priority
   std::vector<int> postponed_;    // per vertex: how often it waited
   double cell_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
+  // The front's vertices by grid cell (near() drops the meshed ones: mutable).
+  struct KeyHash {
+    std::uint64_t operator()(std::uint64_t k) const { return base::mix64(k); }
+  };
+  mutable base::FlatMap<std::uint64_t, std::vector<std::uint32_t>, KeyHash> grid_;
+  mutable std::vector<char> in_grid_;  // per vertex: whether grid_ lists it
+  std::vector<std::uint32_t> around_;  // advance()'s front vertices near v (reused)
 };
 
 }  // namespace
@@ -563,6 +597,11 @@ double sweep_angle_bound_deg() {
 
 SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   SweepResult r;
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
+  auto t = clock::now();
   const morse::EulerCheck euler = morse::check_euler(skin, options.direction);
   if (!euler.holds) {
     r.status = euler.reason;
@@ -589,35 +628,51 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   }
   SweepOptions o = options;
   o.direction = msc.direction;
+  r.seconds_complex = since(t);
+  t = clock::now();
   Sweep sweep(skin, o, r);
   r.ok = sweep.run(msc, seeds);
   sweep.fill(r.mesh);
+  r.seconds_front = since(t);
   if (r.ok) {
-    const detail::ImproveCounts c = detail::improve_surface(skin, r.mesh);
+    t = clock::now();
+    // Two rounds of flips and moves: on the 100 random sets and 24 structure files, eight gave
+    // the same least angles (0.06 degrees lower on average, as low as 23.3 against 24.2) and
+    // the refinement's Conditions on 114 inputs against 116, in 37% more time.
+    const detail::ImproveCounts c = detail::improve_surface(skin, r.mesh, kQualityRounds);
     r.flips = c.flips;
     r.moves = c.moves;
+    r.seconds_improve = since(t);
+    t = clock::now();
     // The local refinement (§3.4.4, surface_refine.hpp), after the quality pass, whose moves
     // and flips would not keep the Conditions. Its operations are checked for the skin's
-    // normals only; a refined mesh whose triangles intersect (exactly) is given up for the
-    // mesh before it, so that the refinement never costs a certificate.
-    SurfaceMesh unrefined = r.mesh;
+    // normals only; the mesh before it is kept, for the caller whose certificate finds the
+    // refined mesh's triangles intersecting (undo_refinement), so that the refinement never
+    // costs a certificate and the triangles are searched once.
+    r.unrefined = r.mesh;
     const detail::RefineCounts rc = detail::refine_to_conditions(skin, r.mesh);
     r.refine_flips = rc.flips;
     r.contractions = rc.contractions;
     r.insertions = rc.insertions;
     r.refine_finished = rc.finished;
-    if (!find_self_intersections(r.mesh, 1).empty()) {
-      r.mesh = std::move(unrefined);
-      r.refine_undone = true;
-    } else {
-      r.intersection_free = true;
-    }
+    r.seconds_refine = since(t);
     const detail::ConditionCheck cc = detail::check_conditions(r.mesh);
     r.short_edges = cc.short_edges;
     r.large_triangles = cc.large_triangles;
     r.status = "ok";
   }
   return r;
+}
+
+bool undo_refinement(SweepResult& r) {
+  if (!r.unrefined) return false;
+  r.mesh = std::move(*r.unrefined);
+  r.unrefined.reset();
+  r.refine_undone = true;
+  const detail::ConditionCheck cc = detail::check_conditions(r.mesh);
+  r.short_edges = cc.short_edges;
+  r.large_triangles = cc.large_triangles;
+  return true;
 }
 
 }  // namespace skinmesh::mesh

@@ -298,7 +298,7 @@ class Tracer {
         hx = height(d_, x);
         continue;
       }
-      const Vec3 n = skin_.normal(x);
+      const Vec3 n = skin_.normal_in(cell, x);
       const Vec3 g1 = direction_at(x, n);
       if (!(norm(g1) > 0)) {
         arc.failure = "the gradient vanished at " + point_text(x) + ", away from every vertex";
@@ -319,7 +319,7 @@ class Tracer {
         Point3 p;
         skin::MixedCell cp = cell;
         if (!project(x + delta * g1, n, delta, cp, p)) continue;
-        const Vec3 g = unit(g1 + direction_at(p, skin_.normal(p)));
+        const Vec3 g = unit(g1 + direction_at(p, skin_.normal_in(cp, p)));
         cy = cp;
         if (!(norm(g) > 0) || !project(x + delta * g, n, delta, cy, y)) continue;
         hy = height(d_, y);
@@ -651,24 +651,69 @@ void check_crossings(const skin::Skin& skin, const MorseSmaleComplex& m,
   double longest = 0;
   for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
     const auto& pts = m.arcs[a].points;
+    // rho once per point, each walk starting at the cell of the point before
+    std::vector<double> rho(pts.size());
+    skin::MixedCell cell;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      cell = skin.locate(pts[i], cell);
+      rho[i] = cell.valid() ? skin.local_length_scale_in(cell, pts[i]) : 0;
+    }
     for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
-      const double rho = std::max(skin.local_length_scale(pts[i]), skin.local_length_scale(pts[i + 1]));
-      segs.push_back({a, i, pts[i], pts[i + 1], rho});
-      longest = std::max(longest, norm(pts[i + 1] - pts[i]) + 0.01 * rho);
+      const double r = std::max(rho[i], rho[i + 1]);
+      segs.push_back({a, i, pts[i], pts[i + 1], r});
+      longest = std::max(longest, norm(pts[i + 1] - pts[i]) + 0.01 * r);
     }
   }
   if (segs.empty() || !(longest > 0)) return;
+  // The candidate pairs: segments whose boxes, grown by 0.01 rho, overlap. Each segment is
+  // entered in the grid cells its grown box covers (at most 3 per axis, cells of the longest
+  // segment's size), and a pair is taken in the cell of the lower corner of the two boxes'
+  // intersection only, so once; the pairs are then tested in order.
   const double h = longest;
-  auto key = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return (static_cast<std::uint64_t>(i) * 73856093u) ^ (static_cast<std::uint64_t>(j) * 19349663u) ^
-           (static_cast<std::uint64_t>(k) * 83492791u);
+  struct Box {
+    Point3 lo, hi;
+  };
+  std::vector<Box> box(segs.size());
+  struct Entry {
+    std::array<std::int64_t, 3> cell;
+    std::uint32_t seg;
   };
   auto cell_of = [&](double c) { return static_cast<std::int64_t>(std::floor(c / h)); };
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
-  for (std::uint32_t s = 0; s < segs.size(); ++s) {
-    const Point3 c = segs[s].p;  // cell of the first end: neighbours within one cell suffice
-    grid[key(cell_of(c.x), cell_of(c.y), cell_of(c.z))].push_back(s);
+  std::vector<Entry> entries;
+  for (std::uint32_t k = 0; k < segs.size(); ++k) {
+    const Seg& S = segs[k];
+    const double g = 0.01 * S.rho;
+    Box& b = box[k];
+    b.lo = {std::min(S.p.x, S.q.x) - g, std::min(S.p.y, S.q.y) - g, std::min(S.p.z, S.q.z) - g};
+    b.hi = {std::max(S.p.x, S.q.x) + g, std::max(S.p.y, S.q.y) + g, std::max(S.p.z, S.q.z) + g};
+    for (std::int64_t i = cell_of(b.lo.x); i <= cell_of(b.hi.x); ++i)
+      for (std::int64_t j = cell_of(b.lo.y); j <= cell_of(b.hi.y); ++j)
+        for (std::int64_t l = cell_of(b.lo.z); l <= cell_of(b.hi.z); ++l)
+          entries.push_back({{i, j, l}, k});
   }
+  std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
+    return x.cell != y.cell ? x.cell < y.cell : x.seg < y.seg;
+  });
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t g0 = 0; g0 < entries.size();) {
+    std::size_t g1 = g0 + 1;
+    while (g1 < entries.size() && entries[g1].cell == entries[g0].cell) ++g1;
+    for (std::size_t x = g0; x < g1; ++x)
+      for (std::size_t y = x + 1; y < g1; ++y) {
+        const std::uint32_t s1 = entries[x].seg, s2 = entries[y].seg;
+        if (segs[s1].arc == segs[s2].arc) continue;
+        const Box &b1 = box[s1], &b2 = box[s2];
+        if (b1.hi.x < b2.lo.x || b2.hi.x < b1.lo.x || b1.hi.y < b2.lo.y || b2.hi.y < b1.lo.y ||
+            b1.hi.z < b2.lo.z || b2.hi.z < b1.lo.z)
+          continue;
+        const std::array<std::int64_t, 3> owner{cell_of(std::max(b1.lo.x, b2.lo.x)),
+                                                cell_of(std::max(b1.lo.y, b2.lo.y)),
+                                                cell_of(std::max(b1.lo.z, b2.lo.z))};
+        if (owner == entries[g0].cell) pairs.emplace_back(s1, s2);  // (s1 < s2: sorted)
+      }
+    g0 = g1;
+  }
+  std::sort(pairs.begin(), pairs.end());
   auto shared = [&](std::uint32_t a, std::uint32_t b) {
     const MorseSmaleArc &x = m.arcs[a], &y = m.arcs[b];
     std::vector<std::uint32_t> v;
@@ -677,53 +722,40 @@ void check_crossings(const skin::Skin& skin, const MorseSmaleComplex& m,
         if (i == j && i != kNoVertex) v.push_back(i);
     return v;
   };
-  std::vector<std::uint32_t> seen(segs.size(), kNoVertex);
   std::unordered_map<std::uint64_t, char> pairs_reported;
-  for (std::uint32_t s = 0; s < segs.size(); ++s) {
+  for (const auto& [s, t] : pairs) {
     const Seg& A = segs[s];
-    const std::int64_t ci = cell_of(A.p.x), cj = cell_of(A.p.y), ck = cell_of(A.p.z);
-    for (std::int64_t di = -2; di <= 2; ++di)
-      for (std::int64_t dj = -2; dj <= 2; ++dj)
-        for (std::int64_t dk = -2; dk <= 2; ++dk) {
-          const auto it = grid.find(key(ci + di, cj + dj, ck + dk));
-          if (it == grid.end()) continue;
-          for (const std::uint32_t t : it->second) {
-            if (t <= s || seen[t] == s) continue;
-            seen[t] = s;
-            const Seg& B = segs[t];
-            if (A.arc == B.arc) continue;
-            const double rho = std::min(A.rho, B.rho);
-            const double dist = segment_distance(A.p, A.q, B.p, B.q);
-            if (dist > 0.01 * rho) continue;
-            // segments at a shared vertex: touching there is the complex's structure
-            bool near_shared = false;
-            for (const std::uint32_t v : shared(A.arc, B.arc)) {
-              const Point3 pv = m.vertices[v].point;
-              const double r = kOrderRadius * skin.local_length_scale(pv);
-              auto near = [&](const Seg& S) { return norm(S.p - pv) <= r || norm(S.q - pv) <= r; };
-              near_shared = near_shared || (near(A) && near(B));
-            }
-            if (near_shared) continue;
-            const Point3 mid = A.p + 0.5 * (A.q - A.p);
-            const auto [t1, t2] = tangent_basis(skin.normal(mid));
-            if (!cross_in_plane(A.p, A.q, B.p, B.q, t1, t2)) continue;
-            const std::uint64_t pk = (static_cast<std::uint64_t>(A.arc) << 32) | B.arc;
-            if (pairs_reported.count(pk)) continue;
-            pairs_reported[pk] = 1;
-            std::ostringstream o;
-            o.precision(3);
-            o << arc_text(m, A.arc) << " and " << arc_text(m, B.arc) << " cross near "
-              << point_text(mid) << " (segments " << A.index << " and " << B.index
-              << ", " << dist / rho << " rho apart";
-            for (const std::uint32_t v : shared(A.arc, B.arc)) {
-              const Point3 pv = m.vertices[v].point;
-              o << "; " << norm(mid - pv) / skin.local_length_scale(pv) << " rho from their "
-                << to_string(m.vertices[v].kind) << " " << v;
-            }
-            o << ").";
-            out.push_back(o.str());
-          }
-        }
+    const Seg& B = segs[t];
+    const double rho = std::min(A.rho, B.rho);
+    const double dist = segment_distance(A.p, A.q, B.p, B.q);
+    if (dist > 0.01 * rho) continue;
+    // segments at a shared vertex: touching there is the complex's structure
+    bool near_shared = false;
+    for (const std::uint32_t v : shared(A.arc, B.arc)) {
+      const Point3 pv = m.vertices[v].point;
+      const double r = kOrderRadius * skin.local_length_scale(pv);
+      auto near = [&](const Seg& S) { return norm(S.p - pv) <= r || norm(S.q - pv) <= r; };
+      near_shared = near_shared || (near(A) && near(B));
+    }
+    if (near_shared) continue;
+    const Point3 mid = A.p + 0.5 * (A.q - A.p);
+    const auto [t1, t2] = tangent_basis(skin.normal(mid));
+    if (!cross_in_plane(A.p, A.q, B.p, B.q, t1, t2)) continue;
+    const std::uint64_t pk = (static_cast<std::uint64_t>(A.arc) << 32) | B.arc;
+    if (pairs_reported.count(pk)) continue;
+    pairs_reported[pk] = 1;
+    std::ostringstream o;
+    o.precision(3);
+    o << arc_text(m, A.arc) << " and " << arc_text(m, B.arc) << " cross near "
+      << point_text(mid) << " (segments " << A.index << " and " << B.index
+      << ", " << dist / rho << " rho apart";
+    for (const std::uint32_t v : shared(A.arc, B.arc)) {
+      const Point3 pv = m.vertices[v].point;
+      o << "; " << norm(mid - pv) / skin.local_length_scale(pv) << " rho from their "
+        << to_string(m.vertices[v].kind) << " " << v;
+    }
+    o << ").";
+    out.push_back(o.str());
   }
 }
 

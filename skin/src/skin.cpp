@@ -601,6 +601,12 @@ Vec3 Skin::normal(const Point3& x) const {
   return len > 0 ? g / len : Vec3{};
 }
 
+Vec3 Skin::normal_in(MixedCell c, const Point3& x) const {
+  const Vec3 g = gradient_in(c, x);
+  const double len = norm(g);
+  return len > 0 ? g / len : Vec3{};
+}
+
 double Skin::local_length_scale_in(MixedCell c, const Point3& x) const {
   const Impl::Frame& f = impl_->frame(*this, c);
   const Vec3 r = x - f.z;

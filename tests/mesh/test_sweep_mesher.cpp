@@ -136,6 +136,32 @@ TEST(SweepMesher, SkippedSeedsLeaveTheirComponentUnmeshed) {
   EXPECT_TRUE(mesh::certify(r.mesh, claims).holds());
 }
 
+// The safety net of the refinement (its operations are checked against the skin's normals
+// only): undo_refinement puts the mesh before it back, with the Conditions recounted on that
+// mesh, once.
+TEST(SweepMesher, UndoRefinementRestoresTheUnrefinedMesh) {
+  const Skin sk(test::cube_corners(0.9), {0.5});
+  auto r = mesh::sweep_mesh(sk);
+  ASSERT_TRUE(r.ok) << r.status;
+  ASSERT_TRUE(r.unrefined.has_value());
+  ASSERT_GT(r.insertions + r.contractions + r.refine_flips, 0u);  // (the refinement did work)
+  const mesh::SurfaceMesh before = *r.unrefined;
+  EXPECT_NE(before.triangles, r.mesh.triangles);
+  ASSERT_TRUE(mesh::undo_refinement(r));
+  EXPECT_TRUE(r.refine_undone);
+  EXPECT_FALSE(r.unrefined.has_value());
+  EXPECT_EQ(r.mesh.positions, before.positions);
+  EXPECT_EQ(r.mesh.triangles, before.triangles);
+  const auto [short_edges, large] = condition_failures(r.mesh);
+  EXPECT_EQ(short_edges, r.short_edges);
+  EXPECT_EQ(large, r.large_triangles);
+  EXPECT_FALSE(mesh::undo_refinement(r));  // nothing left to go back to
+  mesh::MeshClaims claims;
+  claims.components = sk.components().size();
+  claims.euler = sk.euler();
+  EXPECT_TRUE(mesh::certify(r.mesh, claims).holds());
+}
+
 TEST(SweepMesher, TorusRing) {
   const Skin sk(test::torus_ring(), {0.5});
   ASSERT_EQ(sk.euler(), 0);

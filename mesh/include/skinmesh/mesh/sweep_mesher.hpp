@@ -71,13 +71,16 @@ struct SweepResult {
   std::size_t covers = 0;     // fans that would have covered a front edge or vertex
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
   // The local refinement after them (§3.4.4): its operations, whether its stacks ran empty,
-  // whether it was undone (its mesh had intersecting triangles), and the edges and triangles
-  // that fail Conditions [L] and [U] in the mesh returned. When none fails, the least angle
-  // is above arcsin(1 / Q^2) = 21.54 degrees (surface_refine.hpp).
+  // whether it was undone (undo_refinement: its mesh had intersecting triangles), and the
+  // edges and triangles that fail Conditions [L] and [U] in the mesh returned. When none
+  // fails, the least angle is above arcsin(1 / Q^2) = 21.54 degrees (surface_refine.hpp).
   std::size_t refine_flips = 0, contractions = 0, insertions = 0;
   bool refine_finished = false, refine_undone = false;
-  bool intersection_free = false;  // the mesh returned was found free of self-intersections
   std::size_t short_edges = 0, large_triangles = 0;
+  // The mesh before the refinement, kept for undo_refinement. The refinement's operations are
+  // checked against the skin's normals only, not for intersections: the caller's certificate
+  // searches those (once, on the mesh it certifies) and gives the refinement up when they exist.
+  std::optional<SurfaceMesh> unrefined;
   bool conditions_hold() const { return ok && short_edges == 0 && large_triangles == 0; }
   // Where the front stopped, when it stopped at a place (a collision, a front left open).
   std::optional<Point3> failed_at;
@@ -85,9 +88,17 @@ struct SweepResult {
   // the sample mesher instead, each with the reason the sweep gave up on it.
   std::vector<std::uint32_t> fallback_components;
   std::vector<std::string> fallback_reasons;
+  // Wall-clock seconds of the phases: the critical points, complex and contraction; the
+  // front; the quality pass; the refinement.
+  double seconds_complex = 0, seconds_front = 0, seconds_improve = 0, seconds_refine = 0;
 };
 
 SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options = {});
+
+// The mesh before the refinement back in place of the refined one (whose triangles a
+// certificate found intersecting), refine_undone set and the Conditions recounted on it;
+// false when there is none to go back to (no refinement ran, or it was undone already).
+bool undo_refinement(SweepResult& r);
 
 // arcsin(1 / Q^2) in degrees for Q = 1.65 (21.54): the least angle of a mesh in which
 // Conditions [L] and [U] hold everywhere (SweepResult::conditions_hold).
@@ -100,7 +111,9 @@ double sweep_angle_bound_deg();
 // started on has fallen back. A finished sweep whose triangles intersect (exactly,
 // find_self_intersections) has the components of those triangles fall back the same way. A
 // whole that is not a closed oriented manifold with the skin's components and Euler
-// characteristic is the sample mesher's for every component. The mesh is the sweep's components and the sample mesher's
+// characteristic is the sample mesher's for every component. Its intersection search is the one
+// undo_refinement needs: a refined mesh whose triangles intersect is undone before any component
+// falls back, and the result keeps no unrefined mesh. The mesh is the sweep's components and the sample mesher's
 // others, each component's vertices and triangles together (the caller certifies it as a
 // whole). ok is false only when the sample mesher itself fails (it throws then).
 SweepResult sweep_mesh_or_sample(const skin::Skin& skin, const SweepOptions& options,

@@ -206,6 +206,9 @@ class Skin {
   // Both at once (the line walk polishes its roots with the two).
   double value_gradient_in(MixedCell c, const Point3& x, Vec3* gradient) const;
   Vec3 normal(const Point3& x) const;  // gradient normalised (zero at a cell centre)
+  // The same from the quadric of c (the cell x lies in, e.g. a crossing's: no walk; the skin
+  // is C^1, so a neighbouring cell's normal differs by rounding only).
+  Vec3 normal_in(MixedCell c, const Point3& x) const;
   // The local length scale rho (thesis §2.2.3): the reciprocal of the larger principal
   // curvature of the level set of Q_X through x. For s = 1/2 it equals |x - z_X| exactly
   // (the thesis's formula, returned as such); for other s it is computed from the quadric's
