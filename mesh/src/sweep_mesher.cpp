@@ -16,6 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "skinmesh/base/background.hpp"
 #include "skinmesh/base/cell_hash.hpp"
 #include "skinmesh/base/flat_map.hpp"
 #include "skinmesh/morse/morse_smale.hpp"
@@ -278,12 +279,14 @@ class Sweep {
   // Front vertices within `reach` of x.
   template <class F>
   void near(const Point3& x, double reach, F&& f) const {
-    const auto c = cell_of(x);
-    const auto rings = static_cast<long long>(std::ceil(reach / cell_));
-    for (long long i = -rings; i <= rings; ++i)
-      for (long long j = -rings; j <= rings; ++j)
-        for (long long k = -rings; k <= rings; ++k) {
-          std::vector<std::uint32_t>* found = grid_.find(key({c[0] + i, c[1] + j, c[2] + k}));
+    // The cells the box of the ball meets (a search of 0.5 r looks at one to eight cells
+    // three mean radii wide, where rings of whole cells around x's took 27).
+    const Vec3 half{reach, reach, reach};
+    const auto lo = cell_of(x - half), hi = cell_of(x + half);
+    for (long long i = lo[0]; i <= hi[0]; ++i)
+      for (long long j = lo[1]; j <= hi[1]; ++j)
+        for (long long k = lo[2]; k <= hi[2]; ++k) {
+          std::vector<std::uint32_t>* found = grid_.find(key({i, j, k}));
           if (!found) continue;
           std::vector<std::uint32_t>& cell = *found;
           std::size_t kept = 0;
@@ -608,31 +611,47 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
     return r;
   }
   const morse::MorseSmaleComplex msc = morse::morse_smale_complex(skin, options.direction);
-  const morse::SimplifiedComplex simple = morse::simplify_morse_smale(skin, msc);
-  r.before = simple.before;
-  r.after = simple.after;
-  r.contracted_pairs = simple.contracted_min + simple.contracted_max;
-  r.complex_consistent = simple.ok;
-  r.complex_status = simple.status;
   // The front needs the complex only for where to start: one bowl per minimum left after the
-  // contraction. A traced complex that is not consistent (the thesis's failure on bumpy
-  // surfaces, §4.1) cannot be simplified with its regions, but its arcs still pair the noisy
-  // minima with their saddles (contract_by_arc_ends), and the front started at the minima left
-  // covers each component (its lowest point is among them) whatever the regions: the sweep
-  // goes on from those.
-  std::vector<char> seeds = simple.alive;
-  if (!simple.ok) {
-    seeds = morse::contract_by_arc_ends(skin, msc);
-    r.after = morse::count_live(msc, seeds);
-    r.contracted_pairs = r.before.saddle - r.after.saddle;  // (one saddle per pair)
-  }
+  // contraction. contract_by_arc_ends pairs the noisy minima with their saddles from the arcs'
+  // ends alone; on a consistent complex it leaves exactly the vertices the contraction with
+  // its regions leaves (morse/simplify.hpp; tested), and on one that is not (the thesis's
+  // failure on bumpy surfaces, §4.1), whose regions cannot be simplified, the front started at
+  // the minima it leaves still covers each component (its lowest point is among them). So the
+  // front starts from those at once, while the second core checks the complex and contracts it
+  // with its regions (simplify_morse_smale: the crossings, the rotation system, the regions)
+  // for the report; should the two ever leave different minima, the front is run again from
+  // the contraction's.
+  std::vector<char> seeds = morse::contract_by_arc_ends(skin, msc);
+  morse::SimplifiedComplex simple;
+  base::Background checking([&] { simple = morse::simplify_morse_smale(skin, msc); });
   SweepOptions o = options;
   o.direction = msc.direction;
   r.seconds_complex = since(t);
   t = clock::now();
-  Sweep sweep(skin, o, r);
-  r.ok = sweep.run(msc, seeds);
-  sweep.fill(r.mesh);
+  const auto run_front = [&] {
+    Sweep sweep(skin, o, r);
+    r.ok = sweep.run(msc, seeds);
+    sweep.fill(r.mesh);
+  };
+  run_front();
+  checking.wait();
+  if (simple.ok && simple.alive != seeds) {
+    const double complex_seconds = r.seconds_complex;
+    r = SweepResult{};
+    r.seconds_complex = complex_seconds;
+    seeds = simple.alive;
+    run_front();
+  }
+  r.before = simple.before;
+  r.complex_consistent = simple.ok;
+  r.complex_status = simple.status;
+  if (simple.ok) {
+    r.after = simple.after;
+    r.contracted_pairs = simple.contracted_min + simple.contracted_max;
+  } else {
+    r.after = morse::count_live(msc, seeds);
+    r.contracted_pairs = r.before.saddle - r.after.saddle;  // (one saddle per pair)
+  }
   r.seconds_front = since(t);
   if (r.ok) {
     t = clock::now();

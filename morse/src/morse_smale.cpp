@@ -251,7 +251,7 @@ class Tracer {
         return arc;
       }
       const double rho = skin_.local_length_scale_in(cell, x);
-      const Near near = nearest(x, kNoVertex);
+      const Near near = nearest_cached(x);
       const CriticalKind want = sigma_ > 0 ? CriticalKind::kMax : CriticalKind::kMin;
       // (the start saddle is behind the arc: h is monotone along it)
       const bool near_saddle = near.v != kNoVertex && near.v != saddle &&
@@ -476,6 +476,51 @@ class Tracer {
     }
     return best;
   }
+  // nearest(x, kNoVertex) for the points of an arc, each a short step from the last: after a
+  // search at x0 finding distance d0, the vertices within 2 d0 of x0 are kept, and a point x
+  // within d0 / 2 of x0 takes its nearest among them. That is exact: x's nearest vertex lies
+  // within d(x) <= d0 + |x - x0| of x, so within d0 + 2 |x - x0| <= 2 d0 of x0 (ties too). The
+  // list is sorted by the distance from x0, which less |x - x0| bounds the distance from x:
+  // a step looks at two or three of them, where the grid's rings took 125 hash lookups.
+  Near nearest_cached(const Point3& x) const {
+    if (near_valid_) {
+      const double moved = norm(x - near_x0_);
+      if (moved <= near_delta_) {
+        // By distance from x0: a vertex at e from x0 is at least e - moved from x.
+        Near best;
+        for (const auto& [e, v] : near_list_) {
+          if (e - moved > best.dist * (1 + 1e-9)) break;
+          const double dist = norm(m_.vertices[v].point - x);
+          if (dist < best.dist || (dist == best.dist && v < best.v)) best = {v, dist};
+        }
+        return best;
+      }
+    }
+    const Near n0 = nearest(x, kNoVertex);
+    near_valid_ = false;
+    if (n0.v == kNoVertex || !std::isfinite(n0.dist)) return n0;
+    // (the radius and the validity a hair conservative against the distances' rounding)
+    near_x0_ = x;
+    near_delta_ = 0.5 * n0.dist * (1 - 1e-9);
+    const double keep = 2 * n0.dist * (1 + 1e-9) + 1e-300;
+    near_list_.clear();
+    // (the cells the ball's box meets: one to three per axis)
+    const Vec3 half{keep, keep, keep};
+    const auto lo = cell_of(x - half), hi = cell_of(x + half);
+    for (long long i = lo[0]; i <= hi[0]; ++i)
+      for (long long j = lo[1]; j <= hi[1]; ++j)
+        for (long long k = lo[2]; k <= hi[2]; ++k) {
+          const auto it = grid_.find(key({i, j, k}));
+          if (it == grid_.end()) continue;
+          for (const std::uint32_t v : it->second) {
+            const double e = norm(m_.vertices[v].point - x);
+            if (e <= keep) near_list_.emplace_back(e, v);
+          }
+        }
+    std::sort(near_list_.begin(), near_list_.end());
+    near_valid_ = true;
+    return n0;
+  }
   // Calls f on every vertex in the cells at Chebyshev distance r from cell c.
   template <class F>
   void for_ring(const std::array<long long, 3>& c, long long r, F&& f) const {
@@ -490,6 +535,11 @@ class Tracer {
   }
   std::array<long long, 3> cell_of(const Point3& p) const { return base::grid_cell(p, cell_); }
   static std::uint64_t key(const std::array<long long, 3>& c) { return base::cell_hash(c); }
+  // nearest_cached()'s last search: its point, the reach of its list, the list
+  mutable bool near_valid_ = false;
+  mutable Point3 near_x0_;
+  mutable double near_delta_ = 0;
+  mutable std::vector<std::pair<double, std::uint32_t>> near_list_;  // (distance from x0, vertex)
 
   // The unit gradient of sigma h on the surface: the projection of d onto the tangent plane,
   // g = d - (d.n) n. Lemma 3.3.1's g = V/(n.V) - n is this vector divided by n.V: the same
