@@ -85,7 +85,8 @@ Box box_of(std::span<const std::vector<CriticalPoint>> axes) {
 }
 
 // Counts for `requested` from its points; re-counted for tilted directions while degenerate.
-CriticalCounts counts_of(const skin::Skin& skin, Vec3 requested, std::vector<CriticalPoint> pts) {
+CriticalCounts counts_of(const skin::Skin& skin, Vec3 requested, std::vector<CriticalPoint> pts,
+                         std::vector<CriticalPoint>* kept = nullptr) {
   CriticalCounts counts;
   counts.direction = requested / norm(requested);
   for (const CriticalPoint& p : pts) counts.degenerate += p.degenerate ? 1 : 0;
@@ -118,6 +119,7 @@ CriticalCounts counts_of(const skin::Skin& skin, Vec3 requested, std::vector<Cri
         break;
     }
   }
+  if (kept) *kept = std::move(pts);
   return counts;
 }
 
@@ -142,6 +144,11 @@ std::vector<CriticalPoint> critical_points(const skin::Skin& skin, Vec3 directio
 
 CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction) {
   return counts_of(skin, direction, critical_points(skin, direction));
+}
+
+CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction,
+                                     std::vector<CriticalPoint>& points) {
+  return counts_of(skin, direction, critical_points(skin, direction), &points);
 }
 
 Box skin_bounding_box(const skin::Skin& skin) {

@@ -853,11 +853,13 @@ EulerCheck check_euler(const skin::Skin& skin, Vec3 direction) {
 
 namespace {
 
+// `points`: the candidates of `direction`, count_critical_points's settled one.
 MorseSmaleComplex trace_once(const skin::Skin& skin, Vec3 direction,
+                             const std::vector<CriticalPoint>& points,
                              const MorseSmaleOptions& options, const MorseSmaleComplex* witnesses) {
   MorseSmaleComplex m;
-  m.direction = count_critical_points(skin, direction).direction;
-  for (const CriticalPoint& p : critical_points(skin, m.direction))
+  m.direction = direction;
+  for (const CriticalPoint& p : points)
     if (!p.degenerate) m.vertices.push_back(p);
   Tracer tracer(skin, m, options);
   if (witnesses) tracer.witnesses(*witnesses);
@@ -879,13 +881,16 @@ MorseSmaleComplex trace_once(const skin::Skin& skin, Vec3 direction,
 }
 
 // Twice: without joins (the witnesses), then with them.
-MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 direction,
+MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 requested,
                             const MorseSmaleOptions& options) {
-  if (!(options.join_factor > 0)) return trace_once(skin, direction, options, nullptr);
+  // (the critical points scanned once for both tracings)
+  std::vector<CriticalPoint> points;
+  const Vec3 direction = count_critical_points(skin, requested, points).direction;
+  if (!(options.join_factor > 0)) return trace_once(skin, direction, points, options, nullptr);
   MorseSmaleOptions plain = options;
   plain.join_factor = 0;
-  const MorseSmaleComplex w = trace_once(skin, direction, plain, nullptr);
-  MorseSmaleComplex m = trace_once(skin, direction, options, &w);
+  const MorseSmaleComplex w = trace_once(skin, direction, points, plain, nullptr);
+  MorseSmaleComplex m = trace_once(skin, direction, points, options, &w);
   m.steps += w.steps;
   return m;
 }

@@ -55,6 +55,10 @@ struct CriticalCounts {
 // Counts of the non-degenerate critical points; when the requested direction has degenerate
 // ones, the counts are those of a direction tilted by about 1e-6 rad (documented above).
 CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction = {0, 1, 0});
+// The same, with the candidates of the direction counted (critical_points of counts.direction,
+// without scanning the skin again for it).
+CriticalCounts count_critical_points(const skin::Skin& skin, Vec3 direction,
+                                     std::vector<CriticalPoint>& points);
 
 // The skin's bounding box, exact to rounding: its extreme points in +-x, +-y, +-z are critical
 // points of the coordinate functions.
