@@ -3,14 +3,17 @@
 // the plan is in morse_smale.hpp.
 #include "skinmesh/morse/morse_smale.hpp"
 
+#include "skinmesh/base/background.hpp"
 #include "skinmesh/base/cell_hash.hpp"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
@@ -292,6 +295,7 @@ class Tracer {
           return arc;
         }
         ++arc.perturbations;
+        if (on_pass_) (*on_pass_)();
         arc.points.push_back(y);
         x = y;
         cell = c2;
@@ -535,6 +539,12 @@ class Tracer {
   }
   std::array<long long, 3> cell_of(const Point3& p) const { return base::grid_cell(p, cell_); }
   static std::uint64_t key(const std::array<long long, 3>& c) { return base::cell_hash(c); }
+
+ public:
+  // Called at each saddle passed sideways (morse_smale_complex starts its tilted tracing).
+  const std::function<void()>* on_pass_ = nullptr;
+
+ private:
   // nearest_cached()'s last search: its point, the reach of its list, the list
   mutable bool near_valid_ = false;
   mutable Point3 near_x0_;
@@ -854,17 +864,23 @@ EulerCheck check_euler(const skin::Skin& skin, Vec3 direction) {
 namespace {
 
 // `points`: the candidates of `direction`, count_critical_points's settled one.
+// `stop`, when set, ends the tracing early (at the next saddle) with an unfinished complex
+// (the speculative tilted tracing of morse_smale_complex, once it is not needed).
 MorseSmaleComplex trace_once(const skin::Skin& skin, Vec3 direction,
                              const std::vector<CriticalPoint>& points,
-                             const MorseSmaleOptions& options, const MorseSmaleComplex* witnesses) {
+                             const MorseSmaleOptions& options, const MorseSmaleComplex* witnesses,
+                             const std::atomic<bool>* stop = nullptr,
+                             const std::function<void()>* on_pass = nullptr) {
   MorseSmaleComplex m;
   m.direction = direction;
   for (const CriticalPoint& p : points)
     if (!p.degenerate) m.vertices.push_back(p);
   Tracer tracer(skin, m, options);
+  tracer.on_pass_ = on_pass;
   if (witnesses) tracer.witnesses(*witnesses);
   for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
     if (m.vertices[v].kind != CriticalKind::kSaddle) continue;
+    if (stop && stop->load(std::memory_order_relaxed)) return m;
     const auto dirs = saddle_directions(skin, m.vertices[v], m.direction);
     const std::array<std::pair<Vec3, ArcKind>, 4> starts = {{{dirs[0], ArcKind::kAscending},
                                                             {-dirs[0], ArcKind::kAscending},
@@ -882,15 +898,18 @@ MorseSmaleComplex trace_once(const skin::Skin& skin, Vec3 direction,
 
 // Twice: without joins (the witnesses), then with them.
 MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 requested,
-                            const MorseSmaleOptions& options) {
+                            const MorseSmaleOptions& options,
+                            const std::atomic<bool>* stop = nullptr,
+                            const std::function<void()>* on_pass = nullptr) {
   // (the critical points scanned once for both tracings)
   std::vector<CriticalPoint> points;
   const Vec3 direction = count_critical_points(skin, requested, points).direction;
-  if (!(options.join_factor > 0)) return trace_once(skin, direction, points, options, nullptr);
+  if (!(options.join_factor > 0))
+    return trace_once(skin, direction, points, options, nullptr, stop, on_pass);
   MorseSmaleOptions plain = options;
   plain.join_factor = 0;
-  const MorseSmaleComplex w = trace_once(skin, direction, points, plain, nullptr);
-  MorseSmaleComplex m = trace_once(skin, direction, points, options, &w);
+  const MorseSmaleComplex w = trace_once(skin, direction, points, plain, nullptr, stop, on_pass);
+  MorseSmaleComplex m = trace_once(skin, direction, points, options, &w, stop, on_pass);
   m.steps += w.steps;
   return m;
 }
@@ -900,7 +919,6 @@ MorseSmaleComplex trace_all(const skin::Skin& skin, Vec3 requested,
 MorseSmaleComplex morse_smale_complex(const skin::Skin& skin, Vec3 direction,
                                       const MorseSmaleOptions& options) {
   const Vec3 requested = unit(direction);
-  MorseSmaleComplex m = trace_all(skin, requested, options);
   // An arc into a saddle is an integral line from saddle to saddle: h is then no Morse-Smale
   // function, which "can be easily fulfilled by a small perturbation of the Morse function"
   // (§3.3). Passing the saddle sideways alone makes the arc run along the other saddle's own arc
@@ -910,10 +928,38 @@ MorseSmaleComplex morse_smale_complex(const skin::Skin& skin, Vec3 direction,
   const Vec3 tilts[] = {{0.3826834324, -0.5411961001, 0.7487190315},
                         {-0.6324555320, 0.1601281538, 0.7579367497},
                         {0.8164965809, 0.4472135955, -0.3651483717}};
+  // The first tilted tracing starts on the second core as soon as the requested one passes a
+  // saddle sideways, beside it, and is stopped should the requested one end with no such pass
+  // (its second tracing, with the joins, decides): the same complexes as one after the other,
+  // in about the time of one where a tilt is needed (1aon: 15.6 s of the sweep's 55 for the
+  // two in turn), and no second thread where none is (started at once, it slowed 1acb's
+  // tracing by a sixth, sharing the machine).
   double size = 1e-3;
+  std::optional<MorseSmaleComplex> first_tilt;
+  std::atomic<bool> stop{false};
+  MorseSmaleComplex m;
+  {
+    std::optional<base::Background> speculative;
+    const std::function<void()> start = [&] {
+      if (speculative || options.max_tilts == 0) return;
+      speculative.emplace([&] {
+        first_tilt = trace_all(skin, unit(requested + size * tilts[0]), options, &stop);
+      });
+    };
+    try {
+      m = trace_all(skin, requested, options, nullptr, &start);
+    } catch (...) {
+      stop = true;
+      throw;  // (the destructor joins the speculative tracing)
+    }
+    if (m.perturbations == 0) stop = true;
+    if (speculative) speculative->wait();
+  }
   for (std::size_t k = 0; k < options.max_tilts && k < 3 && m.perturbations > 0; ++k) {
     const std::size_t passes = m.perturbations;
-    MorseSmaleComplex t = trace_all(skin, unit(requested + size * tilts[k]), options);
+    MorseSmaleComplex t = k == 0 && first_tilt
+                              ? std::move(*first_tilt)
+                              : trace_all(skin, unit(requested + size * tilts[k]), options);
     t.tilts = k + 1;
     t.retraced_passes = m.retraced_passes + passes;
     t.steps += m.steps;
