@@ -27,13 +27,13 @@
 //   the skin); a covered vertex is joined as a near one is, and otherwise v waits;
 // - a departure whose fan would come within r/2 of a front it cannot join is put off, its
 //   priority raised by r (at most 3 times per vertex): the front around it moves first.
-// The complex serves only to place the bowls: they start at the minima contract_by_arc_ends
-// leaves (morse/simplify.hpp; on a consistent complex the contraction's own), while a second
-// thread checks the complex and contracts it with its regions for the report. After the sweep and the quality
-// pass (surface_improve.hpp), the local refinement by flips, contractions and insertions to
-// Conditions [L] and [U] (§3.4.4; surface_refine.hpp), on the closed mesh. What is not built
-// yet: the protecting spheres' control of where fronts meet. The mesher returns its mesh and
-// the caller certifies it (mesh_certificate.hpp).
+// The complex serves only to place the bowls: they start at the minima contract_by_arc_ends leaves
+// (morse/simplify.hpp; on a consistent complex the contraction's own), while a second thread
+// checks the complex and contracts it with its regions for the report. After the sweep and the
+// quality pass (surface_improve.hpp), the local refinement by flips, contractions and insertions
+// to Conditions [L] and [U] (§3.4.4; surface_refine.hpp), on the closed mesh. What is not built
+// yet: the protecting spheres' control of where fronts meet. The mesher returns its mesh and the
+// caller certifies it (mesh_certificate.hpp).
 #pragma once
 
 #include <cstddef>
