@@ -3,8 +3,8 @@
 #include "skinmesh/mesh/sweep_mesher.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -13,7 +13,6 @@
 #include <queue>
 #include <string>
 #include <tuple>
-#include <unordered_map>
 #include <vector>
 
 #include "skinmesh/base/background.hpp"

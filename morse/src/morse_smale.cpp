@@ -708,7 +708,7 @@ void check_crossings(const skin::Skin& skin, const MorseSmaleComplex& m,
     double rho;
   };
   std::vector<Seg> segs;
-  double longest = 0;
+  double rho_cap = 0;  // the largest finite rho of a point (a flat point's is infinite)
   for (std::uint32_t a = 0; a < m.arcs.size(); ++a) {
     const auto& pts = m.arcs[a].points;
     // rho once per point, each walk starting at the cell of the point before
@@ -717,14 +717,18 @@ void check_crossings(const skin::Skin& skin, const MorseSmaleComplex& m,
     for (std::size_t i = 0; i < pts.size(); ++i) {
       cell = skin.locate(pts[i], cell);
       rho[i] = cell.valid() ? skin.local_length_scale_in(cell, pts[i]) : 0;
+      if (std::isfinite(rho[i])) rho_cap = std::max(rho_cap, rho[i]);
     }
-    for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) {
-      const double r = std::max(rho[i], rho[i + 1]);
-      segs.push_back({a, i, pts[i], pts[i + 1], r});
-      longest = std::max(longest, norm(pts[i + 1] - pts[i]) + 0.01 * r);
-    }
+    for (std::uint32_t i = 0; i + 1 < pts.size(); ++i)
+      segs.push_back({a, i, pts[i], pts[i + 1], std::max(rho[i], rho[i + 1])});
   }
-  if (segs.empty() || !(longest > 0)) return;
+  // (an infinite rho counts as the largest finite one: the boxes and cells below stay finite)
+  double longest = 0;
+  for (Seg& S : segs) {
+    if (!std::isfinite(S.rho)) S.rho = rho_cap;
+    longest = std::max(longest, norm(S.q - S.p) + 0.01 * S.rho);
+  }
+  if (segs.empty() || !(longest > 0) || !std::isfinite(longest)) return;
   // The candidate pairs: segments whose boxes, grown by 0.01 rho, overlap. Each segment is
   // entered in the grid cells its grown box covers (at most 3 per axis, cells of the longest
   // segment's size), and a pair is taken in the cell of the lower corner of the two boxes'
