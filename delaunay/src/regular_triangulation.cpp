@@ -51,6 +51,47 @@ void RegularTriangulation::insert_all(std::span<const WeightedPoint> spheres) {
   release_scratch();
 }
 
+void RegularTriangulation::compact_cells() {
+  if (dimension_ != 3 || options_.locator == Locator::kDag) return;
+  // Each cell goes with its corner first on the Hilbert curve of the centres (a counting sort
+  // by that rank: the curve's order of the points, which are fewer than the cells, and one
+  // linear pass over the cells).
+  std::vector<Point3> centres;
+  centres.reserve(spheres_.size());
+  for (const WeightedPoint& s : spheres_) centres.push_back(s.p);
+  std::vector<std::uint32_t> rank(spheres_.size());
+  {
+    const std::vector<std::uint32_t> curve = insertion_order(centres, InsertionOrder::kHilbert);
+    for (std::size_t k = 0; k < curve.size(); ++k) rank[curve[k]] = static_cast<std::uint32_t>(k);
+  }
+  std::vector<std::uint32_t> key(tds_.cell_slots());
+  std::vector<std::uint32_t> first(spheres_.size() + 1, 0);
+  for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k) {
+    if (!tds_.is_live(CellId{k})) continue;
+    std::uint32_t least = ~0u;
+    for (const VertexId v : tds_.cell(CellId{k}).v)
+      if (v.value >= kFirstSphereVertex) least = std::min(least, rank[index_of(v)]);
+    key[k] = least;
+    ++first[least + 1];
+  }
+  for (std::size_t i = 0; i < spheres_.size(); ++i) first[i + 1] += first[i];
+  std::vector<CellId> order(tds_.live_cell_count());
+  for (std::uint32_t k = 0; k < tds_.cell_slots(); ++k)
+    if (tds_.is_live(CellId{k})) order[first[key[k]]++] = CellId{k};
+  std::vector<std::uint32_t> to(tds_.cell_slots(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) to[order[k].value] = static_cast<std::uint32_t>(k);
+  if (last_cell_ != kNoCell)
+    last_cell_ = tds_.is_live(last_cell_) ? CellId{to[last_cell_.value]} : kNoCell;
+  // The walk's fallback start (the DAG's roots, with history, are never renumbered).
+  std::vector<CellId> roots;
+  for (const CellId r : roots_)
+    if (r.value < to.size() && tds_.is_live(r)) roots.push_back(r);
+  tds_.renumber_cells(order);
+  for (CellId& r : roots) r = CellId{to[r.value]};
+  if (roots.empty()) roots.push_back(CellId{0});
+  roots_ = std::move(roots);
+}
+
 void RegularTriangulation::release_scratch() {
   left_ = {};
   region_ = {};
@@ -459,6 +500,8 @@ void RegularTriangulation::grow_region(std::uint32_t q, const std::vector<CellId
   for (std::size_t k = 0; k < region_.size(); ++k) {
     const CellId r = region_[k];
     if (record) record->removed.push_back(tds_.cell(r).v);
+    // The four neighbours' records are loaded together, not one miss after another.
+    for (int i = 0; i < 4; ++i) tds_.prefetch(tds_.neighbour(r, i));
     for (int i = 0; i < 4; ++i) {
       if (may_hide) touched_.push_back(tds_.vertex(r, i));
       const CellId d = tds_.neighbour(r, i);

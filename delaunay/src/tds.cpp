@@ -630,6 +630,32 @@ void Tds3::shrink_to_fit() {
   vertex_cell_.shrink_to_fit();
 }
 
+void Tds3::renumber_cells(std::span<const CellId> order) {
+  if (keep_history_) fail("renumber_cells: the history would name the old cells");
+  if (order.size() != live_cells_) fail("renumber_cells: the order must list every live cell");
+  constexpr std::uint32_t kUnset = ~0u;
+  std::vector<std::uint32_t> to(cells_.size(), kUnset);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const CellId c = order[k];
+    if (c.value >= cells_.size() || !live_[c.value] || to[c.value] != kUnset)
+      fail("renumber_cells: a dead, unknown or repeated cell in the order");
+    to[c.value] = static_cast<std::uint32_t>(k);
+  }
+  base::PodVector<Cell> cells;
+  cells.reserve(order.size());
+  for (const CellId c : order) {
+    Cell x = cells_[c.value];
+    for (std::uint32_t& n : x.n) n = (to[n >> 2] << 2) | (n & 3u);
+    cells.push_back(x);
+  }
+  cells_.swap(cells);
+  live_.clear();
+  for (std::size_t k = 0; k < order.size(); ++k) live_.push_back(1);
+  free_.clear();
+  for (CellId& c : vertex_cell_)
+    if (c != kNoCell) c = CellId{to[c.value]};
+}
+
 std::size_t Tds3::bytes() const {
   return cells_.capacity() * sizeof(Cell) + live_.capacity() + free_.capacity() * sizeof(CellId) +
          vertex_cell_.capacity() * sizeof(CellId) + history_bytes();

@@ -585,6 +585,49 @@ TEST(RegularTriangulation, InsertionWithAHintCell) {
   EXPECT_LT(hinted_steps * 3, plain_steps);
 }
 
+// compact_cells renumbers the cells of a triangulation built one point at a time (weighted,
+// and the degenerate grid): the complex, its validity and its later insertions are those of
+// the structure before, and the dead slots are gone.
+TEST(RegularTriangulation, CompactingTheCellsKeepsTheComplex) {
+  skinmesh::test::Rng rng;
+  std::vector<WeightedPoint> grid;
+  for (int i = 0; i < 125; ++i)
+    grid.push_back({{static_cast<double>(i % 5), static_cast<double>((i / 5) % 5),
+                     static_cast<double>(i / 25)},
+                    0.0});
+  for (const std::vector<WeightedPoint>& s : {random_spheres(rng, 1500, 0.03), grid}) {
+    RegularTriangulation t({Locator::kWalk, InsertionOrder::kInput, 1});
+    const std::size_t half = s.size() / 2;
+    for (std::size_t i = 0; i < half; ++i) t.insert(s[i]);
+    const auto before = sorted_cells(t);
+    ASSERT_GT(t.tds().cell_slots(), t.tds().live_cell_count());  // dead slots to drop
+    t.compact_cells();
+    ASSERT_TRUE(valid(t));  // (the insertions below would walk a broken structure)
+    EXPECT_EQ(t.tds().cell_slots(), t.tds().live_cell_count());
+    EXPECT_EQ(sorted_cells(t), before);
+    for (std::size_t i = half; i < s.size(); ++i) t.insert(s[i]);
+    EXPECT_TRUE(valid(t));
+    RegularTriangulation all;
+    all.insert_all(s);
+    EXPECT_EQ(sorted_cells(t), sorted_cells(all));
+  }
+  // A renumbering must list every live cell once.
+  RegularTriangulation t;
+  t.insert_all(random_spheres(rng, 50, 0.0));
+  Tds3 tds = t.tds();
+  std::vector<CellId> order;
+  for (std::uint32_t k = 0; k < tds.cell_slots(); ++k)
+    if (tds.is_live(CellId{k})) order.push_back(CellId{k});
+  std::vector<CellId> repeated = order;
+  repeated.back() = repeated.front();
+  EXPECT_THROW(tds.renumber_cells(repeated), std::logic_error);
+  EXPECT_THROW(tds.renumber_cells(std::span(order).first(order.size() - 1)), std::logic_error);
+  EXPECT_TRUE(tds.is_valid());
+  std::reverse(order.begin(), order.end());
+  tds.renumber_cells(order);
+  EXPECT_TRUE(tds.is_valid());
+}
+
 // The power diagram queries, checked exactly: every power vertex (exact orthosphere of its
 // cell) is at equal power from its four spheres and not closer than orthogonal to any other;
 // a dual power edge is perpendicular to its facet (exactly, from exact orthocentres) and a

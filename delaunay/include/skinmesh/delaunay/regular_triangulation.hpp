@@ -131,6 +131,11 @@ class RegularTriangulation {
                                              std::optional<CellId> hint,
                                              const InsertionVeto& veto);
 
+  // Renumbers the cells along the Hilbert curve of their finite corners' centroids (dimension
+  // 3): for a triangulation built in an order that left neighbouring cells far apart in
+  // memory (one point at a time along a mesher's front). The complex is unchanged.
+  void compact_cells();
+
   // ---- access -------------------------------------------------------------------------------
   const Tds3& tds() const { return tds_; }
   int dimension() const { return dimension_; }  // of the centres' affine hull; -1 when empty

@@ -113,6 +113,11 @@ class Tds3 {
   std::size_t live_cell_count() const { return live_cells_; }
   bool is_live(CellId c) const { return c.value < cells_.size() && live_[c.value]; }
   const Cell& cell(CellId c) const { return cells_[c.value]; }
+  // A hint to the cache: cell c's record and mark will be read soon.
+  void prefetch(CellId c) const {
+    __builtin_prefetch(&cells_[c.value]);
+    __builtin_prefetch(&live_[c.value]);
+  }
   VertexId vertex(CellId c, int i) const { return cells_[c.value].v[static_cast<std::size_t>(i)]; }
   CellId neighbour(CellId c, int i) const {
     return CellId{cells_[c.value].n[static_cast<std::size_t>(i)] >> 2};
@@ -241,6 +246,10 @@ class Tds3 {
   }
   // Returns unused capacity to the allocator.
   void shrink_to_fit();
+  // Renumbers the cells: order[k] becomes cell k (every live cell listed once), the dead
+  // slots go. For the memory order of a structure built in an order that scattered its
+  // cells; not while history is kept (its references would dangle).
+  void renumber_cells(std::span<const CellId> order);
 
   // Bytes held by the structure (capacity, not size), and of that the history.
   std::size_t bytes() const;
