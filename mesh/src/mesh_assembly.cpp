@@ -9,14 +9,15 @@ namespace skinmesh::mesh {
 AssembledMesh assemble_mesh(const skin::Skin& skin, SampleSet samples,
                             std::vector<std::array<std::uint32_t, 3>> triangles) {
   AssembledMesh out;
-  // Compact the vertices used.
-  std::vector<std::uint32_t> remap(samples.size(), ~std::uint32_t{0});
+  // Compact the vertices used, in the samples' order (when every sample is used, vertex i is
+  // sample i: the volume mesher's streamed triangulation, tet/sample_stream.hpp, relies on it).
+  constexpr std::uint32_t kUnused = ~std::uint32_t{0};
+  std::vector<std::uint32_t> remap(samples.size(), kUnused);
+  for (const auto& f : triangles)
+    for (const std::uint32_t v : f) remap[v] = 0;
   std::size_t used = 0;
-  for (const auto& f : triangles) {
-    for (const std::uint32_t v : f) {
-      if (remap[v] == ~std::uint32_t{0}) remap[v] = static_cast<std::uint32_t>(used++);
-    }
-  }
+  for (std::uint32_t& r : remap)
+    if (r != kUnused) r = static_cast<std::uint32_t>(used++);
   SurfaceMesh& m = out.mesh;
   m.positions.resize(used);
   m.normals.resize(used);
@@ -26,7 +27,7 @@ AssembledMesh assemble_mesh(const skin::Skin& skin, SampleSet samples,
   m.patch.resize(used);
   for (std::uint32_t v = 0; v < samples.size(); ++v) {
     const std::uint32_t k = remap[v];
-    if (k == ~std::uint32_t{0}) continue;
+    if (k == kUnused) continue;
     const SampleSite& site = samples.sites[v];
     const SampleAttributes& s = samples.attributes[v];
     m.positions[k] = site.p;

@@ -103,7 +103,7 @@ std::vector<std::array<std::uint32_t, 3>> oriented(const std::vector<RestrictedT
 }
 
 // Algorithms 4.2 and 4.3, then the samples' restricted Delaunay triangulation as a mesh.
-SampleResult run(const skin::Skin& sk, const SampleOptions& opt) {
+SampleResult run(const skin::Skin& sk, const SampleOptions& opt, SampleSink* sink) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const SamplingParameters par(opt.gamma, opt.epsilon, opt.termination == Termination::kCover);
@@ -123,6 +123,8 @@ SampleResult run(const skin::Skin& sk, const SampleOptions& opt) {
     detail::FrontEdges front;
     detail::CandidateTriangles candidates(par, samples, tri, rd, front);
     detail::SamplePlacement placement(sk, par, opt.progress_seconds, opt.progress_label, samples, tri, candidates, front);
+    if (sink) sink->restart();
+    placement.set_sink(sink);
 
     // Per component, a seed patch, then the front until no edge is left (Algorithm 4.2, with
     // Algorithm 4.3 on each new sample's star): an even eps-sampling (Theorem 4.2.2).
@@ -188,13 +190,14 @@ std::size_t meshed_components(const skin::Skin& skin, Cavities which) {
 // witness nearest to a, b, c among samples and scaffold is nearest among the samples), so a
 // closed surface of them, one per component, is the samples' whole restricted Delaunay
 // triangulation. Otherwise the run is repeated without the scaffold.
-SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
+SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options,
+                         SampleSink* sink) {
   const std::string why = check_parameters(options.gamma, options.epsilon);
   if (!why.empty()) throw std::invalid_argument(why);
   if (const std::string no = check_shrink(skin.shrink()); !no.empty()) {
     throw std::invalid_argument(no);
   }
-  SampleResult r = run(skin, options);
+  SampleResult r = run(skin, options, sink);
   r.topology = analyse_topology(r.mesh);
   if (r.stats.scaffold == 0) return r;
   const MeshTopology& topo = r.topology;
@@ -204,7 +207,7 @@ SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options) {
   SampleOptions plain = options;
   plain.scaffold = false;
   const SampleStats first = r.stats;
-  r = run(skin, plain);
+  r = run(skin, plain, sink);
   r.topology = analyse_topology(r.mesh);
   r.stats.scaffold_rerun = true;
   r.stats.scaffold_cuts = first.scaffold_cuts;

@@ -132,6 +132,7 @@ bool SamplePlacement::insert(const Point3& p, std::uint32_t component, std::uint
   grid_.add(p, index);
   candidates_.add_sample();
   if (index != samples_.size() - 1) throw std::logic_error("sample mesher: index mismatch");
+  if (sink_) sink_->sample(index, p);
   ++inserted_;
   if (!tri_.is_vertex(index)) return true;
   if (tri_.dt.dimension() == 3) candidates_.mark_star(index, true);

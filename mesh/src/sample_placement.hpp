@@ -19,6 +19,7 @@
 #include "candidate_triangles.hpp"
 #include "front_edges.hpp"
 #include "skinmesh/mesh/sample_grid.hpp"
+#include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/mesh/sample_triangulation.hpp"
 #include "skinmesh/mesh/samples.hpp"
 #include "skinmesh/skin/skin.hpp"
@@ -31,6 +32,8 @@ class SamplePlacement {
                   std::string progress_label,
                   SampleSet& samples, SampleTriangulation& triangulation,
                   CandidateTriangles& candidates, FrontEdges& front);
+  // Told of each sample inserted (sample_mesher.hpp), if set.
+  void set_sink(SampleSink* sink) { sink_ = sink; }
 
   // Two seed triangles around skin component `index`'s seed point (§4.4.1, Fig. 4.6).
   void seed(const skin::SkinComponent& c, std::uint32_t index);
@@ -58,6 +61,7 @@ class SamplePlacement {
   const skin::Skin& sk_;
   const SamplingParameters& par_;
   SampleSet& samples_;
+  SampleSink* sink_ = nullptr;
   SampleTriangulation& tri_;
   CandidateTriangles& candidates_;
   FrontEdges& front_;

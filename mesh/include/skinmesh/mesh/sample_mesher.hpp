@@ -134,7 +134,20 @@ struct SampleResult {
 // constant of rho = 1/kappa_max exceeds 1 at the necks (docs/thesis.md).
 std::string check_shrink(double shrink);
 
+// Told of every sample as the mesher inserts it, on the mesher's thread: sample(i, p) after
+// samples 0 .. i-1, and restart() before each run (the repeat without the scaffold begins
+// again at sample 0). The output's vertices are the samples its triangles use, in this order.
+// (The volume mesher builds the samples' own Delaunay triangulation meanwhile on a second
+// thread: tet/sample_stream.hpp.)
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void restart() = 0;
+  virtual void sample(std::uint32_t index, const Point3& p) = 0;
+};
+
 // Throws std::invalid_argument when check_parameters() or check_shrink() objects.
-SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options = {});
+SampleResult sample_mesh(const skin::Skin& skin, const SampleOptions& options = {},
+                         SampleSink* sink = nullptr);
 
 }  // namespace skinmesh::mesh
