@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # skinmesh_tet: tetrahedral meshes of the skin body and the solvent (thesis Chapter 5).
 add_library(skinmesh_tet STATIC
+  src/sample_stream.cpp
   src/spatial_index.cpp
   src/tet_certificate.cpp
   src/tet_exudation.cpp

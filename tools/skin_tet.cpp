@@ -209,8 +209,11 @@ int main(int argc, char** argv) {
   if (const int status = cli::refuse_skin(kTool, sk, frame, so); status != 0) return status;
   const mesh::SizeEstimate estimate = mesh::estimate_size(sk, opt.gamma);  // for the report
   mesh::SampleResult r;
+  // The samples' Delaunay triangulation (the sculpture's) is built on the second core while
+  // the surface mesher makes them (tet/sample_stream.hpp).
+  tet::SampleStream stream;
   try {
-    r = mesh::sample_mesh(sk, opt);
+    r = mesh::sample_mesh(sk, opt, &stream);
   } catch (const std::exception& e) {
     std::cerr << kTool << ": the surface mesher failed: " << e.what() << "; nothing was written.\n";
     return 1;
@@ -233,7 +236,7 @@ int main(int argc, char** argv) {
   base::Background surface_check([&] { cert = mesh::certify(surface_written, claims, &r.topology); });
   tet::TetResult tr;
   try {
-    tr = tet::tet_mesh(sk, r, opt, topt);
+    tr = tet::tet_mesh(sk, r, opt, topt, &stream);
   } catch (const std::invalid_argument& e) {  // an option this molecule cannot take: exit 2
     std::cerr << kTool << ": " << e.what() << "; nothing was written.\n";
     return 2;
@@ -352,6 +355,7 @@ int main(int argc, char** argv) {
         .number("sculpture_mismatches", st.sculpture_mismatches)
         .number("sculpture_flat_surface_mismatches", st.sculpture_flat_surface_mismatches)
         .number("sculpture_filled", st.sculpture_filled)
+        .boolean("sculpture_streamed", st.streamed_triangulation)
         .add("sculpture_notes", cli::json_array(notes))
         .number("slivers_refined", st.slivers_refined)
         .number("slivers_surface", st.slivers_surface)

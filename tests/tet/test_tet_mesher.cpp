@@ -368,11 +368,15 @@ struct Meshed {
   TetResult result;
 };
 
+// As skin-tet runs: the samples' triangulation streamed beside the surface mesher
+// (sample_stream.hpp), and adopted (every sample of these inputs is a surface vertex).
 Meshed run(const Skin& sk, const TetOptions& o, const mesh::SampleOptions& so = {}) {
   const auto t0 = std::chrono::steady_clock::now();
-  Meshed r{mesh::sample_mesh(sk, so), {}};
+  tet::SampleStream stream;
+  Meshed r{mesh::sample_mesh(sk, so, &stream), {}};
   const auto t1 = std::chrono::steady_clock::now();
-  r.result = tet::tet_mesh(sk, r.surface, so, o);
+  r.result = tet::tet_mesh(sk, r.surface, so, o, &stream);
+  EXPECT_TRUE(r.result.stats.streamed_triangulation);
   const auto t2 = std::chrono::steady_clock::now();
   std::cerr << "  seconds: surface " << std::chrono::duration<double>(t1 - t0).count()
             << ", volume " << std::chrono::duration<double>(t2 - t1).count() << "\n";
@@ -404,8 +408,14 @@ tet::TetQuality check_input(const std::vector<WeightedPoint>& spheres, bool twic
     EXPECT_EQ(regions, std::set<std::uint32_t>{tet::kBodyRegion});
   }
   if (twice) {
-    const TetResult b = tet::tet_mesh(sk, a.surface, so, o);
-    expect_same_mesh(a.result.mesh, b.mesh);
+    const Meshed b = run(sk, o, so);
+    expect_same_mesh(a.result.mesh, b.result.mesh);
+    // Without a stream: the triangulation built after the surface (another numbering of the
+    // same cells, so another mesh), checked the same way and deterministic too.
+    const TetResult c = tet::tet_mesh(sk, a.surface, so, o);
+    EXPECT_FALSE(c.stats.streamed_triangulation);
+    check_result(sk, a.surface, so, o, c);
+    expect_same_mesh(c.mesh, tet::tet_mesh(sk, a.surface, so, o).mesh);
   }
   return a.result.final;
 }
@@ -516,8 +526,50 @@ TEST(TetMesher, BoxAroundTwoSpheres) {
   const Meshed a = run(sk, o, so);
   check_result(sk, a.surface, so, o, a.result);
   check_box(sk, o, a.result, {tet::kBodyRegion, tet::kSolventRegion});
-  const TetResult b = tet::tet_mesh(sk, a.surface, so, o);
-  expect_same_mesh(a.result.mesh, b.mesh);
+  expect_same_mesh(a.result.mesh, run(sk, o, so).result.mesh);
+  const TetResult c = tet::tet_mesh(sk, a.surface, so, o);
+  check_result(sk, a.surface, so, o, c);
+  check_box(sk, o, c, {tet::kBodyRegion, tet::kSolventRegion});
+}
+
+// The streamed triangulation (sample_stream.hpp) against one built from the surface's
+// vertices afterwards: the same cells (the perturbed Delaunay triangulation does not depend on
+// the insertion order), valid by the exact check, its points the surface's vertices in order.
+// A restart discards what came before; a sample out of order is refused.
+std::vector<std::array<std::uint32_t, 4>> sorted_cells(const delaunay::RegularTriangulation& t) {
+  std::vector<std::array<std::uint32_t, 4>> out = t.finite_cells();
+  for (auto& c : out) std::sort(c.begin(), c.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(TetMesher, StreamedTriangulationIsTheSamplesDelaunayTriangulation) {
+  for (const auto& spheres : {test::cube_corners(0.75), test::torus_ring()}) {
+    const Skin sk(spheres, {0.5});
+    tet::SampleStream stream;
+    const mesh::SampleResult r = mesh::sample_mesh(sk, {}, &stream);
+    tet::SampleStream::Built built = stream.finish();
+    EXPECT_EQ(built.points, r.mesh.positions);
+    std::string why;
+    EXPECT_TRUE(built.dt.is_valid(&why)) << why;
+    std::vector<WeightedPoint> points;
+    for (const Point3& p : r.mesh.positions) points.push_back({p, 0});
+    delaunay::RegularTriangulation after;
+    after.insert_all(points);
+    const auto cells = sorted_cells(after);
+    EXPECT_EQ(sorted_cells(built.dt), cells);
+
+    tet::SampleStream restarted;
+    restarted.restart();
+    for (std::uint32_t i = 0; i < 100; ++i)
+      restarted.sample(i, {0.01 * i, 0.02 * (i % 7), 0.03 * (i % 5)});
+    restarted.restart();
+    for (std::uint32_t i = 0; i < points.size(); ++i) restarted.sample(i, points[i].p);
+    EXPECT_EQ(sorted_cells(restarted.finish().dt), cells);
+  }
+  tet::SampleStream stream;
+  stream.sample(0, {0, 0, 0});
+  EXPECT_THROW(stream.sample(2, {1, 0, 0}), std::logic_error);
 }
 
 // A box close to the skin: the clean-up's trial points near the box then fall beyond the

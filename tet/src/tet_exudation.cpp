@@ -293,13 +293,13 @@ class Trial {
             if (wu > 0 && !(0.25 * squared_distance(q, p[k]) > wu)) near_pumped = true;
           }
           const double ratio = radius_edge_ratio(q, p[0], p[1], p[2]);
-          const DihedralRange d = dihedral_range_deg(q, p[0], p[1], p[2]);
+          const double least = min_dihedral_deg(q, p[0], p[1], p[2]);
           if (ratio > s_.options.ratio) {
             ++score.skinny;
-          } else if (d.min_deg < target_angle(s_)) {
+          } else if (least < target_angle(s_)) {
             ++score.slivers;
           }
-          score.min_dihedral = std::min(score.min_dihedral, d.min_deg);
+          score.min_dihedral = std::min(score.min_dihedral, least);
         }
       }
       if (near_pumped) ++score.skinny;

@@ -66,7 +66,7 @@ TetMesh extract(const VolumeState& s, std::vector<RegionSummary>* regions) {
     std::vector<std::array<std::uint32_t, 4>> part;
     for (std::size_t k = 0; k < m.tets.size(); ++k)
       if (m.tet_region[k] == r) part.push_back(m.tets[k]);
-    rs.volume = measure_tets(m.positions, part, s.options.ratio, s.options.sliver_angle_deg).volume;
+    rs.volume = measure_volume(m.positions, part);
     if (r >= kFirstCavityRegion) rs.void_index = r - kFirstCavityRegion;
     regions->push_back(rs);
   }
@@ -168,7 +168,8 @@ std::string check_options(const TetOptions& o) {
 }
 
 TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
-                   const mesh::SampleOptions& surface_options, const TetOptions& options) {
+                   const mesh::SampleOptions& surface_options, const TetOptions& options,
+                   SampleStream* stream) {
   if (const std::string why = check_options(options); !why.empty())
     throw std::invalid_argument(why);
   if (surface_options.cavities == mesh::Cavities::kOnly)
@@ -226,14 +227,16 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
     const double h = std::max(m / 2, std::max({side.x, side.y, side.z}) / 64);
     box_points = box_samples(s.box_lo, s.box_hi, h);
   }
-  detail::sculpt(s, box_points);
+  SampleStream::Built streamed;
+  if (stream) streamed = stream->finish();
+  detail::sculpt(s, box_points, stream ? &streamed : nullptr);
   s.stats.seconds_sculpture = seconds_since(t);
-  result.t0 = s.quality();
 
   t = Clock::now();
   detail::refine(s);
   s.stats.seconds_refinement = seconds_since(t);
   detail::finish_sculpture_check(s);  // (F at T0's circumcentres, meanwhile on a second thread)
+  result.t0 = s.t0_quality;           // (measured there too)
   result.refined = s.quality();
 
   // The clean-up of what no pumping can help (the cells against the skin) first, while no

@@ -83,6 +83,11 @@ std::array<double, 6> dihedral_angles_deg(const Point3& a, const Point3& b, cons
   return out;
 }
 
+double min_dihedral_deg(const Point3& a, const Point3& b, const Point3& c, const Point3& d) {
+  const auto cosines = dihedral_cosines(a, b, c, d);
+  return degrees_of(*std::max_element(cosines.begin(), cosines.end()));
+}
+
 // The least angle has the largest cosine: two arc cosines instead of six.
 DihedralRange dihedral_range_deg(const Point3& a, const Point3& b, const Point3& c,
                                  const Point3& d) {
@@ -115,6 +120,22 @@ void QualityTally::add(double ratio, const DihedralRange& range, const Point3& a
   const double s = q_.volume + y;
   compensation_ = (s - q_.volume) - y;
   q_.volume = s;
+}
+
+double measure_volume(std::span<const Point3> positions,
+                      std::span<const std::array<std::uint32_t, 4>> tets) {
+  double volume = 0, compensation = 0;  // QualityTally::add's compensated sum
+  for (const auto& t : tets) {
+    const Point3& a = positions[t[0]];
+    const double v =
+        dot(cross(sub(positions[t[1]], a), sub(positions[t[2]], a)), sub(positions[t[3]], a)) /
+        6.0;
+    const double y = v - compensation;
+    const double s = volume + y;
+    compensation = (s - volume) - y;
+    volume = s;
+  }
+  return volume;
 }
 
 TetQuality measure_tets(std::span<const Point3> positions,

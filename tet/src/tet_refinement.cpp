@@ -101,6 +101,9 @@ void refine(VolumeState& s) {
   while (!queue.empty()) {
     const Entry e = queue.top();
     queue.pop();
+    // The next candidate's record on its way while this one is handled (the priority order
+    // jumps across the molecule: its loads miss the cache).
+    if (!queue.empty()) tds.prefetch(CellId{queue.top().cell});
     const CellId c{e.cell};
     if (!tds.is_live(c) || s.keeper.generation_of(c) != e.generation) continue;  // stale
     const auto p = s.corners(c);

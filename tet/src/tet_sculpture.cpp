@@ -142,7 +142,7 @@ int VolumeState::boundary_corners(CellId c) const {
   return n;
 }
 
-void sculpt(VolumeState& s, std::span<const Point3> box_points) {
+void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Built* streamed) {
   const mesh::SurfaceMesh& surface = *s.surface;
   const std::size_t ns = surface.vertex_count();
   std::vector<WeightedPoint> points;
@@ -165,7 +165,19 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     }
     protecting = BallGrid(std::move(balls));
   });
-  s.dt.insert_all(points);
+  // The stream's triangulation is the same complex (sample_stream.hpp); its points are
+  // compared exactly, and it is taken only with every sample a vertex of the surface. The
+  // box's points follow (their indices too), one at a time.
+  const bool adopt = streamed && streamed->dt.dimension() == 3 &&
+                     std::equal(streamed->points.begin(), streamed->points.end(),
+                                surface.positions.begin(), surface.positions.end());
+  if (adopt) {
+    s.dt = std::move(streamed->dt);
+    for (const Point3& p : box_points) (void)s.dt.insert({p, 0});
+    s.stats.streamed_triangulation = true;
+  } else {
+    s.dt.insert_all(points);
+  }
   if (s.dt.dimension() != 3)
     throw std::runtime_error("the samples span no volume (their dimension is " +
                              std::to_string(s.dt.dimension()) + ")");
@@ -185,65 +197,77 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
   const Tds3& tds = s.dt.tds();
   // The surface triangles as facets: each must be one (a restricted Delaunay triangle is a
   // Delaunay facet, §5.3.1). inner[k] is the cell on the body's side of triangle k. Each
-  // triangle is looked for in the star of its least vertex, every star walked once (CSR
-  // lists of the triangles by least vertex).
+  // triangle is looked for among the cells of its least vertex: the cells are listed per
+  // corner in one pass over them (CSR), in slot order, which walks memory in order where a
+  // search of each vertex's star jumps (a third of the sculpture's time before).
   const std::uint32_t nt = static_cast<std::uint32_t>(surface.triangle_count());
+  const std::uint32_t slots = static_cast<std::uint32_t>(tds.cell_slots());
   std::vector<CellId> inner(nt), outer(nt);
-  std::vector<std::uint32_t> first(ns + 1, 0), by_least(nt);
-  for (const auto& t : surface.triangles) ++first[std::min({t[0], t[1], t[2]}) + 1];
+  std::vector<std::uint32_t> first(ns + 1, 0);
+  for (std::uint32_t k = 0; k < slots; ++k) {
+    if (!tds.is_live(CellId{k})) continue;
+    for (const VertexId v : tds.cell(CellId{k}).v)
+      if (s.is_finite_sphere_vertex(v) && RegularTriangulation::index_of(v) < ns)
+        ++first[RegularTriangulation::index_of(v) + 1];
+  }
   for (std::size_t v = 0; v < ns; ++v) first[v + 1] += first[v];
+  std::vector<CellId> cells_of(first[ns]);
   {
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
-    for (std::uint32_t k = 0; k < nt; ++k) {
-      const auto& t = surface.triangles[k];
-      by_least[fill[std::min({t[0], t[1], t[2]})]++] = k;
+    for (std::uint32_t k = 0; k < slots; ++k) {
+      if (!tds.is_live(CellId{k})) continue;
+      for (const VertexId v : tds.cell(CellId{k}).v)
+        if (s.is_finite_sphere_vertex(v) && RegularTriangulation::index_of(v) < ns)
+          cells_of[fill[RegularTriangulation::index_of(v)]++] = CellId{k};
     }
   }
-  std::vector<CellId> star;
-  for (std::uint32_t least = 0; least < ns; ++least) {
-    if (first[least] == first[least + 1]) continue;
-    tds.incident_cells(RegularTriangulation::vertex_of(least), star);
+  // A bit per cell facet: protected (the flood fill below stops there).
+  std::vector<unsigned char> guarded(slots, 0);
+  s.protected_facets.reserve(nt);
+  for (std::uint32_t k = 0; k < nt; ++k) {
+    const auto& t = surface.triangles[k];
+    const std::uint32_t least = std::min({t[0], t[1], t[2]});
+    const VertexId a = RegularTriangulation::vertex_of(t[0]);
+    const VertexId b = RegularTriangulation::vertex_of(t[1]);
+    const VertexId c = RegularTriangulation::vertex_of(t[2]);
+    CellId found = delaunay::kNoCell;
+    int opposite = -1;
     for (std::uint32_t j = first[least]; j < first[least + 1]; ++j) {
-      const std::uint32_t k = by_least[j];
-      const auto& t = surface.triangles[k];
-      const VertexId a = RegularTriangulation::vertex_of(t[0]);
-      const VertexId b = RegularTriangulation::vertex_of(t[1]);
-      const VertexId c = RegularTriangulation::vertex_of(t[2]);
-      CellId found = delaunay::kNoCell;
-      int opposite = -1;
-      for (const CellId x : star) {
-        if (tds.has_vertex(x, a) && tds.has_vertex(x, b) && tds.has_vertex(x, c)) {
-          found = x;
-          for (int i = 0; i < 4; ++i) {
-            const VertexId v = tds.vertex(x, i);
-            if (v != a && v != b && v != c) opposite = i;
-          }
-          break;
+      const CellId x = cells_of[j];
+      if (tds.has_vertex(x, a) && tds.has_vertex(x, b) && tds.has_vertex(x, c)) {
+        found = x;
+        for (int i = 0; i < 4; ++i) {
+          const VertexId v = tds.vertex(x, i);
+          if (v != a && v != b && v != c) opposite = i;
         }
+        break;
       }
-      if (found == delaunay::kNoCell)
-        throw std::runtime_error("surface triangle " + std::to_string(k) + " (" +
-                                 std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
-                                 std::to_string(t[2]) +
-                                 ") is not a facet of the samples' Delaunay triangulation");
-      const CellId across = tds.neighbour(found, opposite);
-      // The cell whose apex lies below the triangle (against its outward normal) is inner.
-      const VertexId apex = tds.vertex(found, opposite);
-      bool found_inner;
-      if (apex == delaunay::kInfiniteVertex) {
-        found_inner = false;
-      } else {
-        found_inner = kernel::orient3d(surface.positions[t[0]], surface.positions[t[1]],
-                                       surface.positions[t[2]], s.point(apex)) == Sign::kNegative;
-      }
-      inner[k] = found_inner ? found : across;
-      outer[k] = found_inner ? across : found;
-      s.protected_facets.insert(facet_key(a, b, c));
     }
+    if (found == delaunay::kNoCell)
+      throw std::runtime_error("surface triangle " + std::to_string(k) + " (" +
+                               std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
+                               std::to_string(t[2]) +
+                               ") is not a facet of the samples' Delaunay triangulation");
+    const CellId across = tds.neighbour(found, opposite);
+    guarded[found.value] |= static_cast<unsigned char>(1u << opposite);
+    guarded[across.value] |= static_cast<unsigned char>(1u << tds.mirror_index(found, opposite));
+    // The cell whose apex lies below the triangle (against its outward normal) is inner.
+    const VertexId apex = tds.vertex(found, opposite);
+    bool found_inner;
+    if (apex == delaunay::kInfiniteVertex) {
+      found_inner = false;
+    } else {
+      found_inner = kernel::orient3d(surface.positions[t[0]], surface.positions[t[1]],
+                                     surface.positions[t[2]], s.point(apex)) == Sign::kNegative;
+    }
+    inner[k] = found_inner ? found : across;
+    outer[k] = found_inner ? across : found;
+    s.protected_facets.insert(facet_key(a, b, c));
   }
+  cells_of = {};
+  first = {};
 
   // Regions: flood fill across the facets that are not protected.
-  const std::uint32_t slots = static_cast<std::uint32_t>(tds.cell_slots());
   constexpr std::uint32_t kUnset = 0xffffffffu;
   std::vector<std::uint32_t> group(slots, kUnset);
   std::uint32_t groups = 0;
@@ -257,9 +281,9 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
       const CellId c = stack.back();
       stack.pop_back();
       for (int i = 0; i < 4; ++i) {
+        if (guarded[c.value] & (1u << i)) continue;
         const CellId d = tds.neighbour(c, i);
         if (tds.is_infinite(d) || group[d.value] != kUnset) continue;
-        if (s.protected_facets.count(facet_key_of(tds, c, i))) continue;
         group[d.value] = groups;
         stack.push_back(d);
       }
@@ -327,12 +351,22 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points) {
     const auto& v = tds.cell(c).v;
     check->cells.push_back({{RegularTriangulation::index_of(v[0]), RegularTriangulation::index_of(v[1]),
                              RegularTriangulation::index_of(v[2]), RegularTriangulation::index_of(v[3])},
-                            s.keeper.region[k] == kBodyRegion});
+                            s.keeper.region[k] == kBodyRegion, s.is_meshed(c)});
   }
   s.sculpture_check = std::move(check);
   s.sculpture_checking = std::make_unique<base::Background>(
       [&check = *s.sculpture_check, &sk = *s.skin, filled = s.voids_filled,
-       sliver = s.options.sliver_angle_deg] {
+       sliver = s.options.sliver_angle_deg, ratio = s.options.ratio] {
+        // T0's quality, as VolumeState::quality() measures it (the same cells in the same
+        // order, the same shape functions), here while the refinement changes the cells.
+        QualityTally tally(ratio, sliver);
+        for (const SculptureCheck::Cell& c : check.cells) {
+          if (!c.meshed) continue;
+          const Point3 &a = check.points[c.v[0]], &b = check.points[c.v[1]],
+                       &e = check.points[c.v[2]], &d = check.points[c.v[3]];
+          tally.add(radius_edge_ratio(a, b, e, d), dihedral_range_deg(a, b, e, d), a, b, e, d);
+        }
+        check.t0 = tally.result();
         for (const SculptureCheck::Cell& c : check.cells) {
           const Point3 &a = check.points[c.v[0]], &b = check.points[c.v[1]],
                        &e = check.points[c.v[2]], &d = check.points[c.v[3]];
@@ -379,6 +413,7 @@ void finish_sculpture_check(VolumeState& s) {
   s.stats.sculpture_mismatches += check.mismatches;
   s.stats.sculpture_flat_surface_mismatches += check.flat_surface_mismatches;
   s.stats.sculpture_filled += check.filled;
+  s.t0_quality = check.t0;
   s.stats.sculpture_notes.insert(s.stats.sculpture_notes.end(), check.notes.begin(),
                                  check.notes.end());
   s.sculpture_checking.reset();

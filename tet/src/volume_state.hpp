@@ -112,11 +112,13 @@ struct SculptureCheck {
   struct Cell {
     std::array<std::uint32_t, 4> v;  // sphere indices (T0's corners are samples)
     bool body;                       // in the body's region
+    bool meshed;                     // in a meshed region (T0 proper)
   };
   std::vector<Point3> points;  // the spheres' centres at the sculpture
-  std::vector<Cell> cells;     // T0's finite cells in slot order
+  std::vector<Cell> cells;     // the finite cells after the sculpture, in slot order
   std::size_t mismatches = 0, flat_surface_mismatches = 0, filled = 0;
   std::vector<std::string> notes;
+  TetQuality t0;  // VolumeState::quality() of T0, measured on the same thread
 };
 
 struct VolumeState {
@@ -128,6 +130,7 @@ struct VolumeState {
   std::unordered_set<FacetKey, FacetKeyHash> protected_facets;  // the surface triangles
   std::vector<VertexKind> kind;  // per sphere index
   std::vector<bool> meshed;      // per region id: meshed (tets output and refined)
+  TetQuality t0_quality;         // T0's, from the sculpture's check (finish_sculpture_check)
   NearestPoints nearest;         // the samples (and the box's)
   BallGrid protecting;           // the skin triangles' diametral balls
   std::uint32_t boundary_vertices = 0;  // spheres 0 .. boundary_vertices-1: skin, then box
@@ -171,9 +174,12 @@ struct VolumeState {
 
 // Step 1 (tet_sculpture.cpp): the triangulation of the samples (and the box's), the protected
 // facets, the regions by flood fill, and the comparison with T0 (F at the circumcentres).
-void sculpt(VolumeState& s, std::span<const Point3> box_points);
+// `streamed`, if given, is a SampleStream's triangulation: adopted (the box's points then
+// inserted) when its points are the surface's vertices exactly, in order; else built here.
+void sculpt(VolumeState& s, std::span<const Point3> box_points,
+            SampleStream::Built* streamed = nullptr);
 // The comparison of T0 with F that sculpt() started on a second thread: waits for it and puts
-// its counts and notes into the stats.
+// its counts and notes into the stats, and T0's quality into t0_quality.
 void finish_sculpture_check(VolumeState& s);
 // Step 2 (tet_refinement.cpp): Algorithm 5.1.
 void refine(VolumeState& s);

@@ -64,6 +64,7 @@
 
 #include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/skin/skin.hpp"
+#include "skinmesh/tet/sample_stream.hpp"
 #include "skinmesh/tet/tet_mesh.hpp"
 #include "skinmesh/tet/tet_quality.hpp"
 
@@ -93,6 +94,8 @@ std::string check_options(const TetOptions& options);
 
 struct TetStats {
   std::size_t surface_vertices = 0, surface_triangles = 0;
+  // Step 1's triangulation was the one a SampleStream built beside the surface mesher.
+  bool streamed_triangulation = false;
   std::size_t box_vertices = 0, box_triangles = 0;  // in the output (the grid's and those added)
   // Sculpture: tetrahedra whose circumcentre's side (F) disagrees with their region, and why.
   std::size_t sculpture_mismatches = 0;
@@ -141,8 +144,10 @@ struct TetResult {
 
 // Throws std::invalid_argument for bad options and std::runtime_error (with the reason) when
 // a step cannot be carried out: a surface triangle that is not a Delaunay facet, a region the
-// surface does not close, the Steiner bound reached.
+// surface does not close, the Steiner bound reached. `stream`, if given, is the sink the
+// surface mesher was run with (sample_stream.hpp): its triangulation is finished and used.
 TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
-                   const mesh::SampleOptions& surface_options, const TetOptions& options = {});
+                   const mesh::SampleOptions& surface_options, const TetOptions& options = {},
+                   SampleStream* stream = nullptr);
 
 }  // namespace skinmesh::tet

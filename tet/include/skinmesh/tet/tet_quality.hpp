@@ -31,6 +31,8 @@ struct DihedralRange {
 };
 DihedralRange dihedral_range_deg(const Point3& a, const Point3& b, const Point3& c,
                                  const Point3& d);
+// dihedral_range_deg(...).min_deg alone (the same value, one arc cosine).
+double min_dihedral_deg(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
 
 inline constexpr std::array<double, 5> kRadiusEdgeBins = {0, 1, 1.5, 2, 3};
 inline constexpr std::array<double, 5> kDihedralBins = {0, 5, 10, 20, 30};
@@ -64,6 +66,10 @@ class QualityTally {
 };
 
 // The statistics of the tetrahedra given (by vertex ids into `positions`).
+// The tetrahedra's volume alone, summed as measure_tets sums it (the same value).
+double measure_volume(std::span<const Point3> positions,
+                      std::span<const std::array<std::uint32_t, 4>> tets);
+
 TetQuality measure_tets(std::span<const Point3> positions,
                         std::span<const std::array<std::uint32_t, 4>> tets, double ratio_bound,
                         double sliver_angle_deg);
