@@ -133,9 +133,26 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
         facets.push_back({sorted(f), f, tt, apex});
       }
     }
-    std::sort(facets.begin(), facets.end(), [](const Facet& x, const Facet& y) {
-      return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
-    });
+    // Sorted by key, then tetrahedron: bucketed by the least vertex first (a counting sort),
+    // then each bucket sorted, the same order as one sort of the whole in a fraction of its
+    // time (the sort was a third of the certificate).
+    {
+      const auto less = [](const Facet& x, const Facet& y) {
+        return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
+      };
+      std::vector<std::size_t> start(mesh.vertex_count() + 1, 0);
+      for (const Facet& f : facets) ++start[f.key[0] + 1];
+      for (std::size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
+      std::vector<Facet> bucketed(facets.size());
+      {
+        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+        for (const Facet& f : facets) bucketed[fill[f.key[0]]++] = f;
+      }
+      for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+        std::sort(bucketed.begin() + static_cast<std::ptrdiff_t>(start[v]),
+                  bucketed.begin() + static_cast<std::ptrdiff_t>(start[v + 1]), less);
+      facets.swap(bucketed);
+    }
     // The faces list, by vertex set (then number): the facets' groups meet them in order.
     std::vector<std::pair<Tri, std::size_t>> face_keys;
     face_keys.reserve(mesh.faces.size());
