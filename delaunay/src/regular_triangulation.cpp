@@ -712,7 +712,8 @@ void RegularTriangulation::insert_by_flips(std::uint32_t q, CellId c) {
 }
 
 RegularTriangulation::WeightChange RegularTriangulation::raise_weight(std::uint32_t q,
-                                                                      double weight) {
+                                                                      double weight,
+                                                                      std::optional<CellId> hint) {
   if (dimension_ != 3)
     throw std::logic_error("raise_weight: the triangulation is not 3-dimensional");
   if (!(weight >= spheres_[q].w)) throw std::logic_error("raise_weight: lower a weight by undo()");
@@ -726,7 +727,7 @@ RegularTriangulation::WeightChange RegularTriangulation::raise_weight(std::uint3
   if (before == State::kVertex) {
     seed = tds_.incident_cells(vertex_of(q));
   } else {
-    const CellId c = locate(q, std::nullopt);
+    const CellId c = locate(q, hint);
     if (in_conflict(c, q)) seed.push_back(c);
   }
   if (seed.empty()) return change;  // still redundant: nothing changes
@@ -743,7 +744,9 @@ void RegularTriangulation::undo(const WeightChange& change) {
     if (now.size() != change.created) {
       throw std::logic_error("undo: changes must be undone in reverse order");
     }
-    tds_.replace(now, change.removed);
+    const std::vector<CellId> restored = tds_.replace(now, change.removed);
+    // The next walk starts here, not at the first live slot (anywhere in space).
+    if (!tds_.is_live(last_cell_) && !restored.empty()) last_cell_ = restored.front();
   }
   spheres_[change.index].w = change.old_weight;
   for (auto it = change.states.rbegin(); it != change.states.rend(); ++it)

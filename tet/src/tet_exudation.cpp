@@ -358,7 +358,7 @@ class Trial {
     if (dt.state(index) != RegularTriangulation::State::kRedundant)
       throw std::logic_error("clean-up: a hidden sphere became a vertex");
     s_.keeper.remember = true;
-    auto change = dt.raise_weight(index, w);
+    auto change = dt.raise_weight(index, w, hint);  // (the walk from the trial's cell)
     bool ok = change.created > 0 && !s_.keeper.broke;
     for (const auto& st : change.states)
       if (st.first != index) ok = false;

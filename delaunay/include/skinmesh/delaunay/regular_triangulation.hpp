@@ -204,7 +204,9 @@ class RegularTriangulation {
   };
   // Raises the weight of sphere `index` to `weight` (not below the current one) and restores
   // regularity. Throws std::logic_error below dimension 3 or for a lower weight.
-  WeightChange raise_weight(std::uint32_t index, double weight);
+  // A redundant sphere is located from `hint` (live) when given, as insert() does.
+  WeightChange raise_weight(std::uint32_t index, double weight,
+                            std::optional<CellId> hint = std::nullopt);
   // Undoes a change; changes must be undone in reverse order.
   void undo(const WeightChange& change);
 
