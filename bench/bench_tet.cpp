@@ -23,7 +23,10 @@ namespace {
 
 using namespace skinmesh;
 
-enum class Variant { kDefault, kThesis, kRefine, kBox };
+// kDefault as skin-tet runs (the samples' triangulation streamed beside the surface mesher,
+// tet/sample_stream.hpp); kBuiltAfter the same without the stream, the triangulation built
+// after the surface.
+enum class Variant { kDefault, kBuiltAfter, kThesis, kRefine, kBox };
 
 void mesh_volume(benchmark::State& state, const std::string& path, Variant variant) {
   const std::vector<WeightedPoint> spheres = skin::read_spheres_file(path, {});
@@ -40,9 +43,11 @@ void mesh_volume(benchmark::State& state, const std::string& path, Variant varia
     const auto t = std::chrono::steady_clock::now();
     const skin::Skin sk(spheres, {0.5});
     const mesh::SampleOptions so;
-    const mesh::SampleResult s = mesh::sample_mesh(sk, so);
+    tet::SampleStream stream;
+    tet::SampleStream* sink = variant == Variant::kBuiltAfter ? nullptr : &stream;
+    const mesh::SampleResult s = mesh::sample_mesh(sk, so, sink);
     surface = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    const tet::TetResult r = tet::tet_mesh(sk, s, so, o);
+    const tet::TetResult r = tet::tet_mesh(sk, s, so, o, sink);
     tets = r.mesh.tet_count();
     sculpture = r.stats.seconds_sculpture;
     refinement = r.stats.seconds_refinement;
@@ -73,9 +78,11 @@ int main(int argc, char** argv) {
   std::error_code ec;
   for (const auto& f : files) {
     if (!std::filesystem::exists(f, ec)) continue;
-    for (const Variant v : {Variant::kDefault, Variant::kThesis, Variant::kRefine, Variant::kBox}) {
+    for (const Variant v : {Variant::kDefault, Variant::kBuiltAfter, Variant::kThesis,
+                            Variant::kRefine, Variant::kBox}) {
       const std::string name = "BM_TetMesh/" + f.filename().string() +
-                               (v == Variant::kDefault  ? ""
+                               (v == Variant::kDefault      ? ""
+                                : v == Variant::kBuiltAfter ? "/built_after"
                                 : v == Variant::kThesis ? "/thesis"
                                 : v == Variant::kRefine ? "/refine"
                                                         : "/box10");
