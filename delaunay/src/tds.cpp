@@ -103,15 +103,27 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
                                   std::span<const std::array<VertexId, 4>> new_cells) {
   // Everything is checked before anything changes, so a failed precondition leaves the
   // structure as it was.
-  for (std::size_t a = 0; a < old_cells.size(); ++a) {
-    if (!is_live(old_cells[a])) fail("replace: a dead or unknown cell");
-    for (std::size_t b = 0; b < a; ++b) {
-      if (old_cells[a] == old_cells[b]) fail("replace: a cell listed twice");
+  // The old cells carry the region mark while this runs (cleared on every exit): membership in
+  // O(1), where a search of the list made an undo of a large star quadratic.
+  for (const CellId c : old_cells)
+    if (!is_live(c)) fail("replace: a dead or unknown cell");
+  struct Unmark {
+    Tds3& t;
+    std::span<const CellId> cells;
+    ~Unmark() {
+      for (const CellId c : cells) t.live_[c.value] &= static_cast<unsigned char>(~kInRegion);
     }
-  }
-  auto is_old = [&](CellId c) {
-    return std::find(old_cells.begin(), old_cells.end(), c) != old_cells.end();
   };
+  for (std::size_t marked = 0; marked < old_cells.size(); ++marked) {
+    const CellId c = old_cells[marked];
+    if (live_[c.value] & kInRegion) {
+      const Unmark undo_marks{*this, old_cells.first(marked)};
+      fail("replace: a cell listed twice");
+    }
+    live_[c.value] |= kInRegion;
+  }
+  const Unmark unmark_all{*this, old_cells};
+  auto is_old = [&](CellId c) { return (live_[c.value] & kInRegion) != 0; };
   // The boundary of the old region: facets whose other side is outside it.
   // Scratch vectors kept per thread: replace() runs once per flip, and allocation dominated it.
   thread_local std::vector<FacetSlot> boundary;

@@ -304,6 +304,18 @@ TEST(Tds3, FailedPreconditionsChangeNothing) {
   const std::array<std::array<VertexId, 4>, 1> open = {half};
   EXPECT_THROW(t.replace(old, open), std::logic_error);
   EXPECT_EQ(cell_sets(t), before);
+  // A cell listed twice; then the same replacement listed once goes through (no mark left on
+  // the cell by the refused call), and replacing a cell by itself changes no cell set.
+  const CellId twice[2] = {c, c};
+  const std::array<std::array<VertexId, 4>, 2> two = {t.cell(c).v, t.cell(c).v};
+  EXPECT_THROW(t.replace(twice, two), std::logic_error);
+  EXPECT_EQ(cell_sets(t), before);
+  EXPECT_EQ(t.traversal_mark(c), 0);
+  const std::array<std::array<VertexId, 4>, 1> same = {t.cell(c).v};
+  const CellId again = t.replace(old, same).at(0);
+  EXPECT_EQ(cell_sets(t), before);
+  EXPECT_EQ(t.traversal_mark(again), 0);
+  EXPECT_TRUE(valid_sphere(t));
   // flip41 on a vertex of degree other than four, flip14 with a vertex already placed.
   t.flip14(c, p);
   const CellId some = t.incident_cell(VertexId{1});
