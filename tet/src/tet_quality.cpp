@@ -13,6 +13,17 @@ namespace {
 
 Vec3 sub(const Point3& a, const Point3& b) { return a - b; }
 
+// Adds tetrahedron abcd's volume to a sum with Kahan's compensation (the certificate compares
+// volumes to 1e-9).
+void add_volume(double& sum, double& compensation, const Point3& a, const Point3& b,
+                const Point3& c, const Point3& d) {
+  const double v = dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0;
+  const double y = v - compensation;
+  const double s = sum + y;
+  compensation = (s - sum) - y;
+  sum = s;
+}
+
 std::size_t bin_of(double x, const std::array<double, 5>& lower) {
   std::size_t b = 0;
   while (b + 1 < lower.size() && !(x < lower[b + 1])) ++b;
@@ -115,26 +126,15 @@ void QualityTally::add(double ratio, const DihedralRange& range, const Point3& a
   } else if (range.min_deg < sliver_angle_deg_) {
     ++q_.slivers;
   }
-  const double v = dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0;
-  const double y = v - compensation_;
-  const double s = q_.volume + y;
-  compensation_ = (s - q_.volume) - y;
-  q_.volume = s;
+  add_volume(q_.volume, compensation_, a, b, c, d);
 }
 
 double measure_volume(std::span<const Point3> positions,
                       std::span<const std::array<std::uint32_t, 4>> tets) {
-  double volume = 0, compensation = 0;  // QualityTally::add's compensated sum
-  for (const auto& t : tets) {
-    const Point3& a = positions[t[0]];
-    const double v =
-        dot(cross(sub(positions[t[1]], a), sub(positions[t[2]], a)), sub(positions[t[3]], a)) /
-        6.0;
-    const double y = v - compensation;
-    const double s = volume + y;
-    compensation = (s - volume) - y;
-    volume = s;
-  }
+  double volume = 0, compensation = 0;
+  for (const auto& t : tets)
+    add_volume(volume, compensation, positions[t[0]], positions[t[1]], positions[t[2]],
+               positions[t[3]]);
   return volume;
 }
 

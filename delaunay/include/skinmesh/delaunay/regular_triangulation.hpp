@@ -131,8 +131,9 @@ class RegularTriangulation {
                                              std::optional<CellId> hint,
                                              const InsertionVeto& veto);
 
-  // Renumbers the cells along the Hilbert curve of their finite corners' centroids (dimension
-  // 3): for a triangulation built in an order that left neighbouring cells far apart in
+  // Renumbers the cells in the order of their corner first on the Hilbert curve of the centres
+  // (dimension 3; not with the DAG locator, whose history names cells), dropping the dead
+  // slots: for a triangulation built in an order that left neighbouring cells far apart in
   // memory (one point at a time along a mesher's front). The complex is unchanged.
   void compact_cells();
 

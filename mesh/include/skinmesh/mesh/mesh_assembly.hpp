@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The output of a mesher on skin samples: the samples and the oriented triangles over them
-// become a compact SurfaceMesh (the vertices used, numbered in the samples' order, with normal, rho, skin component, nearest sphere and skin patch), and per skin
-// component a summary (vertices, triangles, Euler characteristic).
+// become a compact SurfaceMesh (the vertices used, numbered in the samples' order, with
+// normal, rho, skin component, nearest sphere and skin patch), and per skin component a summary
+// (vertices, triangles, Euler characteristic).
 #pragma once
 
 #include <array>
