@@ -121,38 +121,39 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   // The conformity and regularity checks on the facets (most of the work) run on a thread of
   // their own while the rest is checked here; their failures keep their place in the list.
   auto facet_checks = [&](std::vector<std::string>& out) {
-    // The triangles of the tetrahedra, grouped by their vertex sets.
-    std::vector<Facet> facets;
-    facets.reserve(4 * mesh.tets.size());
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    // The triangles of the tetrahedra, grouped by their vertex sets: sorted by key, then
+    // tetrahedron. They are placed straight into buckets by their least vertex (a counting
+    // sort, in the one array), then each bucket is sorted: the order of one sort of the whole
+    // in a fraction of its time (the sort was a third of the certificate).
+    const auto faces_of = [&](std::size_t t, auto&& f) {
       const auto& [a, b, c, d] = mesh.tets[t];
-      const auto tt = static_cast<std::uint32_t>(t);
       // Outward for orient3d(a, b, c, d) > 0: each face seen from the side away from its apex.
-      for (const auto& [f, apex] : {std::pair{Tri{b, c, d}, a}, std::pair{Tri{a, d, c}, b},
-                                    std::pair{Tri{a, b, d}, c}, std::pair{Tri{a, c, b}, d}}) {
-        facets.push_back({sorted(f), f, tt, apex});
-      }
-    }
-    // Sorted by key, then tetrahedron: bucketed by the least vertex first (a counting sort),
-    // then each bucket sorted, the same order as one sort of the whole in a fraction of its
-    // time (the sort was a third of the certificate).
+      f(Tri{b, c, d}, a);
+      f(Tri{a, d, c}, b);
+      f(Tri{a, b, d}, c);
+      f(Tri{a, c, b}, d);
+    };
+    std::vector<std::size_t> start(mesh.vertex_count() + 1, 0);
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+      faces_of(t, [&](const Tri& f, std::uint32_t) { ++start[std::min({f[0], f[1], f[2]}) + 1]; });
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
+    std::vector<Facet> facets(4 * mesh.tets.size());
     {
-      const auto less = [](const Facet& x, const Facet& y) {
-        return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
-      };
-      std::vector<std::size_t> start(mesh.vertex_count() + 1, 0);
-      for (const Facet& f : facets) ++start[f.key[0] + 1];
-      for (std::size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
-      std::vector<Facet> bucketed(facets.size());
-      {
-        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-        for (const Facet& f : facets) bucketed[fill[f.key[0]]++] = f;
+      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+        const auto tt = static_cast<std::uint32_t>(t);
+        faces_of(t, [&](const Tri& f, std::uint32_t apex) {
+          facets[fill[std::min({f[0], f[1], f[2]})]++] = {sorted(f), f, tt, apex};
+        });
       }
-      for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-        std::sort(bucketed.begin() + static_cast<std::ptrdiff_t>(start[v]),
-                  bucketed.begin() + static_cast<std::ptrdiff_t>(start[v + 1]), less);
-      facets.swap(bucketed);
     }
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+      std::sort(facets.begin() + static_cast<std::ptrdiff_t>(start[v]),
+                facets.begin() + static_cast<std::ptrdiff_t>(start[v + 1]),
+                [](const Facet& x, const Facet& y) {
+                  return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
+                });
+    start = {};
     // The faces list, by vertex set (then number): the facets' groups meet them in order.
     std::vector<std::pair<Tri, std::size_t>> face_keys;
     face_keys.reserve(mesh.faces.size());
