@@ -570,6 +570,13 @@ TEST(TetMesher, StreamedTriangulationIsTheSamplesDelaunayTriangulation) {
   tet::SampleStream stream;
   stream.sample(0, {0, 0, 0});
   EXPECT_THROW(stream.sample(2, {1, 0, 0}), std::logic_error);
+  // Destroyed before finish() (a surface mesher that threw): the thread stops with samples
+  // left and is joined (under the sanitizers: no leak, no use after the stream is gone).
+  {
+    tet::SampleStream left;
+    for (std::uint32_t i = 0; i < 20000; ++i)
+      left.sample(i, {std::sin(0.1 * i), std::cos(0.37 * i), 0.001 * i});
+  }
 }
 
 // A box close to the skin: the clean-up's trial points near the box then fall beyond the

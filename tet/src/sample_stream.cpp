@@ -10,6 +10,7 @@ namespace skinmesh::tet {
 SampleStream::SampleStream() : thread_([this] { run(); }) {}
 
 SampleStream::~SampleStream() {
+  abandon_ = true;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     done_ = true;
@@ -62,6 +63,7 @@ void SampleStream::run() {
           dt_ = delaunay::RegularTriangulation();
           continue;
         }
+        if (abandon_) return;
         if (points_.size() == inserted_) {
           if (!done_) continue;
           lock.unlock();
@@ -73,7 +75,10 @@ void SampleStream::run() {
         from = inserted_;
         batch.assign(points_.begin() + static_cast<std::ptrdiff_t>(from), points_.end());
       }
-      for (const Point3& p : batch) (void)dt_.insert({p, 0});
+      for (const Point3& p : batch) {
+        if (abandon_) return;
+        (void)dt_.insert({p, 0});
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       if (generation_ == generation) inserted_ = from + batch.size();
     }

@@ -14,6 +14,7 @@
 // inserted in the mesher's order, whatever the threads' timing).
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -29,7 +30,8 @@ namespace skinmesh::tet {
 
 class SampleStream final : public mesh::SampleSink {
  public:
-  // Starts the thread (it waits for samples).
+  // Starts the thread (it waits for samples). Destroyed before finish() (the surface mesher
+  // failed), it stops without inserting the samples left.
   SampleStream();
   SampleStream(const SampleStream&) = delete;
   SampleStream& operator=(const SampleStream&) = delete;
@@ -54,6 +56,7 @@ class SampleStream final : public mesh::SampleSink {
   std::vector<Point3> points_;     // this run's samples, in order (guarded)
   std::uint64_t generation_ = 0;   // restarts (guarded)
   bool done_ = false;              // finish() or the destructor (guarded)
+  std::atomic<bool> abandon_{false};  // the destructor before finish(): stop at once
   std::size_t inserted_ = 0;       // samples the thread has inserted (guarded)
   delaunay::RegularTriangulation dt_;  // the thread's until it stops
   std::exception_ptr error_;
