@@ -203,23 +203,22 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Bu
   const std::uint32_t nt = static_cast<std::uint32_t>(surface.triangle_count());
   const std::uint32_t slots = static_cast<std::uint32_t>(tds.cell_slots());
   std::vector<CellId> inner(nt), outer(nt);
-  std::vector<std::uint32_t> first(ns + 1, 0);
-  for (std::uint32_t k = 0; k < slots; ++k) {
-    if (!tds.is_live(CellId{k})) continue;
-    for (const VertexId v : tds.cell(CellId{k}).v)
-      if (s.is_finite_sphere_vertex(v) && RegularTriangulation::index_of(v) < ns)
-        ++first[RegularTriangulation::index_of(v) + 1];
-  }
-  for (std::size_t v = 0; v < ns; ++v) first[v + 1] += first[v];
-  std::vector<CellId> cells_of(first[ns]);
-  {
-    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+  // f(cell, surface vertex) for every live cell and each of its corners that is a sample.
+  const auto for_each_sample_corner = [&](auto&& f) {
     for (std::uint32_t k = 0; k < slots; ++k) {
       if (!tds.is_live(CellId{k})) continue;
       for (const VertexId v : tds.cell(CellId{k}).v)
         if (s.is_finite_sphere_vertex(v) && RegularTriangulation::index_of(v) < ns)
-          cells_of[fill[RegularTriangulation::index_of(v)]++] = CellId{k};
+          f(CellId{k}, RegularTriangulation::index_of(v));
     }
+  };
+  std::vector<std::uint32_t> first(ns + 1, 0);
+  for_each_sample_corner([&](CellId, std::uint32_t v) { ++first[v + 1]; });
+  for (std::size_t v = 0; v < ns; ++v) first[v + 1] += first[v];
+  std::vector<CellId> cells_of(first[ns]);
+  {
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for_each_sample_corner([&](CellId c, std::uint32_t v) { cells_of[fill[v]++] = c; });
   }
   // A bit per cell facet: protected (the flood fill below stops there).
   std::vector<unsigned char> guarded(slots, 0);
