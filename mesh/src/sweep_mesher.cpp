@@ -529,11 +529,35 @@ class Sweep {
     return true;
   }
 
-  // False (nothing changed) when neither triangle faces out.
+  // Whether a new triangle's angle at front vertex c, counter-clockwise from its corner `from`
+  // to its corner `to`, lies in the open angle of c's place whose incoming edge comes from a
+  // and whose outgoing edge goes to b (a triangle (c, x, y) takes its angle at c from x to y),
+  // in that order: 0 at a, the open angle's width at b. A join's triangle that reaches past
+  // the open angle at its third corner z (in random set r2-054 (seed 2), u 0.1 degrees beyond
+  // z's outgoing edge) leaves z a place whose angle, a slit, reads as a full turn in the
+  // tangent plane, and a later fan at that place covers the mesh (docs/thesis.md).
+  bool within_open_angle(std::uint32_t c, std::uint32_t a, std::uint32_t b, std::uint32_t from,
+                         std::uint32_t to) const {
+    const double aa = angle_at(c, verts_[a].p);
+    const double open = ccw(aa, angle_at(c, verts_[b].p));
+    const auto at = [&](std::uint32_t x) {
+      return x == a ? 0.0 : x == b ? open : ccw(aa, angle_at(c, verts_[x].p));
+    };
+    const double p = at(from), q = at(to);
+    return p < q && q <= open;
+  }
+
+  // False (nothing changed) when neither triangle faces out and keeps within the open angles
+  // of its three corners' places.
   bool join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
             std::uint32_t z, std::uint32_t zt) {
     const std::uint32_t yz = edges_[zt].prev;
-    const bool left_out = faces_out(v, u, z), right_out = faces_out(v, z, w);
+    const std::uint32_t y = edges_[yz].a, t = edges_[zt].b;
+    const std::uint32_t x = edges_[edges_[uv].prev].a, q = edges_[edges_[vw].next].b;
+    const bool left_out = faces_out(v, u, z) && within_open_angle(v, u, w, u, z) &&
+                          within_open_angle(u, x, v, z, v) && within_open_angle(z, y, t, v, u);
+    const bool right_out = faces_out(v, z, w) && within_open_angle(v, u, w, z, w) &&
+                           within_open_angle(w, v, q, v, z) && within_open_angle(z, y, t, w, v);
     if (!left_out && !right_out) return false;
     const double left = min_angle(verts_[v].p, verts_[u].p, verts_[z].p);
     const double right = min_angle(verts_[v].p, verts_[z].p, verts_[w].p);

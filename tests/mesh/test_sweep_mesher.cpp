@@ -199,6 +199,19 @@ TEST(SweepMesher, Molecules) {
   }
 }
 
+// Two of tools/morse-table's random sets with --seed 2 (sets 54 and 124, 85 and 77 spheres,
+// tests/data): a join's triangle reached past the open angle at its third corner (by 0.1
+// degrees in set 54), the place left there read as a full turn, and a later fan covered the
+// mesh until the fronts collided. The sweep stopped on both.
+TEST(SweepMesher, JoinsKeepWithinTheOpenAngles) {
+  for (const char* name : {"random_seed2_054.xyzr", "random_seed2_124.xyzr"}) {
+    SCOPED_TRACE(name);
+    const auto path = std::filesystem::path(SKINMESH_SOURCE_DIR) / "tests" / "data" / name;
+    const Skin sk(skin::read_spheres_file(path.string(), {}), {0.5});
+    expect_certified(sk);
+  }
+}
+
 }  // namespace
 }  // namespace skinmesh
 
