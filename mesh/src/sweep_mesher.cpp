@@ -548,16 +548,17 @@ class Sweep {
   }
 
   // False (nothing changed) when neither triangle faces out and keeps within the open angles
-  // of its three corners' places.
+  // of its corners' places.
   bool join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
             std::uint32_t z, std::uint32_t zt) {
     const std::uint32_t yz = edges_[zt].prev;
     const std::uint32_t y = edges_[yz].a, t = edges_[zt].b;
     const std::uint32_t x = edges_[edges_[uv].prev].a, q = edges_[edges_[vw].next].b;
-    const bool left_out = faces_out(v, u, z) && within_open_angle(v, u, w, u, z) &&
-                          within_open_angle(u, x, v, z, v) && within_open_angle(z, y, t, v, u);
-    const bool right_out = faces_out(v, z, w) && within_open_angle(v, u, w, z, w) &&
-                           within_open_angle(w, v, q, v, z) && within_open_angle(z, y, t, w, v);
+    // (At v both triangles keep within its open angle: the callers take z inside it.)
+    const bool left_out = faces_out(v, u, z) && within_open_angle(u, x, v, z, v) &&
+                          within_open_angle(z, y, t, v, u);
+    const bool right_out = faces_out(v, z, w) && within_open_angle(w, v, q, v, z) &&
+                           within_open_angle(z, y, t, w, v);
     if (!left_out && !right_out) return false;
     const double left = min_angle(verts_[v].p, verts_[u].p, verts_[z].p);
     const double right = min_angle(verts_[v].p, verts_[z].p, verts_[w].p);
