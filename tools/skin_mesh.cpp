@@ -574,7 +574,13 @@ int main(int argc, char** argv) {
            << start_bytes / 1048576.0 << " MiB)\n";
   }
   if (!ok) {
+    // (A sweep's mesh that fails, its triangles intersecting for one, has the sample mesher
+    // to turn to, as the sweep's own failures say.)
     std::cerr << kTool << ": the mesh is not certified: " << cert.reason()
+              << (sweep && !fallback
+                      ? " Use --algorithm sample, or --fallback sample for the components the "
+                        "sweep fails on."
+                      : "")
               << (output.empty() ? "" : " Nothing was written.") << "\n";
     return 1;
   }

@@ -60,9 +60,12 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 # sets, where a fan would cover another front (fronts passing each other unseen, which
 # stopped the sweep with a collision before the fans were checked for it), is certified; so is
 # the 98th, whose traced Morse-Smale complex crosses itself (its bowls then start where the
-# arcs' ends leave minima). The 54th set of seed 2, where two fronts still collide, exits 1
+# arcs' ends leave minima). The 87th set of seed 2 swept along z, where two fronts still
+# collide (the 54th along y did until joins kept within the open angles), exits 1
 # with the reason and the advice and leaves an existing file as it was; with --fallback sample
 # its component is the sample mesher's, as the report says, and the whole is certified. The
+# 131st along x, whose sweep finishes with two triangles that intersect, exits 1 with the
+# certificate's reason and both advices. The
 # report's sweep phases (sweep.seconds) are the four docs/tools.md names, each within the run.
 sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
 jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' \
@@ -94,17 +97,19 @@ def sets(seed, wanted):
         if k in wanted:
             open("%s/%s.xyzr" % (sys.argv[1], wanted[k]), "w").writelines(rows)
 sets(1, {2: "covering", 98: "crossing"})
-sets(2, {54: "collide"})
+sets(2, {87: "collide", 131: "intersect"})
 PY
 jrun sweep_covering "$sw" 'j["sweep"]["covers"] > 0 and j["sweep"]["complex_consistent"]' -- "$dir/covering.xyzr" --algorithm sweep
 jrun sweep_crossing "$sw" 'not j["sweep"]["complex_consistent"] and "not consistent" in j["sweep"]["complex_problem"]' \
   'j["sweep"]["fallback"] == []' -- "$dir/crossing.xyzr" --algorithm sweep
 echo "keep" >"$dir/kept.off"
-check sweep_fails 1 "use --algorithm sample" -- "$dir/collide.xyzr" --algorithm sweep -o "$dir/kept.off"
+check sweep_fails 1 "use --algorithm sample" -- "$dir/collide.xyzr" --algorithm sweep --height-axis z -o "$dir/kept.off"
 [ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_fails: the existing file was changed"
 jrun sweep_fallback "$sw" 'len(j["sweep"]["fallback"]) == 1 and "collide" in j["sweep"]["fallback"][0]["reason"]' \
-  'j["components"] == 2' -- "$dir/collide.xyzr" --algorithm sweep --fallback sample
-check_out sweep_fallback_text 0 "meshed by the sample mesher" -- "$dir/collide.xyzr" --algorithm sweep --fallback sample
+  'j["components"] == 5 and j["euler"] == j["skin_euler"]' -- "$dir/collide.xyzr" --algorithm sweep --height-axis z --fallback sample
+check_out sweep_fallback_text 0 "meshed by the sample mesher" -- "$dir/collide.xyzr" --algorithm sweep --height-axis z --fallback sample
+check sweep_intersects 1 "or --fallback sample" -- "$dir/intersect.xyzr" --algorithm sweep --height-axis x -o "$dir/kept.off"
+[ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_intersects: the existing file was changed"
 check fallback_alone 2 "--fallback needs --algorithm sweep" -- "$dir/one.xyzr" --fallback sample
 check fallback_bad 2 "--fallback needs sample" -- "$dir/one.xyzr" --algorithm sweep --fallback sweep
 check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove
