@@ -166,6 +166,7 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
       .number("seals", s.seals)
       .number("postponed", s.postponed)
       .number("covers", s.covers)
+      .number("slits", s.slits)
       .add("fallback", [&] {
         if (s.fallback_components.empty()) return std::string("[]");
         std::string list = "[";
@@ -526,7 +527,8 @@ int main(int argc, char** argv) {
              << swept.after.saddle << "/" << swept.after.max << " after " << swept.contracted_pairs
              << " contractions; " << swept.creations << " bowls, " << swept.creeps << " creeps, "
              << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
-             << " seals, " << swept.postponed << " postponed; " << swept.flips << " flips, " << swept.moves << " moves\n"
+             << " seals, " << swept.slits << " slits, " << swept.postponed << " postponed; "
+             << swept.flips << " flips, " << swept.moves << " moves\n"
              << "refinement       " << swept.refine_flips << " flips, " << swept.contractions
              << " contractions, " << swept.insertions << " insertions"
              << (swept.refine_finished ? "" : " (stopped at its operation limit)")

@@ -50,16 +50,33 @@ double min_angle(const Point3& a, const Point3& b, const Point3& c) {
   return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
 }
 
+// atan2(y, x) to within 2.1e-4 radians (a polynomial for atan on [0, 1], the octants by
+// symmetry), for the angle sums slit() compares with 3 pi: a vertex's triangles and places
+// miss the true sum by far less than the pi between 2 pi and 4 pi, at a fraction of atan2's
+// cost (the sums are kept for every triangle).
+double rough_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay);
+  if (!(hi > 0)) return 0;
+  const double a = std::min(ax, ay) / hi, s = a * a;
+  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  if (ay > ax) r = kPi / 2 - r;
+  if (x < 0) r = kPi - r;
+  return y < 0 ? -r : r;
+}
+
 struct Vertex {
   Point3 p;
   Vec3 n;
   double rho = 0;
   skin::MixedCell cell;
+  std::array<Vec3, 2> t;  // the tangent plane's basis (Sweep::basis)
 };
 
 struct Edge {
   std::uint32_t a = kNone, b = kNone;  // directed as its triangle has it
   std::uint32_t prev = kNone, next = kNone;
+  std::uint32_t tri = kNone;  // that triangle
 };
 
 class Sweep {
@@ -88,7 +105,10 @@ class Sweep {
       queue_.pop();
       const std::uint32_t e = out_edge(v);
       if (e == kNone || h != priority_[v]) continue;
-      if (!advance(v, e)) return fail_at(verts_[v].p);
+      touched_.clear();
+      const bool ok = advance(v, e);
+      close_slits();
+      if (!ok) return fail_at(verts_[v].p);
       if (r_.mesh.triangles.size() > o_.max_triangles) {
         r_.status = "the sweep made more than " + std::to_string(o_.max_triangles) + " triangles";
         return false;
@@ -126,10 +146,14 @@ class Sweep {
     v.cell = cell;
     v.n = skin_.normal_in(cell, p);
     v.rho = skin_.local_length_scale_in(cell, p);
+    const Vec3 helper = std::abs(v.n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 t1 = unit(cross(helper, v.n));
+    v.t = {t1, cross(v.n, t1)};
     verts_.push_back(v);
     out_.emplace_back();
     priority_.push_back(0);
     postponed_.push_back(0);
+    meshed_.push_back(0);
     const auto id = static_cast<std::uint32_t>(verts_.size() - 1);
     in_grid_.push_back(0);
     enter(id);
@@ -137,15 +161,10 @@ class Sweep {
   }
 
   // The tangent-plane basis at v, (t1, t2, n) right-handed: angles counter-clockwise seen from
-  // outside.
-  std::array<Vec3, 2> basis(std::uint32_t v) const {
-    const Vec3 n = verts_[v].n;
-    const Vec3 helper = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-    const Vec3 t1 = unit(cross(helper, n));
-    return {t1, cross(n, t1)};
-  }
+  // outside (made once per vertex, in add_vertex).
+  const std::array<Vec3, 2>& basis(std::uint32_t v) const { return verts_[v].t; }
   double angle_at(std::uint32_t v, const Point3& x) const {
-    const auto [t1, t2] = basis(v);
+    const auto& [t1, t2] = basis(v);
     const Vec3 d = x - verts_[v].p;
     return std::atan2(dot(d, t2), dot(d, t1));
   }
@@ -164,7 +183,8 @@ class Sweep {
   }
 
   std::uint32_t new_edge(std::uint32_t a, std::uint32_t b) {
-    edges_.push_back({a, b, kNone, kNone});
+    // (Every front edge is made just after its triangle.)
+    edges_.push_back({a, b, kNone, kNone, static_cast<std::uint32_t>(r_.mesh.triangles.size() - 1)});
     const auto id = static_cast<std::uint32_t>(edges_.size() - 1);
     out_[a].push_back(id);
     enter(a);
@@ -202,6 +222,38 @@ class Sweep {
 
   void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     r_.mesh.triangles.push_back({a, b, c});
+    meshed_[a] += turn(a, b, c);
+    meshed_[b] += turn(b, c, a);
+    meshed_[c] += turn(c, a, b);
+    touched_.insert(touched_.end(), {a, b, c});
+  }
+  void unturn(const std::array<std::uint32_t, 3>& t) {
+    for (std::size_t k = 0; k < 3; ++k) meshed_[t[k]] -= turn(t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+  }
+  // The signed angle at a of triangle (a, b, c) in a's tangent plane, in (-pi, pi].
+  double turn(std::uint32_t a, std::uint32_t b, std::uint32_t c) const {
+    const auto& [t1, t2] = basis(a);
+    const Vec3 x = verts_[b].p - verts_[a].p, y = verts_[c].p - verts_[a].p;
+    const double x1 = dot(x, t1), x2 = dot(x, t2), y1 = dot(y, t1), y2 = dot(y, t2);
+    return rough_atan2(x1 * y2 - x2 * y1, x1 * y1 + x2 * y2);
+  }
+  // The place of v whose open angle reads about a full turn too wide (a slit: its two front
+  // edges leave v in nearly the same direction, the second a little clockwise of the first,
+  // so the tangent plane reads almost 2 pi where the true angle is about 0), or kNone. The
+  // triangles' angles at v and its places' open angles then sum to about 4 pi, not 2 pi.
+  std::uint32_t slit(std::uint32_t v) const {
+    // With one place, whose open angle is at most 2 pi, the sum passes 3 pi only when the
+    // triangles' angles pass pi: most front vertices are passed over here.
+    if (out_[v].size() == 1 && meshed_[v] < kPi) return kNone;
+    double total = meshed_[v], widest = -1;
+    std::uint32_t place = kNone;
+    for (const std::uint32_t e : out_[v]) {
+      const double t = turn(v, edges_[edges_[e].prev].a, edges_[e].b);
+      const double open = t > 0 ? t : t + 2 * kPi;  // from u counter-clockwise to w
+      total += open;
+      if (open > widest) widest = open, place = e;
+    }
+    return total > 3 * kPi ? place : kNone;
   }
 
   // A new front edge a -> b that meets a live b -> a: the two are no front any more, and
@@ -226,7 +278,7 @@ class Sweep {
 
   bool create(const morse::CriticalPoint& m) {
     const std::uint32_t c = add_vertex(m.point, m.cell);
-    const auto [t1, t2] = basis(c);
+    const auto [t1, t2] = basis(c);  // (a copy: add_vertex grows verts_)
     std::array<std::uint32_t, 6> ring{};
     for (int k = 0; k < 6; ++k) {
       const double a = k * kPi / 3;
@@ -314,7 +366,7 @@ class Sweep {
   template <class F>
   void covered(std::uint32_t v, const Point3& a, std::uint32_t ia, const Point3& b,
                std::uint32_t ib, const std::vector<std::uint32_t>& around, F&& f) const {
-    const auto [t1, t2] = basis(v);
+    const auto& [t1, t2] = basis(v);
     const Point3& o = verts_[v].p;
     using P2 = std::array<double, 2>;
     const auto flat = [&](const Point3& x) {
@@ -415,6 +467,8 @@ class Sweep {
       ++r_.seals;
       return true;
     }
+    // A slit close_slits() could not close when it was made.
+    if (const std::uint32_t s = slit(v); s != kNone && close_slit(v, s)) return true;
     const double au = angle_at(v, verts_[u].p);
     const double open = ccw(au, angle_at(v, verts_[w].p));
     const double r = radius(v);
@@ -452,7 +506,7 @@ class Sweep {
     }
     // The creep: a fan of n triangles, the new vertices at distance r.
     const int n = std::max(2, static_cast<int>(std::lround(open / (kPi / 3))));
-    const auto [t1, t2] = basis(v);
+    const auto [t1, t2] = basis(v);  // (a copy: add_vertex grows verts_)
     std::vector<skin::Crossing> points;
     for (int k = 1; k < n; ++k) {
       const double a = au + open * k / n;
@@ -514,6 +568,70 @@ class Sweep {
     zip(fe.back());
     for (const std::uint32_t x : fan) push(x);
     ++r_.creeps;
+    return true;
+  }
+
+  // The slits the last operation left at the corners of its triangles, closed at once: left
+  // until their vertex is the lowest, the front elsewhere comes up to them first and joins or
+  // covers them as if they were open by a full turn (random set 43 of seed 3).
+  void close_slits() {
+    std::vector<std::uint32_t> corners;
+    for (int round = 0; round < 4 && !touched_.empty(); ++round) {
+      corners.swap(touched_);
+      touched_.clear();
+      std::sort(corners.begin(), corners.end());
+      corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+      for (const std::uint32_t x : corners) {
+        if (out_[x].empty()) continue;
+        const std::uint32_t s = slit(x);
+        if (s == kNone) continue;
+        close_slit(x, s);
+      }
+    }
+  }
+
+  // A slit at v's place u -> v -> w (slit()): the triangles at v overlap by the small angle
+  // from w counter-clockwise to u. The nearer of u and w lies inside the triangle on the other
+  // one's front edge, near that edge: that triangle is split there in two, which closes the
+  // slit. The front loses u -> v and v -> w and gains u -> w, as for a wing, but no triangle
+  // with an angle of about 0 at v is made. False (nothing changed) when a new triangle would
+  // not face out.
+  bool close_slit(std::uint32_t v, std::uint32_t vw) {
+    const std::uint32_t uv = edges_[vw].prev;
+    const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
+    const bool u_nearer = norm(verts_[u].p - verts_[v].p) <= norm(verts_[w].p - verts_[v].p);
+    // The triangle split, (v, w, s) or (u, v, s), and its third corner s.
+    const std::uint32_t t = u_nearer ? edges_[vw].tri : edges_[uv].tri;
+    const auto old = r_.mesh.triangles[t];
+    const std::uint32_t a = u_nearer ? v : u, b = u_nearer ? w : v;  // the split edge a -> b
+    std::uint32_t s = kNone;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (old[k] == a && old[(k + 1) % 3] == b) s = old[(k + 2) % 3];
+    const std::uint32_t m = u_nearer ? u : w;  // the point the edge is split at
+    if (s == kNone || s == m) return false;
+    if (!faces_out(a, m, s) || !faces_out(m, b, s)) return false;
+    unturn(old);
+    r_.mesh.triangles[t] = {a, m, s};
+    meshed_[a] += turn(a, m, s);
+    meshed_[m] += turn(m, s, a);
+    meshed_[s] += turn(s, a, m);
+    triangle(m, b, s);
+    // The edge b -> s, if on the front, is now in the new triangle.
+    if (const std::uint32_t bs = find_edge(b, s); bs != kNone)
+      edges_[bs].tri = static_cast<std::uint32_t>(r_.mesh.triangles.size() - 1);
+    // The front edge u -> w is in (u, w, s) (u nearer: the new triangle) or (u, w, s) (w
+    // nearer: the one kept in place).
+    const std::uint32_t uw = new_edge(u, w);
+    if (!u_nearer) edges_[uw].tri = t;
+    link(edges_[uv].prev, uw);
+    link(uw, edges_[vw].next);
+    kill(uv);
+    kill(vw);
+    zip(uw);
+    push(u);
+    push(w);
+    push(v);
+    ++r_.slits;
     return true;
   }
 
@@ -606,6 +724,8 @@ class Sweep {
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue_;
   std::vector<double> priority_;  // per vertex: its live queue entry's priority
   std::vector<int> postponed_;    // per vertex: how often it waited
+  std::vector<double> meshed_;    // per vertex: its triangles' angles there (turn())
+  std::vector<std::uint32_t> touched_;  // the corners of the triangles made since cleared
   double cell_ = 1;
   // The front's vertices by grid cell (near() drops the meshed ones: mutable).
   struct KeyHash {

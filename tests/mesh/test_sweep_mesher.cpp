@@ -212,6 +212,25 @@ TEST(SweepMesher, JoinsKeepWithinTheOpenAngles) {
   }
 }
 
+// Three random sets made as tools/morse-table makes them (tests/data): sets 109 and 43 of seed 3
+// (23 and 79 spheres, swept along y) and set 192 of seed 2 (24 spheres, along z). In each, a
+// wing, fan or join left a place of about zero angle whose two front edges leave it nearly in
+// the same direction (a slit), which the tangent plane reads as open by a full turn. Before
+// close_slit() the sweeps of 109 and 192 finished with intersecting triangles and that of 43
+// with a collision, its slit left until the front from below reached it.
+TEST(SweepMesher, ClosesSlits) {
+  const std::pair<const char*, Vec3> cases[] = {{"random_seed3_109.xyzr", {0, 1, 0}},
+                                                {"random_seed3_043.xyzr", {0, 1, 0}},
+                                                {"random_seed2_192.xyzr", {0, 0, 1}}};
+  for (const auto& [name, d] : cases) {
+    SCOPED_TRACE(name);
+    const auto path = std::filesystem::path(SKINMESH_SOURCE_DIR) / "tests" / "data" / name;
+    const Skin sk(skin::read_spheres_file(path.string(), {}), {0.5});
+    const auto r = expect_certified(sk, d);
+    EXPECT_GT(r.slits, 0u);  // the inputs exercise the closing
+  }
+}
+
 }  // namespace
 }  // namespace skinmesh
 

@@ -60,13 +60,15 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 # sets, where a fan would cover another front (fronts passing each other unseen, which
 # stopped the sweep with a collision before the fans were checked for it), is certified; so is
 # the 98th, whose traced Morse-Smale complex crosses itself (its bowls then start where the
-# arcs' ends leave minima). The 87th set of seed 2 swept along z, where two fronts still
-# collide (the 54th along y did until joins kept within the open angles), exits 1
-# with the reason and the advice and leaves an existing file as it was; with --fallback sample
-# its component is the sample mesher's, as the report says, and the whole is certified. The
-# 131st along x, whose sweep finishes with two triangles that intersect, exits 1 with the
-# certificate's reason and both advices. The
-# report's sweep phases (sweep.seconds) are the four docs/tools.md names, each within the run.
+# arcs' ends leave minima). The 192nd set of seed 2 swept along z leaves a slit, which is
+# closed (its sweep finished with two triangles intersecting before). No random set is known
+# where the sweep stops any more (the 87th of seed 2 along z, the last used here, collided
+# until slits were closed), so its failure is shown with the triangle limit: the covering
+# set's front makes more triangles than --max-triangles, set just above the estimate (the
+# sample mesher's) that the limit is first checked against. It exits 1 with the reason and
+# the advice and leaves an existing file as it was; with --fallback sample every component is
+# the sample mesher's, as the report says, and the whole is certified. The report's sweep
+# phases (sweep.seconds) are the four docs/tools.md names, each within the run.
 sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
 jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' \
   'j["sweep"]["refinement"]["conditions_hold"] and abs(j["angle_bound_deg"] - 21.5498) < 1e-3 and j["min_angle_deg"] >= j["angle_bound_deg"]' \
@@ -97,19 +99,32 @@ def sets(seed, wanted):
         if k in wanted:
             open("%s/%s.xyzr" % (sys.argv[1], wanted[k]), "w").writelines(rows)
 sets(1, {2: "covering", 98: "crossing"})
-sets(2, {87: "collide", 131: "intersect"})
+sets(2, {192: "slit"})
 PY
 jrun sweep_covering "$sw" 'j["sweep"]["covers"] > 0 and j["sweep"]["complex_consistent"]' -- "$dir/covering.xyzr" --algorithm sweep
 jrun sweep_crossing "$sw" 'not j["sweep"]["complex_consistent"] and "not consistent" in j["sweep"]["complex_problem"]' \
   'j["sweep"]["fallback"] == []' -- "$dir/crossing.xyzr" --algorithm sweep
-echo "keep" >"$dir/kept.off"
-check sweep_fails 1 "use --algorithm sample" -- "$dir/collide.xyzr" --algorithm sweep --height-axis z -o "$dir/kept.off"
-[ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_fails: the existing file was changed"
-jrun sweep_fallback "$sw" 'len(j["sweep"]["fallback"]) == 1 and "collide" in j["sweep"]["fallback"][0]["reason"]' \
-  'j["components"] == 5 and j["euler"] == j["skin_euler"]' -- "$dir/collide.xyzr" --algorithm sweep --height-axis z --fallback sample
-check_out sweep_fallback_text 0 "meshed by the sample mesher" -- "$dir/collide.xyzr" --algorithm sweep --height-axis z --fallback sample
-check sweep_intersects 1 "or --fallback sample" -- "$dir/intersect.xyzr" --algorithm sweep --height-axis x -o "$dir/kept.off"
-[ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_intersects: the existing file was changed"
+jrun sweep_slit "$sw" 'j["sweep"]["slits"] > 0 and j["sweep"]["refinement"]["conditions_hold"]' \
+  -- "$dir/slit.xyzr" --algorithm sweep --height-axis z
+limit=$("$tool" "$dir/covering.xyzr" --algorithm sweep --json 2>/dev/null | python3 -c '
+import json, sys
+j = json.load(sys.stdin)
+s = j["sweep"]["refinement"]
+front = j["triangles"] - 2 * s["insertions"] + 2 * s["contractions"]  # (flips keep the count)
+limit = int(j["estimated_triangles"]) + 1
+print(limit if front > limit else 0)')
+if [ "${limit:-0}" -gt 0 ]; then
+  ok
+  echo "keep" >"$dir/kept.off"
+  check sweep_fails 1 "use --algorithm sample" -- "$dir/covering.xyzr" --algorithm sweep --max-triangles "$limit" -o "$dir/kept.off"
+  [ "$(cat "$dir/kept.off")" = keep ] && ok || bad "sweep_fails: the existing file was changed"
+  jrun sweep_fallback "$sw" 'len(j["sweep"]["fallback"]) == j["components"] >= 1' \
+    'all("more than" in f["reason"] for f in j["sweep"]["fallback"]) and j["euler"] == j["skin_euler"]' \
+    -- "$dir/covering.xyzr" --algorithm sweep --max-triangles "$limit" --fallback sample
+  check_out sweep_fallback_text 0 "meshed by the sample mesher" -- "$dir/covering.xyzr" --algorithm sweep --max-triangles "$limit" --fallback sample
+else
+  bad "sweep_fails: the covering set's front no longer makes more triangles than its estimate (limit '$limit'); another input is needed"
+fi
 check fallback_alone 2 "--fallback needs --algorithm sweep" -- "$dir/one.xyzr" --fallback sample
 check fallback_bad 2 "--fallback needs sample" -- "$dir/one.xyzr" --algorithm sweep --fallback sweep
 check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove

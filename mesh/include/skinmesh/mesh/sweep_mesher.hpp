@@ -26,7 +26,12 @@
 //   triangles and no front edge across one (in v's tangent plane, for the front on v's side of
 //   the skin); a covered vertex is joined as a near one is, and otherwise v waits;
 // - a departure whose fan would come within r/2 of a front it cannot join is put off, its
-//   priority raised by r (at most 3 times per vertex): the front around it moves first.
+//   priority raised by r (at most 3 times per vertex): the front around it moves first;
+// - a slit, a place whose two front edges leave its vertex in nearly the same direction, the
+//   triangles there overlapping a little (their angles and the places' open angles sum to
+//   about 4 pi: the tangent plane reads the slit's angle as a full turn), is closed as soon as
+//   an operation leaves it: the nearer of its two neighbours splits the triangle on the other
+//   one's front edge in two.
 // The complex serves only to place the bowls: they start at the minima contract_by_arc_ends leaves
 // (morse/simplify.hpp; on a consistent complex the contraction's own), while a second thread
 // checks the complex and contracts it with its regions for the report. After the sweep and the
@@ -70,6 +75,7 @@ struct SweepResult {
   std::size_t creations = 0, creeps = 0, wings = 0, joins = 0, seals = 0;
   std::size_t postponed = 0;  // departures put off because the fan would collide
   std::size_t covers = 0;     // fans that would have covered a front edge or vertex
+  std::size_t slits = 0;      // places of about zero angle closed by a split (close_slit)
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
   // The local refinement after them (§3.4.4): its operations, whether its stacks ran empty,
   // whether it was undone (undo_refinement: its mesh had intersecting triangles), and the
