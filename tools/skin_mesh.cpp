@@ -167,6 +167,10 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
       .number("postponed", s.postponed)
       .number("covers", s.covers)
       .number("slits", s.slits)
+      .number("bridges", s.bridges)
+      .number("bridges_within_1_radius", s.bridges_within_1)
+      .number("bridges_within_2_radii", s.bridges_within_2)
+      .number("bridge_farthest_radii", s.bridge_farthest)
       .add("fallback", [&] {
         if (s.fallback_components.empty()) return std::string("[]");
         std::string list = "[";
@@ -528,7 +532,8 @@ int main(int argc, char** argv) {
              << " contractions; " << swept.creations << " bowls, " << swept.creeps << " creeps, "
              << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
              << " seals, " << swept.slits << " slits, " << swept.postponed << " postponed; "
-             << swept.flips << " flips, " << swept.moves << " moves\n"
+             << swept.bridges << " bridges (" << swept.bridges_within_1 << " within 1, "
+             << swept.bridges_within_2 << " within 2 protecting radii of a saddle); " << swept.flips << " flips, " << swept.moves << " moves\n"
              << "refinement       " << swept.refine_flips << " flips, " << swept.contractions
              << " contractions, " << swept.insertions << " insertions"
              << (swept.refine_finished ? "" : " (stopped at its operation limit)")

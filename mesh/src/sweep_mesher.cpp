@@ -96,6 +96,11 @@ class Sweep {
     // search, covered()'s 3 r, looks at 3 x 3 x 3 cells where the radii are near that average.
     cell_ = minima > 0 && rsum > 0 ? 3 * rsum / static_cast<double>(minima) : 1.0;
     for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
+      const morse::CriticalPoint& c = msc.vertices[v];
+      if (!seeds[v] || c.kind != morse::CriticalKind::kSaddle) continue;
+      saddles_.push_back({c.point, o_.disk_factor * skin_.local_length_scale_in(c.cell, c.point)});
+    }
+    for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
       if (!seeds[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
       if (o_.skip_seed && o_.skip_seed(msc.vertices[v].point)) continue;
       if (!create(msc.vertices[v])) return fail_at(msc.vertices[v].point);
@@ -665,6 +670,37 @@ class Sweep {
     return p < q && q <= open;
   }
 
+  // Counts a join that changes the front's topology beyond closing a notch (a bridge: two
+  // loops merge, or one splits into two of more than kNotch edges each), and whether it is
+  // within one or two protecting radii of a saddle left after the contraction: the thesis
+  // bridges only inside a saddle's protecting sphere (§3.4.2), this front wherever two of its
+  // places meet, and this tells how far apart the two are. The two loops are walked in step
+  // from v's place and z's until one walk meets the other's start or comes back to its own,
+  // so the cost is the smaller part's length (a notch's few edges, for most joins).
+  static constexpr std::size_t kNotch = 8;
+  void note_bridge(std::uint32_t v, std::uint32_t vw, std::uint32_t zt) {
+    std::uint32_t a = vw, b = zt;
+    std::size_t steps = 0;
+    bool merge = false;
+    while (true) {
+      a = edges_[a].next;
+      b = edges_[b].next;
+      ++steps;
+      if (a == zt || b == vw) break;      // one loop: the join splits it
+      if (a == vw || b == zt) {           // two loops: the join merges them
+        merge = true;
+        break;
+      }
+    }
+    if (!merge && steps <= kNotch) return;
+    ++r_.bridges;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& [p, radius] : saddles_) nearest = std::min(nearest, norm(verts_[v].p - p) / radius);
+    if (nearest <= 1) ++r_.bridges_within_1;
+    if (nearest <= 2) ++r_.bridges_within_2;
+    r_.bridge_farthest = std::max(r_.bridge_farthest, nearest);
+  }
+
   // False (nothing changed) when neither triangle faces out and keeps within the open angles
   // of its corners' places.
   bool join(std::uint32_t v, std::uint32_t u, std::uint32_t w, std::uint32_t uv, std::uint32_t vw,
@@ -678,6 +714,7 @@ class Sweep {
     const bool right_out = faces_out(v, z, w) && within_open_angle(w, v, q, v, z) &&
                            within_open_angle(z, y, t, w, v);
     if (!left_out && !right_out) return false;
+    note_bridge(v, vw, zt);
     const double left = min_angle(verts_[v].p, verts_[u].p, verts_[z].p);
     const double right = min_angle(verts_[v].p, verts_[z].p, verts_[w].p);
     if (left_out && (left >= right || !right_out)) {
@@ -734,6 +771,8 @@ class Sweep {
   mutable base::FlatMap<std::uint64_t, std::vector<std::uint32_t>, KeyHash> grid_;
   mutable std::vector<char> in_grid_;  // per vertex: whether grid_ lists it
   std::vector<std::uint32_t> around_;  // advance()'s front vertices near v (reused)
+  // The saddles left after the contraction, with their protecting radii (note_bridge).
+  std::vector<std::pair<Point3, double>> saddles_;
 };
 
 }  // namespace

@@ -174,6 +174,29 @@ TEST(SweepMesher, CubeCornersWithACavity) {
   expect_certified(sk);
 }
 
+// Where the fronts change topology (note_bridge in the sweep): on these inputs every bridge,
+// a join that merges two loops of the front or splits one beyond a notch, lies within two
+// protecting radii of a saddle left after the contraction, as the thesis's bridges lie in
+// the saddles' protecting spheres (§3.4.2), and each such saddle has a bridge (Morse theory:
+// the level set changes topology there, and so must the front that sweeps it).
+TEST(SweepMesher, BridgesNearSaddles) {
+  const std::vector<WeightedPoint> two{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+  const std::pair<const char*, std::vector<WeightedPoint>> cases[] = {
+      {"two spheres", two}, {"torus ring", test::torus_ring()},
+      {"cube corners 0.75", test::cube_corners(0.75)}, {"cube corners 0.9", test::cube_corners(0.9)}};
+  for (const auto& [name, spheres] : cases) {
+    SCOPED_TRACE(name);
+    const Skin sk(spheres, {0.5});
+    const auto r = mesh::sweep_mesh(sk);
+    ASSERT_TRUE(r.ok) << r.status;
+    std::printf("[ figures  ] %s: %zu saddles left, %zu bridges, %zu within 1, %zu within 2, farthest %.2f\n", name,
+                r.after.saddle, r.bridges, r.bridges_within_1, r.bridges_within_2, r.bridge_farthest);
+    EXPECT_EQ(r.bridges_within_2, r.bridges);
+    EXPECT_GE(r.bridges, r.after.saddle);
+  }
+}
+
 TEST(SweepMesher, Deterministic) {
   const Skin sk(test::cube_corners(0.9), {0.5});
   const auto a = mesh::sweep_mesh(sk), b = mesh::sweep_mesh(sk);

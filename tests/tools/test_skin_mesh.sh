@@ -68,7 +68,8 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 # sample mesher's) that the limit is first checked against. It exits 1 with the reason and
 # the advice and leaves an existing file as it was; with --fallback sample every component is
 # the sample mesher's, as the report says, and the whole is certified. The report's sweep
-# phases (sweep.seconds) are the four docs/tools.md names, each within the run.
+# phases (sweep.seconds) are the four docs/tools.md names, each within the run; the bridges
+# of the two spheres lie within two protecting radii of a saddle, one at least per saddle.
 sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
 jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' \
   'j["sweep"]["refinement"]["conditions_hold"] and abs(j["angle_bound_deg"] - 21.5498) < 1e-3 and j["min_angle_deg"] >= j["angle_bound_deg"]' \
@@ -76,6 +77,8 @@ jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["cre
 check_out sweep_bound_text 0 "Conditions [L] and [U] hold" -- "$dir/one.xyzr" --algorithm sweep
 jrun sweep_two "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 2, "saddle": 2, "max": 2}' \
   'sorted(j["sweep"]["seconds"]) == ["complex", "front", "improve", "refine"] and all(0 <= v <= j["seconds"] for v in j["sweep"]["seconds"].values())' \
+  'j["sweep"]["bridges"] >= j["sweep"]["critical_points_simplified"]["saddle"] > 0' \
+  'j["sweep"]["bridges_within_2_radii"] == j["sweep"]["bridges"] and j["sweep"]["bridge_farthest_radii"] <= 2' \
   -- "$dir/two.xyzr" --algorithm sweep
 jrun sweep_two_x "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 1, "saddle": 0, "max": 1}' -- "$dir/two.xyzr" --algorithm sweep --height-axis x
 python3 -c '

@@ -27,6 +27,9 @@
 //   the skin); a covered vertex is joined as a near one is, and otherwise v waits;
 // - a departure whose fan would come within r/2 of a front it cannot join is put off, its
 //   priority raised by r (at most 3 times per vertex): the front around it moves first;
+// - the joins that change the front's topology (bridges: two loops merged, or one split into
+//   two of more than 8 edges each) are counted with their distance to the nearest saddle left
+//   after the contraction, in its protecting radii (the thesis bridges only inside them);
 // - a slit, a place whose two front edges leave its vertex in nearly the same direction, the
 //   triangles there overlapping a little (their angles and the places' open angles sum to
 //   about 4 pi: the tangent plane reads the slit's angle as a full turn), is closed as soon as
@@ -76,6 +79,12 @@ struct SweepResult {
   std::size_t postponed = 0;  // departures put off because the fan would collide
   std::size_t covers = 0;     // fans that would have covered a front edge or vertex
   std::size_t slits = 0;      // places of about zero angle closed by a split (close_slit)
+  // The joins that merge two loops of the front or split one into two of more than 8 edges
+  // each (bridges), those of them within 1 and 2 protecting radii of a saddle left after the
+  // contraction, and the farthest, in protecting radii of its nearest such saddle (infinite
+  // when none is left).
+  std::size_t bridges = 0, bridges_within_1 = 0, bridges_within_2 = 0;
+  double bridge_farthest = 0;
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
   // The local refinement after them (§3.4.4): its operations, whether its stacks ran empty,
   // whether it was undone (undo_refinement: its mesh had intersecting triangles), and the
