@@ -261,6 +261,18 @@ class Sweep {
     return total > 3 * kPi ? place : kNone;
   }
 
+  // The front's u -> v -> w becomes u -> w (a wing, a slit closed): uw, just made, takes the
+  // place of uv and vw.
+  void shortcut(std::uint32_t uv, std::uint32_t vw, std::uint32_t uw) {
+    link(edges_[uv].prev, uw);
+    link(uw, edges_[vw].next);
+    kill(uv);
+    kill(vw);
+    zip(uw);
+    push(edges_[uw].a);
+    push(edges_[uw].b);
+  }
+
   // A new front edge a -> b that meets a live b -> a: the two are no front any more, and
   // the loops are linked past them.
   void zip(std::uint32_t ab) {
@@ -498,14 +510,7 @@ class Sweep {
     if (open < kWingAngle && faces_out(v, u, w)) {
       // The wing: one triangle closes the angle.
       triangle(v, u, w);
-      const std::uint32_t uw = new_edge(u, w);
-      link(edges_[uv].prev, uw);
-      link(uw, edges_[vw].next);
-      kill(uv);
-      kill(vw);
-      zip(uw);
-      push(u);
-      push(w);
+      shortcut(uv, vw, new_edge(u, w));
       ++r_.wings;
       return true;
     }
@@ -628,13 +633,7 @@ class Sweep {
     // nearer: the one kept in place).
     const std::uint32_t uw = new_edge(u, w);
     if (!u_nearer) edges_[uw].tri = t;
-    link(edges_[uv].prev, uw);
-    link(uw, edges_[vw].next);
-    kill(uv);
-    kill(vw);
-    zip(uw);
-    push(u);
-    push(w);
+    shortcut(uv, vw, uw);
     push(v);
     ++r_.slits;
     return true;
