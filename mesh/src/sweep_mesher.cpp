@@ -585,7 +585,7 @@ class Sweep {
   // until their vertex is the lowest, the front elsewhere comes up to them first and joins or
   // covers them as if they were open by a full turn (random set 43 of seed 3).
   void close_slits() {
-    std::vector<std::uint32_t> corners;
+    std::vector<std::uint32_t>& corners = corners_;  // (the two buffers trade places)
     for (int round = 0; round < 4 && !touched_.empty(); ++round) {
       corners.swap(touched_);
       touched_.clear();
@@ -629,8 +629,8 @@ class Sweep {
     // The edge b -> s, if on the front, is now in the new triangle.
     if (const std::uint32_t bs = find_edge(b, s); bs != kNone)
       edges_[bs].tri = static_cast<std::uint32_t>(r_.mesh.triangles.size() - 1);
-    // The front edge u -> w is in (u, w, s) (u nearer: the new triangle) or (u, w, s) (w
-    // nearer: the one kept in place).
+    // The front edge u -> w lies in (u, w, s): the new triangle when u is the nearer, the one
+    // kept in place when w is.
     const std::uint32_t uw = new_edge(u, w);
     if (!u_nearer) edges_[uw].tri = t;
     shortcut(uv, vw, uw);
@@ -762,6 +762,7 @@ class Sweep {
   std::vector<int> postponed_;    // per vertex: how often it waited
   std::vector<double> meshed_;    // per vertex: its triangles' angles there (turn())
   std::vector<std::uint32_t> touched_;  // the corners of the triangles made since cleared
+  std::vector<std::uint32_t> corners_;  // close_slits()'s corners of a round
   double cell_ = 1;
   // The front's vertices by grid cell (near() drops the meshed ones: mutable).
   struct KeyHash {
