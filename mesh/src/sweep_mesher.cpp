@@ -227,13 +227,14 @@ class Sweep {
 
   void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     r_.mesh.triangles.push_back({a, b, c});
-    meshed_[a] += turn(a, b, c);
-    meshed_[b] += turn(b, c, a);
-    meshed_[c] += turn(c, a, b);
-    touched_.insert(touched_.end(), {a, b, c});
+    count_angles(r_.mesh.triangles.back(), 1);
   }
-  void unturn(const std::array<std::uint32_t, 3>& t) {
-    for (std::size_t k = 0; k < 3; ++k) meshed_[t[k]] -= turn(t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+  // A triangle's angles added to (sign 1) or taken from (-1) its corners' sums, and its
+  // corners noted for close_slits().
+  void count_angles(const std::array<std::uint32_t, 3>& t, double sign) {
+    for (std::size_t k = 0; k < 3; ++k)
+      meshed_[t[k]] += sign * turn(t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+    touched_.insert(touched_.end(), t.begin(), t.end());
   }
   // The signed angle at a of triangle (a, b, c) in a's tangent plane, in (-pi, pi].
   double turn(std::uint32_t a, std::uint32_t b, std::uint32_t c) const {
@@ -620,11 +621,9 @@ class Sweep {
     const std::uint32_t m = u_nearer ? u : w;  // the point the edge is split at
     if (s == kNone || s == m) return false;
     if (!faces_out(a, m, s) || !faces_out(m, b, s)) return false;
-    unturn(old);
+    count_angles(old, -1);
     r_.mesh.triangles[t] = {a, m, s};
-    meshed_[a] += turn(a, m, s);
-    meshed_[m] += turn(m, s, a);
-    meshed_[s] += turn(s, a, m);
+    count_angles(r_.mesh.triangles[t], 1);
     triangle(m, b, s);
     // The edge b -> s, if on the front, is now in the new triangle.
     if (const std::uint32_t bs = find_edge(b, s); bs != kNone)
