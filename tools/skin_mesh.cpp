@@ -58,6 +58,9 @@ constexpr const char* kOptions =
     R"(--algorithm A    sample (Chapter 4; the default) or sweep (Chapter 3, in part; every skin
                  component, so --cavities keep only; gamma and epsilon do not apply)
 --height-axis X  x, y (default) or z: the sweep's height direction
+--saddle-hold    with the sweep, the thesis's rule at saddles (an experiment): a front vertex
+                 inside a saddle's protecting sphere waits there until the front reaches the
+                 sphere from another side, then the two sides are bridged (docs/thesis.md)
 --fallback sample  with the sweep: a component the sweep cannot finish, or whose triangles
                  intersect, is meshed by the sample mesher instead (all of them when the
                  whole lacks the skin's topology; the report says which and why; the mesh is
@@ -171,6 +174,11 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
       .number("bridges_within_1_radius", s.bridges_within_1)
       .number("bridges_within_2_radii", s.bridges_within_2)
       .number("bridge_farthest_radii", s.bridge_farthest)
+      .boolean("saddle_hold", s.saddle_hold)
+      .number("holds", s.holds)
+      .number("bridges_held", s.bridges_held)
+      .number("bridges_in_sphere", s.bridges_in_sphere)
+      .number("saddles_released", s.saddles_released)
       .add("fallback", [&] {
         if (s.fallback_components.empty()) return std::string("[]");
         std::string list = "[";
@@ -220,7 +228,7 @@ int main(int argc, char** argv) {
   bool json = false;
   cli::SurfaceOptions so;
   std::string output, output_format;
-  bool sweep = false, height_given = false, fallback = false;
+  bool sweep = false, height_given = false, fallback = false, saddle_hold = false;
   Vec3 height{0, 1, 0};
   mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
@@ -241,6 +249,8 @@ int main(int argc, char** argv) {
           const std::string v = value();
           if (v != "sample") cli::usage_error(kTool, "--fallback needs sample, got '" + v + "'.");
           fallback = true;
+        } else if (a == "--saddle-hold") {
+          saddle_hold = true;
         } else if (a == "--height-axis") {
           const std::string v = value();
           if (v == "x") {
@@ -276,6 +286,7 @@ int main(int argc, char** argv) {
   so.check(kTool);
   if (height_given && !sweep) cli::usage_error(kTool, "--height-axis needs --algorithm sweep.");
   if (fallback && !sweep) cli::usage_error(kTool, "--fallback needs --algorithm sweep.");
+  if (saddle_hold && !sweep) cli::usage_error(kTool, "--saddle-hold needs --algorithm sweep.");
   if (sweep && opt.cavities != mesh::Cavities::kKeep)
     cli::usage_error(kTool, "--algorithm sweep meshes every skin component: --cavities remove and "
                             "only need --algorithm sample.");
@@ -327,6 +338,7 @@ int main(int argc, char** argv) {
     if (sweep) {
       mesh::SweepOptions sweep_options;
       sweep_options.direction = height;
+      sweep_options.hold_at_saddles = saddle_hold;
       sweep_options.max_triangles = so.max_triangles > 0
                                         ? static_cast<std::size_t>(so.max_triangles)
                                         : ~std::size_t{0};
@@ -533,7 +545,10 @@ int main(int argc, char** argv) {
              << swept.wings << " wings, " << swept.joins << " joins, " << swept.seals
              << " seals, " << swept.slits << " slits, " << swept.postponed << " postponed; "
              << swept.bridges << " bridges (" << swept.bridges_within_1 << " within 1, "
-             << swept.bridges_within_2 << " within 2 protecting radii of a saddle); " << swept.flips << " flips, " << swept.moves << " moves\n"
+             << swept.bridges_within_2 << " within 2 protecting radii of a saddle, "
+             << swept.bridges_in_sphere << " across a saddle's sphere, " << swept.bridges_held
+             << " made from inside one; " << swept.holds << " holds, " << swept.saddles_released
+             << " saddles given up); " << swept.flips << " flips, " << swept.moves << " moves\n"
              << "refinement       " << swept.refine_flips << " flips, " << swept.contractions
              << " contractions, " << swept.insertions << " insertions"
              << (swept.refine_finished ? "" : " (stopped at its operation limit)")

@@ -100,17 +100,33 @@ class Sweep {
       if (!seeds[v] || c.kind != morse::CriticalKind::kSaddle) continue;
       saddles_.push_back({c.point, o_.disk_factor * skin_.local_length_scale_in(c.cell, c.point)});
     }
+    saddle_state_.assign(saddles_.size(), kOpen);
+    waiting_.assign(saddles_.size(), {});
+    for (std::uint32_t k = 0; o_.hold_at_saddles && k < saddles_.size(); ++k) {
+      const auto& [p, radius] = saddles_[k];
+      const Vec3 half{radius, radius, radius};
+      const auto lo = cell_of(p - half), hi = cell_of(p + half);
+      for (long long i = lo[0]; i <= hi[0]; ++i)
+        for (long long j = lo[1]; j <= hi[1]; ++j)
+          for (long long l = lo[2]; l <= hi[2]; ++l)
+            saddle_grid_.emplace(key({i, j, l})).first->push_back(k);
+    }
     for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
       if (!seeds[v] || msc.vertices[v].kind != morse::CriticalKind::kMin) continue;
       if (o_.skip_seed && o_.skip_seed(msc.vertices[v].point)) continue;
       if (!create(msc.vertices[v])) return fail_at(msc.vertices[v].point);
     }
-    while (!queue_.empty()) {
+    while (true) {
+      if (queue_.empty() && !release()) break;
       const auto [h, v] = queue_.top();
       queue_.pop();
       const std::uint32_t e = out_edge(v);
       if (e == kNone || h != priority_[v]) continue;
       touched_.clear();
+      if (hold(v, e)) {
+        close_slits();
+        continue;
+      }
       const bool ok = advance(v, e);
       close_slits();
       if (!ok) return fail_at(verts_[v].p);
@@ -162,7 +178,81 @@ class Sweep {
     const auto id = static_cast<std::uint32_t>(verts_.size() - 1);
     in_grid_.push_back(0);
     enter(id);
+    std::uint32_t in = kNone;
+    if (const auto* list = saddle_grid_.find(key(cell_of(p)))) {
+      for (const std::uint32_t k : *list)
+        if (norm(p - saddles_[k].first) <= saddles_[k].second) {
+          in = k;
+          break;
+        }
+    }
+    in_saddle_.push_back(in);
     return id;
+  }
+
+  // The thesis's rule at a saddle (§3.4.2, Algorithm 3.3): a departure vertex inside the
+  // protecting sphere of a saddle not yet bridged waits there (the thesis marks its triangle
+  // red) until the front reaches the sphere from another side; then the two sides are joined
+  // there (the bridge). Another side is a front vertex in the sphere more than kNotch edges
+  // from v along the front either way (or on another loop), in v's open angle, with v not
+  // far outside its own. True when v was held or bridged (the caller then goes on with the
+  // next departure).
+  bool hold(std::uint32_t v, std::uint32_t vw) {
+    const std::uint32_t s = in_saddle_[v];
+    if (!o_.hold_at_saddles || s == kNone || saddle_state_[s] != kOpen) return false;
+    const std::uint32_t uv = edges_[vw].prev;
+    const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
+    side_.clear();
+    for (std::uint32_t e = vw, k = 0; k < kNotch; ++k, e = edges_[e].next) side_.push_back(edges_[e].b);
+    for (std::uint32_t e = uv, k = 0; k < kNotch; ++k, e = edges_[e].prev) side_.push_back(edges_[e].a);
+    const double au = angle_at(v, verts_[u].p);
+    const double open = ccw(au, angle_at(v, verts_[w].p));
+    std::uint32_t best = kNone, best_place = kNone;
+    double best_d = std::numeric_limits<double>::infinity();
+    near(saddles_[s].first, saddles_[s].second, [&](std::uint32_t z) {
+      if (z == v || std::find(side_.begin(), side_.end(), z) != side_.end()) return;
+      std::uint32_t place = kNone;
+      if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
+          !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
+        return;
+      const double d = norm(verts_[z].p - verts_[v].p);
+      if (d < best_d) best_d = d, best = z, best_place = place;
+    });
+    if (best != kNone && join(v, u, w, uv, vw, best, best_place)) {
+      ++r_.bridges_held;
+      settle(s, kBridged);
+      return true;
+    }
+    waiting_[s].push_back(v);
+    ++r_.holds;
+    return true;
+  }
+
+  // The saddle's sphere is open to the front again: bridged there (or near it, by a join),
+  // or given up; its waiting vertices go back into the queue.
+  void settle(std::uint32_t s, char state) {
+    saddle_state_[s] = state;
+    for (const std::uint32_t x : waiting_[s])
+      if (!out_[x].empty()) push(x);
+    waiting_[s].clear();
+    waiting_[s].shrink_to_fit();
+  }
+
+  // With the queue empty and fronts still waiting at saddles, the other side did not come
+  // (or could not be joined): the saddle with the lowest waiting vertex is given up, and its
+  // front goes on as anywhere else. False when nothing waits.
+  bool release() {
+    std::uint32_t pick = kNone;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::uint32_t s = 0; s < waiting_.size(); ++s) {
+      if (saddle_state_[s] != kOpen) continue;
+      for (const std::uint32_t x : waiting_[s])
+        if (!out_[x].empty() && height(x) < lowest) lowest = height(x), pick = s;
+    }
+    if (pick == kNone) return false;
+    ++r_.saddles_released;
+    settle(pick, kReleased);
+    return !queue_.empty();
   }
 
   // The tangent-plane basis at v, (t1, t2, n) right-handed: angles counter-clockwise seen from
@@ -693,7 +783,22 @@ class Sweep {
     if (!merge && steps <= kNotch) return;
     ++r_.bridges;
     double nearest = std::numeric_limits<double>::infinity();
-    for (const auto& [p, radius] : saddles_) nearest = std::min(nearest, norm(verts_[v].p - p) / radius);
+    std::uint32_t at = kNone;
+    bool in_sphere = false;
+    const Point3& pv = verts_[v].p;
+    const Vec3 vz = verts_[edges_[zt].a].p - pv;
+    for (std::uint32_t k = 0; k < saddles_.size(); ++k) {
+      const auto& [c, radius] = saddles_[k];
+      const double d = norm(pv - c) / radius;
+      if (d < nearest) nearest = d, at = k;
+      // The join's new edge v z through the sphere: the two sides joined across it.
+      const double t = std::clamp(dot(c - pv, vz) / std::max(dot(vz, vz), 1e-300), 0.0, 1.0);
+      in_sphere |= norm(pv + t * vz - c) <= radius;
+    }
+    r_.bridges_in_sphere += in_sphere;
+    r_.bridge_segments.push_back({pv, verts_[edges_[zt].a].p});
+    // A bridge this near a saddle is its topological change: the front waiting there goes on.
+    if (at != kNone && nearest <= 2 && saddle_state_[at] == kOpen) settle(at, kBridged);
     if (nearest <= 1) ++r_.bridges_within_1;
     if (nearest <= 2) ++r_.bridges_within_2;
     r_.bridge_farthest = std::max(r_.bridge_farthest, nearest);
@@ -770,8 +875,16 @@ class Sweep {
   mutable base::FlatMap<std::uint64_t, std::vector<std::uint32_t>, KeyHash> grid_;
   mutable std::vector<char> in_grid_;  // per vertex: whether grid_ lists it
   std::vector<std::uint32_t> around_;  // advance()'s front vertices near v (reused)
-  // The saddles left after the contraction, with their protecting radii (note_bridge).
+  // The saddles left after the contraction, with their protecting radii (note_bridge, hold),
+  // each saddle by the grid cells its sphere's box meets, its state and its waiting vertices,
+  // and per vertex the saddle whose sphere it lies in (kNone if none).
   std::vector<std::pair<Point3, double>> saddles_;
+  static constexpr char kOpen = 0, kBridged = 1, kReleased = 2;
+  std::vector<char> saddle_state_;
+  std::vector<std::vector<std::uint32_t>> waiting_;
+  base::FlatMap<std::uint64_t, std::vector<std::uint32_t>, KeyHash> saddle_grid_;
+  std::vector<std::uint32_t> in_saddle_;
+  std::vector<std::uint32_t> side_;  // hold()'s front vertices near v's place
 };
 
 }  // namespace
@@ -811,6 +924,7 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   r.seconds_complex = since(t);
   t = clock::now();
   const auto run_front = [&] {
+    r.saddle_hold = o.hold_at_saddles;
     Sweep sweep(skin, o, r);
     r.ok = sweep.run(msc, seeds);
     sweep.fill(r.mesh);

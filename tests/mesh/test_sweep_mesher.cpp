@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,8 @@
 #include "skinmesh/mesh/mesh_certificate.hpp"
 #include "skinmesh/mesh/sample_mesher.hpp"
 #include "skinmesh/mesh/sweep_mesher.hpp"
+#include "skinmesh/morse/morse_smale.hpp"
+#include "skinmesh/morse/simplify.hpp"
 #include "skinmesh/skin/molecule_io.hpp"
 #include "skinmesh/skin/skin.hpp"
 #include "support/skin_inputs.hpp"
@@ -48,9 +51,7 @@ std::pair<std::size_t, std::size_t> condition_failures(const mesh::SurfaceMesh& 
   return {short_edges, large};
 }
 
-mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
-  mesh::SweepOptions o;
-  o.direction = d;
+mesh::SweepResult expect_certified_with(const Skin& sk, const mesh::SweepOptions& o) {
   const auto r = mesh::sweep_mesh(sk, o);
   EXPECT_TRUE(r.ok) << r.status;
   if (!r.ok) return r;
@@ -91,6 +92,12 @@ mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
     }
   }
   return r;
+}
+
+mesh::SweepResult expect_certified(const Skin& sk, Vec3 d = {0, 1, 0}) {
+  mesh::SweepOptions o;
+  o.direction = d;
+  return expect_certified_with(sk, o);
 }
 
 TEST(SweepMesher, OneSphere) {
@@ -190,8 +197,8 @@ TEST(SweepMesher, BridgesNearSaddles) {
     const Skin sk(spheres, {0.5});
     const auto r = mesh::sweep_mesh(sk);
     ASSERT_TRUE(r.ok) << r.status;
-    std::printf("[ figures  ] %s: %zu saddles left, %zu bridges, %zu within 1, %zu within 2, farthest %.2f\n", name,
-                r.after.saddle, r.bridges, r.bridges_within_1, r.bridges_within_2, r.bridge_farthest);
+    std::printf("[ figures  ] %s: %zu saddles left, %zu bridges, %zu within 1, %zu within 2, farthest %.2f; %zu across a saddle's sphere\n", name,
+                r.after.saddle, r.bridges, r.bridges_within_1, r.bridges_within_2, r.bridge_farthest, r.bridges_in_sphere);
     EXPECT_EQ(r.bridges_within_2, r.bridges);
     EXPECT_GE(r.bridges, r.after.saddle);
   }
@@ -252,6 +259,85 @@ TEST(SweepMesher, ClosesSlits) {
     const auto r = expect_certified(sk, d);
     EXPECT_GT(r.slits, 0u);  // the inputs exercise the closing
   }
+}
+
+// Where the bridges are (§3.4.2: the thesis bridges inside a saddle's protecting sphere). The
+// saddles and their spheres are recomputed here from the Morse module (the complex, the
+// contraction by the arcs' ends, the tangent-disk radius 0.208 rho at the saddle), and each
+// bridge's new edge is tested against them; the report's count must agree. On the shapes
+// every bridge crosses a sphere and every sphere is crossed. On two random sets (tests/data)
+// one bridge of 68 and one of 19 miss, and with the thesis's rule (hold_at_saddles: a front
+// vertex inside a saddle's sphere waits until the front reaches it from another side) none
+// does, and the front waits on both.
+TEST(SweepMesher, BridgesThroughSaddleSpheres) {
+  const std::vector<WeightedPoint> two{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+  const auto data = [](const char* name) {
+    return skin::read_spheres_file(
+        (std::filesystem::path(SKINMESH_SOURCE_DIR) / "tests" / "data" / name).string(), {});
+  };
+  struct Case {
+    const char* name;
+    std::vector<WeightedPoint> spheres;
+    bool all_through;  // without the rule
+  };
+  const Case cases[] = {{"two spheres", two, true},
+                        {"torus ring", test::torus_ring(), true},
+                        {"cube corners 0.75", test::cube_corners(0.75), true},
+                        {"cube corners 0.9", test::cube_corners(0.9), true},
+                        {"random_seed2_124", data("random_seed2_124.xyzr"), false},
+                        {"random_seed3_109", data("random_seed3_109.xyzr"), false}};
+  std::size_t held = 0;
+  for (const Case& k : cases) {
+    const Skin sk(k.spheres, {0.5});
+    mesh::SweepOptions o;
+    const morse::MorseSmaleComplex msc = morse::morse_smale_complex(sk, o.direction);
+    const std::vector<char> alive = morse::contract_by_arc_ends(sk, msc);
+    std::vector<std::pair<Point3, double>> balls;
+    for (std::size_t v = 0; v < msc.vertices.size(); ++v) {
+      const morse::CriticalPoint& c = msc.vertices[v];
+      if (alive[v] && c.kind == morse::CriticalKind::kSaddle)
+        balls.push_back({c.point, o.disk_factor * sk.local_length_scale_in(c.cell, c.point)});
+    }
+    for (const bool hold : {false, true}) {
+      SCOPED_TRACE(std::string(k.name) + (hold ? ", held at saddles" : ""));
+      o.hold_at_saddles = hold;
+      const auto r = expect_certified_with(sk, o);
+      if (!r.ok) continue;
+      ASSERT_EQ(balls.size(), r.after.saddle);
+      ASSERT_EQ(r.bridge_segments.size(), r.bridges);
+      std::vector<int> crossed(balls.size(), 0);
+      std::size_t through = 0;
+      for (const auto& [a, b] : r.bridge_segments) {
+        bool any = false;
+        for (std::size_t i = 0; i < balls.size(); ++i) {
+          const Vec3 ab = b - a;
+          const double t = std::clamp(dot(balls[i].first - a, ab) / dot(ab, ab), 0.0, 1.0);
+          if (norm(a + t * ab - balls[i].first) <= balls[i].second) crossed[i] = 1, any = true;
+        }
+        through += any;
+      }
+      std::printf("[ figures  ] %s%s: %zu saddles, %zu bridges, %zu across a sphere, %zu made "
+                  "from inside one, %zu holds\n", k.name, hold ? " (held)" : "", balls.size(),
+                  r.bridges, through, r.bridges_held, r.holds);
+      EXPECT_EQ(through, r.bridges_in_sphere);
+      const long spheres_crossed = std::count(crossed.begin(), crossed.end(), 1);
+      if (hold || k.all_through) {
+        EXPECT_EQ(through, r.bridges) << "a bridge away from every saddle's sphere";
+        EXPECT_EQ(spheres_crossed, static_cast<long>(balls.size())) << "a sphere no bridge crosses";
+      } else {
+        EXPECT_EQ(through + 1, r.bridges);  // what the rule mends here
+      }
+      if (hold) {
+        EXPECT_EQ(r.saddles_released, 0u);
+        EXPECT_LE(r.bridges_held, r.bridges);
+        held += r.holds;
+      } else {
+        EXPECT_EQ(r.holds + r.bridges_held + r.saddles_released, 0u);
+      }
+    }
+  }
+  EXPECT_GT(held, 0u) << "no input made the front wait at a saddle";
 }
 
 }  // namespace

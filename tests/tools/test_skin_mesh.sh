@@ -69,7 +69,9 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 # the advice and leaves an existing file as it was; with --fallback sample every component is
 # the sample mesher's, as the report says, and the whole is certified. The report's sweep
 # phases (sweep.seconds) are the four docs/tools.md names, each within the run; the bridges
-# of the two spheres lie within two protecting radii of a saddle, one at least per saddle.
+# of the two spheres lie within two protecting radii of a saddle, one at least per saddle,
+# each across a saddle's protecting sphere; with --saddle-hold (the thesis's rule) made from
+# inside one, and no saddle given up.
 sw='j["algorithm"] == "sweep" and j["certified"] and j["closed"] and j["manifold"] and j["oriented"] and not j["self_intersections"]'
 jrun sweep_one "$sw" 'j["components"] == 1 and j["euler"] == 2' 'j["sweep"]["creations"] == 1' \
   'j["sweep"]["refinement"]["conditions_hold"] and abs(j["angle_bound_deg"] - 21.5498) < 1e-3 and j["min_angle_deg"] >= j["angle_bound_deg"]' \
@@ -79,7 +81,11 @@ jrun sweep_two "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min":
   'sorted(j["sweep"]["seconds"]) == ["complex", "front", "improve", "refine"] and all(0 <= v <= j["seconds"] for v in j["sweep"]["seconds"].values())' \
   'j["sweep"]["bridges"] >= j["sweep"]["critical_points_simplified"]["saddle"] > 0' \
   'j["sweep"]["bridges_within_2_radii"] == j["sweep"]["bridges"] and j["sweep"]["bridge_farthest_radii"] <= 2' \
+  'j["sweep"]["bridges_in_sphere"] == j["sweep"]["bridges"] and j["sweep"]["saddle_hold"] is False and j["sweep"]["bridges_held"] == j["sweep"]["holds"] == j["sweep"]["saddles_released"] == 0' \
   -- "$dir/two.xyzr" --algorithm sweep
+jrun sweep_two_hold "$sw" 'j["sweep"]["saddle_hold"] is True and j["sweep"]["bridges_in_sphere"] == j["sweep"]["bridges"] > 0' \
+  '0 < j["sweep"]["bridges_held"] <= j["sweep"]["bridges"] and j["sweep"]["saddles_released"] == 0' \
+  -- "$dir/two.xyzr" --algorithm sweep --saddle-hold
 jrun sweep_two_x "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 1, "saddle": 0, "max": 1}' -- "$dir/two.xyzr" --algorithm sweep --height-axis x
 python3 -c '
 import math
@@ -129,6 +135,7 @@ else
   bad "sweep_fails: the covering set's front no longer makes more triangles than its estimate (limit '$limit'); another input is needed"
 fi
 check fallback_alone 2 "--fallback needs --algorithm sweep" -- "$dir/one.xyzr" --fallback sample
+check saddle_hold_alone 2 "--saddle-hold needs --algorithm sweep" -- "$dir/one.xyzr" --saddle-hold
 check fallback_bad 2 "--fallback needs sample" -- "$dir/one.xyzr" --algorithm sweep --fallback sweep
 check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove
 check height_alone 2 "--height-axis" -- "$dir/one.xyzr" --height-axis x

@@ -39,11 +39,14 @@
 // (morse/simplify.hpp; on a consistent complex the contraction's own), while a second thread
 // checks the complex and contracts it with its regions for the report. After the sweep and the
 // quality pass (surface_improve.hpp), the local refinement by flips, contractions and insertions
-// to Conditions [L] and [U] (§3.4.4; surface_refine.hpp), on the closed mesh. What is not built
-// yet: the protecting spheres' control of where fronts meet. The mesher returns its mesh and the
-// caller certifies it (mesh_certificate.hpp).
+// to Conditions [L] and [U] (§3.4.4; surface_refine.hpp), on the closed mesh. With
+// hold_at_saddles (off by default, an experiment: docs/thesis.md) the thesis's rule at saddles:
+// a departure vertex inside the protecting sphere of a saddle not yet bridged waits until the
+// front reaches the sphere from another side, then the two sides are joined there. The mesher
+// returns its mesh and the caller certifies it (mesh_certificate.hpp).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -63,6 +66,9 @@ struct SweepOptions {
   std::size_t max_triangles = 50'000'000;
   // When set, no bowl starts at a minimum it accepts (the fallback's components).
   std::function<bool(const Point3&)> skip_seed;
+  // The thesis's rule at saddles: the front waits in a saddle's protecting sphere until it
+  // reaches it from another side, and bridges there.
+  bool hold_at_saddles = false;
 };
 
 struct SweepResult {
@@ -85,6 +91,15 @@ struct SweepResult {
   // when none is left).
   std::size_t bridges = 0, bridges_within_1 = 0, bridges_within_2 = 0;
   double bridge_farthest = 0;
+  // The thesis's rule at saddles: departures held in a protecting sphere (counted each time),
+  // the bridges made there between two sides, and the saddles given up (the queue ran empty
+  // with a front still waiting there).
+  bool saddle_hold = false;  // the rule was on (SweepOptions::hold_at_saddles)
+  std::size_t holds = 0, bridges_held = 0, saddles_released = 0;
+  std::size_t bridges_in_sphere = 0;  // bridges whose new edge meets a saddle's sphere
+  // Each bridge's new edge, from the departure vertex v to the front vertex z it joined (the
+  // positions when joined; the quality pass moves vertices later).
+  std::vector<std::array<Point3, 2>> bridge_segments;
   std::size_t flips = 0, moves = 0;  // the quality moves after the sweep (surface_improve.hpp)
   // The local refinement after them (§3.4.4): its operations, whether its stacks ran empty,
   // whether it was undone (undo_refinement: its mesh had intersecting triangles), and the
