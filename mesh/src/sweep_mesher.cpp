@@ -562,6 +562,20 @@ class Sweep {
     if (d < o.d) o.d = d, o.z = z, o.place = place;
   }
 
+  // Whether the wing's triangle (v, u, w) would cover a front vertex or edge (covered()), as
+  // a fan's must not: such a wing is left to the creep, whose fan then joins what it covers
+  // or waits (with --saddle-hold, set 194 of seed 3 along y: a wing covered a front vertex,
+  // and a later fan collided there).
+  bool wing_covers(std::uint32_t v, std::uint32_t u, std::uint32_t w) {
+    around_.clear();
+    near(verts_[v].p, 3 * radius(v), [&](std::uint32_t z) { around_.push_back(z); });
+    bool hit = false;
+    covered(v, verts_[u].p, u, verts_[w].p, w, around_, [&](std::uint32_t z) {
+      if (z != u && z != v && z != w) hit = true;
+    });
+    return hit;
+  }
+
   bool advance(std::uint32_t v, std::uint32_t vw) {
     const std::uint32_t uv = edges_[vw].prev;
     const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
@@ -598,7 +612,7 @@ class Sweep {
       r_.status = "a join would turn its triangle over (fronts meet at a fold)";
       return false;
     }
-    if (open < kWingAngle && faces_out(v, u, w)) {
+    if (open < kWingAngle && faces_out(v, u, w) && !wing_covers(v, u, w)) {
       // The wing: one triangle closes the angle.
       triangle(v, u, w);
       shortcut(uv, vw, new_edge(u, w));

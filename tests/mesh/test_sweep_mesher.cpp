@@ -242,16 +242,19 @@ TEST(SweepMesher, JoinsKeepWithinTheOpenAngles) {
   }
 }
 
-// Three random sets made as tools/morse-table makes them (tests/data): sets 109 and 43 of seed 3
-// (23 and 79 spheres, swept along y) and set 192 of seed 2 (24 spheres, along z). In each, a
-// wing, fan or join left a place of about zero angle whose two front edges leave it nearly in
-// the same direction (a slit), which the tangent plane reads as open by a full turn. Before
-// close_slit() the sweeps of 109 and 192 finished with intersecting triangles and that of 43
-// with a collision, its slit left until the front from below reached it.
+// Three random sets made as tools/morse-table makes them (tests/data): set 43 of seed 3 (79
+// spheres, swept along y) and sets 45 and 152 of seed 2 (22 and 32 spheres, along z). In each,
+// a wing, fan or join leaves a place of about zero angle whose two front edges leave it nearly
+// in the same direction (a slit), which the tangent plane reads as open by a full turn.
+// Without close_slit() the sweep of 43 stops with a collision, its slit left until the front
+// from below reached it, and those of 45 and 152 stop where a fan would cover the front. (Set
+// 109 of seed 3 and set 192 of seed 2 were here until wings were checked as fans are: the
+// wings that covered a front made their slits, and the sweeps without the closing finished
+// with intersecting triangles.)
 TEST(SweepMesher, ClosesSlits) {
-  const std::pair<const char*, Vec3> cases[] = {{"random_seed3_109.xyzr", {0, 1, 0}},
-                                                {"random_seed3_043.xyzr", {0, 1, 0}},
-                                                {"random_seed2_192.xyzr", {0, 0, 1}}};
+  const std::pair<const char*, Vec3> cases[] = {{"random_seed3_043.xyzr", {0, 1, 0}},
+                                                {"random_seed2_045.xyzr", {0, 0, 1}},
+                                                {"random_seed2_152.xyzr", {0, 0, 1}}};
   for (const auto& [name, d] : cases) {
     SCOPED_TRACE(name);
     const auto path = std::filesystem::path(SKINMESH_SOURCE_DIR) / "tests" / "data" / name;
@@ -259,6 +262,18 @@ TEST(SweepMesher, ClosesSlits) {
     const auto r = expect_certified(sk, d);
     EXPECT_GT(r.slits, 0u);  // the inputs exercise the closing
   }
+}
+
+// Set 194 of tools/morse-table's seed 3 (46 spheres, tests/data), swept along y with the
+// front held at saddles: a wing's triangle covered a front vertex (a wing was not checked as a
+// fan is), and a later fan put a vertex inside that triangle and collided there.
+TEST(SweepMesher, WingsLeaveTheFrontUncovered) {
+  const auto path = std::filesystem::path(SKINMESH_SOURCE_DIR) / "tests" / "data" / "random_seed3_194.xyzr";
+  const Skin sk(skin::read_spheres_file(path.string(), {}), {0.5});
+  mesh::SweepOptions o;
+  o.hold_at_saddles = true;
+  const auto r = expect_certified_with(sk, o);
+  EXPECT_GT(r.wings, 0u);
 }
 
 // Where the bridges are (§3.4.2: the thesis bridges inside a saddle's protecting sphere). The

@@ -60,8 +60,8 @@ ls "$dir" | grep -qi 'tmp' && bad "a temporary file was left behind" || ok
 # sets, where a fan would cover another front (fronts passing each other unseen, which
 # stopped the sweep with a collision before the fans were checked for it), is certified; so is
 # the 98th, whose traced Morse-Smale complex crosses itself (its bowls then start where the
-# arcs' ends leave minima). The 192nd set of seed 2 swept along z leaves a slit, which is
-# closed (its sweep finished with two triangles intersecting before). No random set is known
+# arcs' ends leave minima). The 45th set of seed 2 swept along z leaves a slit, which is
+# closed (its sweep stops where a fan would cover the front without the closing). No random set is known
 # where the sweep stops any more (the 87th of seed 2 along z, the last used here, collided
 # until slits were closed), so its failure is shown with the triangle limit: the covering
 # set's front makes more triangles than --max-triangles, set just above the estimate (the
@@ -108,7 +108,7 @@ def sets(seed, wanted):
         if k in wanted:
             open("%s/%s.xyzr" % (sys.argv[1], wanted[k]), "w").writelines(rows)
 sets(1, {2: "covering", 98: "crossing"})
-sets(2, {192: "slit"})
+sets(2, {45: "slit"})
 PY
 jrun sweep_covering "$sw" 'j["sweep"]["covers"] > 0 and j["sweep"]["complex_consistent"]' -- "$dir/covering.xyzr" --algorithm sweep
 jrun sweep_crossing "$sw" 'not j["sweep"]["complex_consistent"] and "not consistent" in j["sweep"]["complex_problem"]' \
