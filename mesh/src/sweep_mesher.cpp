@@ -207,18 +207,12 @@ class Sweep {
     for (std::uint32_t e = uv, k = 0; k < kNotch; ++k, e = edges_[e].prev) side_.push_back(edges_[e].a);
     const double au = angle_at(v, verts_[u].p);
     const double open = ccw(au, angle_at(v, verts_[w].p));
-    std::uint32_t best = kNone, best_place = kNone;
-    double best_d = std::numeric_limits<double>::infinity();
+    // The nearest such vertex, chosen as a collision's join partner is (offer()).
+    Obstacle other;
     near(saddles_[s].first, saddles_[s].second, [&](std::uint32_t z) {
-      if (z == v || std::find(side_.begin(), side_.end(), z) != side_.end()) return;
-      std::uint32_t place = kNone;
-      if (!(ccw(au, angle_at(v, verts_[z].p)) < open) ||
-          !(outside_open_angle(z, verts_[v].p, place) < kJoinSlack))
-        return;
-      const double d = norm(verts_[z].p - verts_[v].p);
-      if (d < best_d) best_d = d, best = z, best_place = place;
+      if (std::find(side_.begin(), side_.end(), z) == side_.end()) offer(other, z, v, u, w, au, open);
     });
-    if (best != kNone && join(v, u, w, uv, vw, best, best_place)) {
+    if (other.z != kNone && join(v, u, w, uv, vw, other.z, other.place)) {
       ++r_.bridges_held;
       settle(s, kBridged);
       return true;
@@ -562,13 +556,18 @@ class Sweep {
     if (d < o.d) o.d = d, o.z = z, o.place = place;
   }
 
+  // around_: the front vertices within 3 r of v, for covered().
+  void gather_around(std::uint32_t v) {
+    around_.clear();
+    near(verts_[v].p, 3 * radius(v), [&](std::uint32_t z) { around_.push_back(z); });
+  }
+
   // Whether the wing's triangle (v, u, w) would cover a front vertex or edge (covered()), as
   // a fan's must not: such a wing is left to the creep, whose fan then joins what it covers
   // or waits (with --saddle-hold, set 194 of seed 3 along y: a wing covered a front vertex,
   // and a later fan collided there).
   bool wing_covers(std::uint32_t v, std::uint32_t u, std::uint32_t w) {
-    around_.clear();
-    near(verts_[v].p, 3 * radius(v), [&](std::uint32_t z) { around_.push_back(z); });
+    gather_around(v);
     bool hit = false;
     covered(v, verts_[u].p, u, verts_[w].p, w, around_, [&](std::uint32_t z) {
       if (z != u && z != v && z != w) hit = true;
@@ -653,8 +652,7 @@ class Sweep {
       ps.push_back(verts_[w].p);
       is.push_back(w);
       Obstacle hit;
-      around_.clear();
-      near(verts_[v].p, 3 * r, [&](std::uint32_t z) { around_.push_back(z); });
+      gather_around(v);
       for (std::size_t k = 0; k + 1 < ps.size(); ++k)
         covered(v, ps[k], is[k], ps[k + 1], is[k + 1], around_,
                 [&](std::uint32_t z) { offer(hit, z, v, u, w, au, open); });
