@@ -61,6 +61,10 @@ constexpr const char* kOptions =
 --saddle-hold    with the sweep, the thesis's rule at saddles (an experiment): a front vertex
                  inside a saddle's protecting sphere waits there until the front reaches the
                  sphere from another side, then the two sides are bridged (docs/thesis.md)
+--refine-in-sweep  with the sweep, the thesis's local refinement during the sweep (an
+                 experiment): after each step, flips, contractions and insertions on its new
+                 triangles, front edges kept and split for insertions beyond the front; the
+                 refinement of the closed mesh runs after it as without
 --fallback sample  with the sweep: a component the sweep cannot finish, or whose triangles
                  intersect, is meshed by the sample mesher instead (all of them when the
                  whole lacks the skin's topology; the report says which and why; the mesh is
@@ -189,6 +193,18 @@ std::string sweep_json(const skinmesh::mesh::SweepResult& s) {
         }
         return list + "]";
       }())
+      .add("refinement_in_sweep", [&] {
+        cli::JsonObject f;
+        f.boolean("on", s.refine_in_sweep)
+            .number("flips", s.sweep_refine_flips)
+            .number("contractions", s.sweep_contractions)
+            .number("insertions", s.sweep_insertions)
+            .number("front_splits", s.front_splits)
+            .number("waits", s.sweep_waits)
+            .number("stalls", s.sweep_refine_stalls)
+            .boolean("finished", s.sweep_refine_finished);
+        return f.text();
+      }())
       .add("refinement", [&] {
         cli::JsonObject f;
         f.number("flips", s.refine_flips)
@@ -229,6 +245,7 @@ int main(int argc, char** argv) {
   cli::SurfaceOptions so;
   std::string output, output_format;
   bool sweep = false, height_given = false, fallback = false, saddle_hold = false;
+  bool refine_in_sweep = false;
   Vec3 height{0, 1, 0};
   mesh::SampleOptions& opt = so.sample;
   mesh::WriteOptions write_options;
@@ -251,6 +268,8 @@ int main(int argc, char** argv) {
           fallback = true;
         } else if (a == "--saddle-hold") {
           saddle_hold = true;
+        } else if (a == "--refine-in-sweep") {
+          refine_in_sweep = true;
         } else if (a == "--height-axis") {
           const std::string v = value();
           if (v == "x") {
@@ -287,6 +306,7 @@ int main(int argc, char** argv) {
   if (height_given && !sweep) cli::usage_error(kTool, "--height-axis needs --algorithm sweep.");
   if (fallback && !sweep) cli::usage_error(kTool, "--fallback needs --algorithm sweep.");
   if (saddle_hold && !sweep) cli::usage_error(kTool, "--saddle-hold needs --algorithm sweep.");
+  if (refine_in_sweep && !sweep) cli::usage_error(kTool, "--refine-in-sweep needs --algorithm sweep.");
   if (sweep && opt.cavities != mesh::Cavities::kKeep)
     cli::usage_error(kTool, "--algorithm sweep meshes every skin component: --cavities remove and "
                             "only need --algorithm sample.");
@@ -339,6 +359,7 @@ int main(int argc, char** argv) {
       mesh::SweepOptions sweep_options;
       sweep_options.direction = height;
       sweep_options.hold_at_saddles = saddle_hold;
+      sweep_options.refine_in_sweep = refine_in_sweep;
       sweep_options.max_triangles = so.max_triangles > 0
                                         ? static_cast<std::size_t>(so.max_triangles)
                                         : ~std::size_t{0};
@@ -553,6 +574,15 @@ int main(int argc, char** argv) {
              << " contractions, " << swept.insertions << " insertions"
              << (swept.refine_finished ? "" : " (stopped at its operation limit)")
              << (swept.refine_undone ? " (undone: its triangles intersected)" : "") << "\n";
+      if (swept.refine_in_sweep)
+        report << "in the sweep      " << swept.sweep_refine_flips << " flips, " << swept.sweep_contractions
+               << " contractions, " << swept.sweep_insertions << " insertions (" << swept.front_splits
+               << " splitting a front edge, " << swept.sweep_waits << " waits for the front)"
+               << (swept.sweep_refine_finished ? ""
+                                                  : " (" + std::to_string(swept.sweep_refine_stalls) +
+                                                        (swept.sweep_refine_stalls == 1 ? " step" : " steps") +
+                                                        " stopped at the operation limit)")
+               << "\n";
       if (!swept.complex_consistent)
         report << "                 the complex is not consistent (" << swept.complex_status
                << "): the bowls start at the minima its arcs leave\n";

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <optional>
 #include <queue>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -35,6 +36,7 @@ constexpr double kClearance = 0.5;             // times r: a new vertex keeps th
 constexpr double kJoinSlack = 30 * kPi / 180;  // a collision's join: v this far outside z's angle
 constexpr int kPostpone = 3;  // a departure is put off at most this often
 constexpr std::uint32_t kNone = ~std::uint32_t{0};
+constexpr double kSplitFront = 2.0;  // times r: a front edge this long may be split (may_split)
 constexpr int kQualityRounds = 2;  // of the quality pass after the sweep (surface_improve.hpp)
 
 Vec3 unit(Vec3 v) {
@@ -77,11 +79,14 @@ struct Edge {
   std::uint32_t a = kNone, b = kNone;  // directed as its triangle has it
   std::uint32_t prev = kNone, next = kNone;
   std::uint32_t tri = kNone;  // that triangle
+  std::uint32_t waits = kNone;  // refine_in_sweep: its list in Sweep::wait_lists_, if any
 };
 
-class Sweep {
+class Sweep final : public detail::FrontHooks {
  public:
-  Sweep(const skin::Skin& skin, const SweepOptions& o, SweepResult& r) : skin_(skin), o_(o), r_(r) {}
+  Sweep(const skin::Skin& skin, const SweepOptions& o, SweepResult& r) : skin_(skin), o_(o), r_(r) {
+    if (o_.refine_in_sweep) refiner_.emplace(skin_, r_.mesh, this);
+  }
 
   // `seeds`: per vertex of the complex, whether a minimum there starts a bowl.
   bool run(const morse::MorseSmaleComplex& msc, const std::vector<char>& seeds) {
@@ -123,13 +128,17 @@ class Sweep {
       const std::uint32_t e = out_edge(v);
       if (e == kNone || h != priority_[v]) continue;
       touched_.clear();
+      step_start_ = static_cast<std::uint32_t>(r_.mesh.triangles.size());
+      replaced_.clear();
       if (hold(v, e)) {
         close_slits();
+        refine_step();
         continue;
       }
       const bool ok = advance(v, e);
       close_slits();
       if (!ok) return fail_at(verts_[v].p);
+      refine_step();
       if (r_.mesh.triangles.size() > o_.max_triangles) {
         r_.status = "the sweep made more than " + std::to_string(o_.max_triangles) + " triangles";
         return false;
@@ -149,7 +158,20 @@ class Sweep {
     return false;
   }
 
-  void fill(SurfaceMesh& m) const {
+  // The mesh's positions, normals and rho (with refine_in_sweep, there already: the dead
+  // triangles and the vertices without one go).
+  void fill(SurfaceMesh& m) {
+    if (refiner_) {
+      refiner_->compact();
+      const detail::RefineCounts& c = refiner_->counts();
+      r_.sweep_refine_flips = c.flips;
+      r_.sweep_contractions = c.contractions;
+      r_.sweep_insertions = c.insertions;
+      r_.front_splits = c.front_splits;
+      r_.sweep_waits = c.waits;
+      r_.sweep_refine_finished = r_.sweep_refine_stalls == 0;
+      return;
+    }
     for (const Vertex& v : verts_) {
       m.positions.push_back(v.p);
       m.normals.push_back(v.n);
@@ -161,7 +183,20 @@ class Sweep {
   double height(std::uint32_t v) const { return dot(o_.direction, verts_[v].p - Point3{}); }
   double radius(std::uint32_t v) const { return o_.disk_factor * verts_[v].rho; }
 
+  // A vertex of the sweep's (with refine_in_sweep, into the mesh too, for the refinement).
   std::uint32_t add_vertex(const Point3& p, skin::MixedCell cell) {
+    const std::uint32_t id = record(p, cell);
+    if (refiner_) {
+      r_.mesh.positions.push_back(p);
+      r_.mesh.normals.push_back(verts_[id].n);
+      r_.mesh.rho.push_back(verts_[id].rho);
+      refiner_->vertex_added();
+    }
+    enter(id);
+    return id;
+  }
+  // The sweep's record of a vertex: its skin data, tangent basis and front state.
+  std::uint32_t record(const Point3& p, skin::MixedCell cell) {
     Vertex v;
     v.p = p;
     v.cell = cell;
@@ -177,7 +212,6 @@ class Sweep {
     meshed_.push_back(0);
     const auto id = static_cast<std::uint32_t>(verts_.size() - 1);
     in_grid_.push_back(0);
-    enter(id);
     std::uint32_t in = kNone;
     if (const auto* list = saddle_grid_.find(key(cell_of(p)))) {
       for (const std::uint32_t k : *list)
@@ -283,6 +317,13 @@ class Sweep {
   void kill(std::uint32_t e) {
     auto& o = out_[edges_[e].a];
     o.erase(std::remove(o.begin(), o.end(), e), o.end());
+    // The insertions that waited for this edge to leave the front may go on.
+    if (const std::uint32_t w = edges_[e].waits; w != kNone) {
+      pending_.insert(pending_.end(), wait_lists_[w].begin(), wait_lists_[w].end());
+      wait_lists_[w].clear();
+      free_lists_.push_back(w);
+      edges_[e].waits = kNone;
+    }
   }
   void link(std::uint32_t x, std::uint32_t y) {
     edges_[x].next = y;
@@ -310,8 +351,75 @@ class Sweep {
   }
 
   void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-    r_.mesh.triangles.push_back({a, b, c});
+    if (refiner_) {
+      refiner_->add_triangle({a, b, c});
+    } else {
+      r_.mesh.triangles.push_back({a, b, c});
+    }
     count_angles(r_.mesh.triangles.back(), 1);
+  }
+
+  // ---- the local refinement during the sweep (refine_in_sweep; §3.4.4) ---------------------
+  // After each step, its new triangles (those it changed, and those whose insertion waited for
+  // a front edge the step took off the front) go onto the refinement's stacks, which are popped
+  // until empty (surface_refine.hpp, with this front as its FrontHooks): the front edges are
+  // not flipped, no front vertex is removed, and an insertion beyond the front splits the front
+  // edge instead (may_split), whose new vertex joins the queue, or waits for the front to pass.
+  void refine_step() {
+    if (!refiner_) return;
+    std::size_t pushed = 0;
+    for (auto t = step_start_; t < r_.mesh.triangles.size(); ++t) refiner_->push_triangle(t), ++pushed;
+    for (const std::uint32_t t : replaced_) refiner_->push_triangle(t), ++pushed;
+    for (const std::uint32_t t : pending_)
+      if (refiner_->alive(t)) refiner_->push_triangle(t), ++pushed;
+    pending_.clear();
+    // At most 20 operations per triangle pushed (and 320), as after the sweep. Cheng et al.'s
+    // termination is for a closed mesh; here an insertion, the flips after it and a
+    // contraction of the new vertex's edge can come back where they started (set 15 of seed
+    // 1, with no front edge split: the stacks grew until memory ran short). A step that
+    // reaches the limit leaves its stacks to the refinement after the sweep.
+    if (!refiner_->run(20 * (pushed + 16))) {
+      refiner_->clear();
+      ++r_.sweep_refine_stalls;
+    }
+  }
+  bool on_front(std::uint32_t v) const override { return !out_[v].empty(); }
+  // A front edge is split only when both halves keep a disk radius (the fans' edge length):
+  // shorter front edges crowd the front, and the fans beside them collide (splitting every
+  // front edge an insertion asked for stopped a third of the random sets so).
+  bool may_split(std::uint32_t a, std::uint32_t b) const override {
+    return norm(verts_[b].p - verts_[a].p) >= kSplitFront * std::max(radius(a), radius(b));
+  }
+  void wait_for(std::uint32_t a, std::uint32_t b, std::uint32_t t) override {
+    const std::uint32_t e = find_edge(a, b);
+    if (e == kNone) return;
+    if (edges_[e].waits == kNone) {
+      if (free_lists_.empty()) {
+        edges_[e].waits = static_cast<std::uint32_t>(wait_lists_.size());
+        wait_lists_.emplace_back();
+      } else {
+        edges_[e].waits = free_lists_.back();
+        free_lists_.pop_back();
+      }
+    }
+    wait_lists_[edges_[e].waits].push_back(t);
+  }
+  void vertex_added(std::uint32_t v, const skin::Crossing& c) override {
+    // (The refinement's vertex v is the mesh's last, and so the sweep's.)
+    if (record(c.point, c.cell) != v) throw std::logic_error("sweep: the refinement's vertex out of step");
+  }
+  void front_split(std::uint32_t a, std::uint32_t b, std::uint32_t m) override {
+    const std::uint32_t e = find_edge(a, b);
+    if (e == kNone) return;
+    const std::uint32_t am = new_edge(a, m), mb = new_edge(m, b);
+    link(edges_[e].prev, am);
+    link(am, mb);
+    link(mb, edges_[e].next);
+    kill(e);
+    push(m);
+  }
+  void triangle_changed(const std::array<std::uint32_t, 3>& t, double sign) override {
+    count_angles(t, sign);
   }
   // A triangle's angles added to (sign 1) or taken from (-1) its corners' sums, and its
   // corners noted for close_slits().
@@ -714,9 +822,10 @@ class Sweep {
     const std::uint32_t u = edges_[uv].a, w = edges_[vw].b;
     const bool u_nearer = norm(verts_[u].p - verts_[v].p) <= norm(verts_[w].p - verts_[v].p);
     // The triangle split, (v, w, s) or (u, v, s), and its third corner s.
-    const std::uint32_t t = u_nearer ? edges_[vw].tri : edges_[uv].tri;
-    const auto old = r_.mesh.triangles[t];
     const std::uint32_t a = u_nearer ? v : u, b = u_nearer ? w : v;  // the split edge a -> b
+    const std::uint32_t t = refiner_ ? refiner_->side(a, b) : u_nearer ? edges_[vw].tri : edges_[uv].tri;
+    if (t == kNone) return false;
+    const auto old = r_.mesh.triangles[t];
     std::uint32_t s = kNone;
     for (std::size_t k = 0; k < 3; ++k)
       if (old[k] == a && old[(k + 1) % 3] == b) s = old[(k + 2) % 3];
@@ -724,7 +833,12 @@ class Sweep {
     if (s == kNone || s == m) return false;
     if (!faces_out(a, m, s) || !faces_out(m, b, s)) return false;
     count_angles(old, -1);
-    r_.mesh.triangles[t] = {a, m, s};
+    if (refiner_) {
+      refiner_->replace_triangle(t, {a, m, s});
+      replaced_.push_back(t);
+    } else {
+      r_.mesh.triangles[t] = {a, m, s};
+    }
     count_angles(r_.mesh.triangles[t], 1);
     triangle(m, b, s);
     // The edge b -> s, if on the front, is now in the new triangle.
@@ -897,6 +1011,15 @@ class Sweep {
   base::FlatMap<std::uint64_t, std::vector<std::uint32_t>, KeyHash> saddle_grid_;
   std::vector<std::uint32_t> in_saddle_;
   std::vector<std::uint32_t> side_;  // hold()'s front vertices near v's place
+  // refine_in_sweep: the refinement of the partial mesh (r_.mesh, kept with the vertices as
+  // they are made), the first triangle slot of the step and the slots the step changed.
+  std::optional<detail::LocalRefiner> refiner_;
+  std::uint32_t step_start_ = 0;
+  std::vector<std::uint32_t> replaced_;
+  // The triangles whose insertion waits for a front edge (by Edge::waits; lists reused once
+  // free), and those whose edge has left the front, for the next refine_step.
+  std::vector<std::vector<std::uint32_t>> wait_lists_;
+  std::vector<std::uint32_t> free_lists_, pending_;
 };
 
 }  // namespace
@@ -937,6 +1060,7 @@ SweepResult sweep_mesh(const skin::Skin& skin, const SweepOptions& options) {
   t = clock::now();
   const auto run_front = [&] {
     r.saddle_hold = o.hold_at_saddles;
+    r.refine_in_sweep = o.refine_in_sweep;
     Sweep sweep(skin, o, r);
     r.ok = sweep.run(msc, seeds);
     sweep.fill(r.mesh);

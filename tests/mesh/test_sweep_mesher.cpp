@@ -276,6 +276,52 @@ TEST(SweepMesher, WingsLeaveTheFrontUncovered) {
   EXPECT_GT(r.wings, 0u);
 }
 
+// The thesis's refinement during the sweep (§3.4.4, refine_in_sweep): on the shapes and two
+// random sets (tests/data) the mesh is certified as without it (expect_certified_with: the
+// Conditions recomputed, the bound, the vertices on the skin), the refinement works during
+// the sweep (its stacks always ran empty; some insertions split a front edge, others waited
+// for the front to pass), and it leaves
+// the refinement after the sweep fewer insertions than that refinement makes without it.
+TEST(SweepMesher, RefinesDuringTheSweep) {
+  const std::vector<WeightedPoint> two{WeightedPoint::from_radius({0, 0, 0}, 1),
+                                       WeightedPoint::from_radius({1.5, 0, 0}, 1)};
+  const auto data = [](const char* name) {
+    const auto path = std::filesystem::path(SKINMESH_SOURCE_DIR) / "tests" / "data" / name;
+    return skin::read_spheres_file(path.string(), {});
+  };
+  const std::pair<const char*, std::vector<WeightedPoint>> cases[] = {
+      {"two spheres", two},
+      {"torus ring", test::torus_ring()},
+      {"cube corners 0.75", test::cube_corners(0.75)},
+      {"random_seed2_124", data("random_seed2_124.xyzr")},
+      {"random_seed3_109", data("random_seed3_109.xyzr")}};
+  std::size_t splits = 0, waits = 0;
+  for (const auto& [name, spheres] : cases) {
+    SCOPED_TRACE(name);
+    const Skin sk(spheres, {0.5});
+    mesh::SweepOptions o;
+    o.refine_in_sweep = true;
+    const auto r = expect_certified_with(sk, o);
+    const auto plain = mesh::sweep_mesh(sk);
+    ASSERT_TRUE(r.ok && plain.ok);
+    EXPECT_TRUE(r.refine_in_sweep);
+    EXPECT_FALSE(plain.refine_in_sweep);
+    EXPECT_EQ(plain.sweep_insertions + plain.front_splits + plain.sweep_refine_flips, 0u);
+    EXPECT_TRUE(r.sweep_refine_finished);
+    EXPECT_GT(r.sweep_insertions, 0u);
+    EXPECT_LE(r.front_splits, r.sweep_insertions);
+    splits += r.front_splits;
+    waits += r.sweep_waits;
+    EXPECT_LT(r.insertions, plain.insertions);
+    std::printf("[ figures  ] %s: in the sweep %zu flips, %zu contractions, %zu insertions (%zu "
+                "front splits); after it %zu insertions (without: %zu); conditions %d (without: %d)\n",
+                name, r.sweep_refine_flips, r.sweep_contractions, r.sweep_insertions, r.front_splits,
+                r.insertions, plain.insertions, r.conditions_hold(), plain.conditions_hold());
+  }
+  EXPECT_GT(splits, 0u);  // front edges were split, and insertions waited for the front
+  EXPECT_GT(waits, 0u);
+}
+
 // Where the bridges are (§3.4.2: the thesis bridges inside a saddle's protecting sphere). The
 // saddles and their spheres are recomputed here from the Morse module (the complex, the
 // contraction by the arcs' ends, the tangent-disk radius 0.208 rho at the saddle), and each
@@ -395,6 +441,167 @@ TEST(SurfaceRefine, EnforcesConditionsLAndU) {
               "contractions, %zu insertions: %zu triangles, least angle %.2f\n",
               before.second, before.first, counts.flips, counts.contractions, counts.insertions,
               m.triangle_count(), cert.min_angle_deg);
+}
+
+// The refinement of a partial mesh, as the sweep runs it during the sweep (§3.4.4): a cap of
+// the unit sphere's skin built here, a pole, a ring of 6 vertices at polar angle 0.25 and one
+// of 6 at 0.42 turned by 30 degrees, whose boundary (the outer ring, and a dent in it) is the
+// front. The outer
+// triangles are obtuse at their inner corner, so [U] refuses them and their circumcentres lie
+// beyond the front. The hooks allow every other split asked for (the insertion then waits).
+// The test keeps the front itself from the hooks' reports and checks, against the triangles:
+// the boundary of the refined mesh is exactly that front (no front edge flipped, each
+// insertion beyond it reported as a split), every front vertex is kept, each old front edge is
+// now a chain of front edges through new vertices between its ends, the patch is still a disk
+// (V - E + F = 1, every side in at most one triangle each way), and the new vertices lie on
+// the skin.
+TEST(SurfaceRefine, KeepsTheFrontOfAPartialMesh) {
+  const std::vector<WeightedPoint> one{WeightedPoint::from_radius({0, 0, 0}, 1)};
+  const Skin sk(one, {0.5});
+  mesh::SurfaceMesh m;
+  const auto at = [&](double polar, double azimuth) {
+    const Vec3 d{std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar)};
+    const auto c = sk.project(Point3{0, 0, 0} + 0.9 * d, d);
+    EXPECT_TRUE(c.has_value());
+    m.positions.push_back(c->point);
+    m.normals.push_back(sk.normal(c->point));
+    m.rho.push_back(sk.local_length_scale(c->point));
+    return static_cast<std::uint32_t>(m.positions.size() - 1);
+  };
+  const auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    // Counter-clockwise seen from outside.
+    const Vec3 n = cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);
+    if (dot(n, m.positions[a] - Point3{0, 0, 0}) > 0) {
+      m.triangles.push_back({a, b, c});
+    } else {
+      m.triangles.push_back({a, c, b});
+    }
+  };
+  const std::uint32_t pole = at(0, 0);
+  std::uint32_t inner[6], outer[6];
+  for (int k = 0; k < 6; ++k) inner[k] = at(0.25, k * M_PI / 3);
+  for (int k = 0; k < 6; ++k) outer[k] = at(0.42, (k + 0.5) * M_PI / 3);
+  // A front vertex in a dent of the front, 0.05 from inner[1]: their edge, inside the patch, is
+  // short ([L] refuses it), and its contraction must keep the front vertex.
+  const std::uint32_t dent = at(0.30, M_PI / 3);
+  for (int k = 0; k < 6; ++k) {
+    const int l = (k + 1) % 6;
+    tri(pole, inner[k], inner[l]);
+    tri(inner[k], outer[k], inner[l]);
+    if (k == 0) {
+      tri(inner[l], outer[k], dent);
+      tri(inner[l], dent, outer[l]);
+    } else {
+      tri(inner[l], outer[k], outer[l]);
+    }
+  }
+  using Side = std::pair<std::uint32_t, std::uint32_t>;
+  const auto boundary = [](const mesh::SurfaceMesh& mm, const std::vector<char>* live) {
+    std::map<Side, int> sides;
+    for (std::uint32_t t = 0; t < mm.triangles.size(); ++t) {
+      if (live && !(*live)[t]) continue;
+      for (int k = 0; k < 3; ++k)
+        ++sides[{mm.triangles[t][static_cast<std::size_t>(k)], mm.triangles[t][static_cast<std::size_t>((k + 1) % 3)]}];
+    }
+    std::map<Side, int> out;
+    for (const auto& [s, n] : sides) {
+      EXPECT_EQ(n, 1) << "side " << s.first << "-" << s.second << " in " << n << " triangles";
+      if (!sides.count({s.second, s.first})) out[s] = 1;
+    }
+    return std::pair{out, sides.size()};
+  };
+  const auto [front0, sides0] = boundary(m, nullptr);
+  ASSERT_EQ(front0.size(), 7u);
+  struct Hooks final : mesh::detail::FrontHooks {
+    std::map<Side, int> front;
+    std::vector<char> front_vertex;
+    std::size_t added = 0, splits = 0;
+    std::size_t waits = 0;
+    bool on_front(std::uint32_t v) const override { return v < front_vertex.size() && front_vertex[v]; }
+    // Every other request to split is refused (the insertion then waits).
+    mutable std::size_t asked = 0;
+    bool may_split(std::uint32_t a, std::uint32_t b) const override {
+      EXPECT_TRUE(front.count({a, b})) << a << "-" << b << " is no front edge";
+      return ++asked % 2 == 1;
+    }
+    void wait_for(std::uint32_t a, std::uint32_t b, std::uint32_t) override {
+      EXPECT_TRUE(front.count({a, b})) << a << "-" << b << " is no front edge";
+      ++waits;
+    }
+    void vertex_added(std::uint32_t, const skin::Crossing&) override { ++added; }
+    void front_split(std::uint32_t a, std::uint32_t b, std::uint32_t x) override {
+      EXPECT_EQ(front.erase({a, b}), 1u) << "split of " << a << "-" << b << ", no front edge";
+      front[{a, x}] = 1;
+      front[{x, b}] = 1;
+      if (front_vertex.size() <= x) front_vertex.resize(x + 1, 0);
+      front_vertex[x] = 1;
+      ++splits;
+    }
+    void triangle_changed(const std::array<std::uint32_t, 3>&, double) override {}
+  } hooks;
+  hooks.front = front0;
+  hooks.front_vertex.assign(m.vertex_count(), 0);
+  for (const auto& [s, n] : front0) hooks.front_vertex[s.first] = 1;
+  const std::size_t old_vertices = m.vertex_count(), triangles0 = m.triangles.size();
+  std::size_t unused0 = old_vertices;  // the whole's vertices in no triangle of the half
+  {
+    std::vector<char> in(old_vertices, 0);
+    for (const auto& t : m.triangles)
+      for (const std::uint32_t v : t)
+        if (!in[v]) in[v] = 1, --unused0;
+  }
+  mesh::detail::LocalRefiner refiner(sk, m, &hooks);
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t) refiner.push_triangle(t);
+  EXPECT_TRUE(refiner.run(100 * m.triangles.size()));
+  const auto& c = refiner.counts();
+  EXPECT_GT(c.insertions, 0u);
+  EXPECT_GT(c.front_splits, 0u);
+  EXPECT_EQ(hooks.splits, c.front_splits);
+  EXPECT_EQ(hooks.waits, c.waits);
+  EXPECT_GT(c.waits, 0u) << hooks.asked << " asked";
+  EXPECT_GT(c.front_splits, 0u) << hooks.asked << " asked";
+  EXPECT_GT(c.contractions, 0u);
+  EXPECT_EQ(hooks.added, m.vertex_count() - old_vertices);
+  std::vector<char> live(m.triangles.size());
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t) live[t] = refiner.alive(t);
+  const auto [front1, sides1] = boundary(m, &live);
+  EXPECT_EQ(front1, hooks.front);
+  // Each old front edge a -> b: from a along the front, through new vertices only, to b.
+  std::map<std::uint32_t, std::uint32_t> next;
+  for (const auto& [s, n] : front1) next[s.first] = s.second;
+  for (const auto& [s, n] : front0) {
+    std::uint32_t x = s.first;
+    for (int k = 0; k < 64 && x != s.second; ++k) {
+      ASSERT_TRUE(next.count(x)) << "front vertex " << x << " left the front";
+      x = next[x];
+      if (x != s.second) {
+        EXPECT_GE(x, old_vertices);
+      }
+    }
+    EXPECT_EQ(x, s.second);
+  }
+  // Still a disk: V - E + F = 1 (E from the sides: interior ones twice, the front's once).
+  std::size_t faces = 0, used = 0;
+  std::vector<char> has(m.vertex_count(), 0);
+  for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+    if (live[t]) {
+      ++faces;
+      for (const std::uint32_t v : m.triangles[t]) has[v] = 1;
+    }
+  for (const char h : has) used += h ? 1 : 0;
+  const std::size_t edges = (sides1 + front1.size()) / 2;
+  EXPECT_EQ(static_cast<long>(used) - static_cast<long>(edges) + static_cast<long>(faces), 1);
+  EXPECT_EQ(static_cast<long>(old_vertices - unused0) - static_cast<long>((sides0 + front0.size()) / 2) +
+                static_cast<long>(triangles0),
+            1);
+  for (std::size_t v = old_vertices; v < m.vertex_count(); ++v) {
+    const double rho = sk.local_length_scale(m.positions[v]);
+    EXPECT_LE(std::abs(test::skin_oracle_value(sk.spheres(), sk.shrink(), m.positions[v])), 1e-9 * rho * rho);
+  }
+  std::printf("[ figures  ] %zu front edges, %zu triangles; %zu flips, %zu contractions, %zu "
+              "insertions (%zu front splits): %zu triangles, %zu front edges\n",
+              front0.size(), triangles0,
+              c.flips, c.contractions, c.insertions, c.front_splits, faces, front1.size());
 }
 
 // The quality pass alone (surface_improve.hpp), on the sample mesher's mesh of two spheres

@@ -86,6 +86,15 @@ jrun sweep_two "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min":
 jrun sweep_two_hold "$sw" 'j["sweep"]["saddle_hold"] is True and j["sweep"]["bridges_in_sphere"] == j["sweep"]["bridges"] > 0' \
   '0 < j["sweep"]["bridges_held"] <= j["sweep"]["bridges"] and j["sweep"]["saddles_released"] == 0' \
   -- "$dir/two.xyzr" --algorithm sweep --saddle-hold
+# With --refine-in-sweep (the thesis's refinement during the sweep, §3.4.4) the report counts
+# its operations, some of them splits of a front edge, and the mesh is certified as ever; by
+# default the refinement runs on the closed mesh alone and the report says so.
+jrun sweep_two_refine "$sw" 'j["sweep"]["refinement_in_sweep"]["on"] is True and j["sweep"]["refinement_in_sweep"]["finished"]' \
+  'j["sweep"]["refinement_in_sweep"]["insertions"] >= j["sweep"]["refinement_in_sweep"]["front_splits"] > 0' \
+  'j["sweep"]["refinement"]["conditions_hold"] and j["min_angle_deg"] >= j["angle_bound_deg"]' \
+  -- "$dir/two.xyzr" --algorithm sweep --refine-in-sweep
+jrun sweep_two_no_refine "$sw" 'j["sweep"]["refinement_in_sweep"] == {"on": False, "flips": 0, "contractions": 0, "insertions": 0, "front_splits": 0, "waits": 0, "stalls": 0, "finished": False}' \
+  -- "$dir/two.xyzr" --algorithm sweep
 jrun sweep_two_x "$sw" 'j["euler"] == 2' 'j["sweep"]["critical_points"] == {"min": 1, "saddle": 0, "max": 1}' -- "$dir/two.xyzr" --algorithm sweep --height-axis x
 python3 -c '
 import math
@@ -136,6 +145,7 @@ else
 fi
 check fallback_alone 2 "--fallback needs --algorithm sweep" -- "$dir/one.xyzr" --fallback sample
 check saddle_hold_alone 2 "--saddle-hold needs --algorithm sweep" -- "$dir/one.xyzr" --saddle-hold
+check refine_in_sweep_alone 2 "--refine-in-sweep needs --algorithm sweep" -- "$dir/one.xyzr" --refine-in-sweep
 check fallback_bad 2 "--fallback needs sample" -- "$dir/one.xyzr" --algorithm sweep --fallback sweep
 check sweep_cavities 2 "--cavities" -- "$dir/cube.xyzr" --algorithm sweep --cavities remove
 check height_alone 2 "--height-axis" -- "$dir/one.xyzr" --height-axis x

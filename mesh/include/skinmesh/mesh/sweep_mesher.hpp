@@ -40,6 +40,11 @@
 // checks the complex and contracts it with its regions for the report. After the sweep and the
 // quality pass (surface_improve.hpp), the local refinement by flips, contractions and insertions
 // to Conditions [L] and [U] (§3.4.4; surface_refine.hpp), on the closed mesh. With
+// refine_in_sweep (off by default, an experiment: docs/thesis.md) the same refinement also runs
+// during the sweep, as the thesis has it: after each step on its new triangles, with the
+// front's edges never flipped, its vertices never removed, and an insertion beyond the front
+// splitting the front edge instead when that edge is at least two disk radii long (else the
+// triangle waits until the edge has left the front). With
 // hold_at_saddles (off by default, an experiment: docs/thesis.md) the thesis's rule at saddles:
 // a departure vertex inside the protecting sphere of a saddle not yet bridged waits until the
 // front reaches the sphere from another side, then the two sides are joined there. The mesher
@@ -69,6 +74,10 @@ struct SweepOptions {
   // The thesis's rule at saddles: the front waits in a saddle's protecting sphere until it
   // reaches it from another side, and bridges there.
   bool hold_at_saddles = false;
+  // The thesis's refinement during the sweep (§3.4.4): after each step, the stacks on its new
+  // triangles, with the front's edges not flipped and front-edge splits for insertions beyond
+  // the front. The refinement after the sweep, on the closed mesh, runs either way.
+  bool refine_in_sweep = false;
 };
 
 struct SweepResult {
@@ -106,6 +115,15 @@ struct SweepResult {
   // edges and triangles that fail Conditions [L] and [U] in the mesh returned. When none
   // fails, the least angle is above arcsin(1 / Q^2) = 21.54 degrees (surface_refine.hpp).
   std::size_t refine_flips = 0, contractions = 0, insertions = 0;
+  // With refine_in_sweep: the refinement's operations during the sweep, the insertions among
+  // them made as a split of a front edge, the insertions that waited for the front to pass
+  // (their front edge too short to split), and whether its stacks always ran empty.
+  bool refine_in_sweep = false;
+  std::size_t sweep_refine_flips = 0, sweep_contractions = 0, sweep_insertions = 0;
+  std::size_t front_splits = 0;
+  std::size_t sweep_waits = 0;  // insertions that waited for a front edge to leave the front
+  std::size_t sweep_refine_stalls = 0;  // steps whose stacks reached the operation limit
+  bool sweep_refine_finished = false;   // no step did
   bool refine_finished = false, refine_undone = false;
   std::size_t short_edges = 0, large_triangles = 0;
   // The mesh before the refinement, kept for undo_refinement. The refinement's operations are
