@@ -368,10 +368,14 @@ class Sweep final : public detail::FrontHooks {
   void refine_step() {
     if (!refiner_) return;
     std::size_t pushed = 0;
-    for (auto t = step_start_; t < r_.mesh.triangles.size(); ++t) refiner_->push_triangle(t), ++pushed;
-    for (const std::uint32_t t : replaced_) refiner_->push_triangle(t), ++pushed;
+    const auto push_slot = [&](std::uint32_t t) {
+      refiner_->push_triangle(t);
+      ++pushed;
+    };
+    for (auto t = step_start_; t < r_.mesh.triangles.size(); ++t) push_slot(t);
+    for (const std::uint32_t t : replaced_) push_slot(t);
     for (const std::uint32_t t : pending_)
-      if (refiner_->alive(t)) refiner_->push_triangle(t), ++pushed;
+      if (refiner_->alive(t)) push_slot(t);
     pending_.clear();
     // At most 20 operations per triangle pushed (and 320), as after the sweep. Cheng et al.'s
     // termination is for a closed mesh; here an insertion, the flips after it and a
@@ -388,7 +392,8 @@ class Sweep final : public detail::FrontHooks {
   // shorter front edges crowd the front, and the fans beside them collide (splitting every
   // front edge an insertion asked for stopped a third of the random sets so).
   bool may_split(std::uint32_t a, std::uint32_t b) const override {
-    return norm(verts_[b].p - verts_[a].p) >= kSplitFront * std::max(radius(a), radius(b));
+    return find_edge(a, b) != kNone &&
+           norm(verts_[b].p - verts_[a].p) >= kSplitFront * std::max(radius(a), radius(b));
   }
   void wait_for(std::uint32_t a, std::uint32_t b, std::uint32_t t) override {
     const std::uint32_t e = find_edge(a, b);
@@ -409,8 +414,8 @@ class Sweep final : public detail::FrontHooks {
     if (record(c.point, c.cell) != v) throw std::logic_error("sweep: the refinement's vertex out of step");
   }
   void front_split(std::uint32_t a, std::uint32_t b, std::uint32_t m) override {
-    const std::uint32_t e = find_edge(a, b);
-    if (e == kNone) return;
+    const std::uint32_t e = find_edge(a, b);  // (may_split found it)
+    if (e == kNone) throw std::logic_error("sweep: the refinement split an edge not on the front");
     const std::uint32_t am = new_edge(a, m), mb = new_edge(m, b);
     link(edges_[e].prev, am);
     link(am, mb);
