@@ -95,9 +95,8 @@ void LocalRefiner::compact() {
   for (std::uint32_t t = 0; t < m_.triangles.size(); ++t)
     if (alive_[t]) out.triangles.push_back({id[m_.triangles[t][0]], id[m_.triangles[t][1]], id[m_.triangles[t][2]]});
   m_ = std::move(out);
-  star_.assign(m_.vertex_count(), {});
+  star_.clear();
   alive_.clear();
-  for (std::uint32_t t = 0; t < m_.triangles.size(); ++t) add(t, m_.triangles[t], false, false);
 }
 
 // ---- the mesh ------------------------------------------------------------------------------
@@ -217,10 +216,10 @@ bool LocalRefiner::flip_if_not_delaunay(std::uint32_t a, std::uint32_t b) {
   const std::uint32_t c = third(m_.triangles[t1], a, b), d = third(m_.triangles[t2], a, b);
   if (c == d || adjacent(c, d)) return false;
   if (!(angle_at(c, a, b) + angle_at(d, a, b) > std::numbers::pi + 1e-9)) return false;
-  // In a partial mesh, only a flip whose new edge is locally Delaunay in its turn: on a quad
-  // bent out of its plane both diagonals can fail the test, and the flips cycled there (set 15
-  // of seed 1, when no front edge was split: the stacks grew until memory ran short).
-  if (front_ && !(angle_at(a, c, d) + angle_at(b, c, d) < std::numbers::pi - 1e-9)) return false;
+  // Only a flip whose new edge is locally Delaunay in its turn: on a quad bent out of its
+  // plane both diagonals can fail the test, and two flips could undo each other (on the
+  // closed meshes of 112 inputs this refused nothing; docs/thesis.md).
+  if (!(angle_at(a, c, d) + angle_at(b, c, d) < std::numbers::pi - 1e-9)) return false;
   const Tri n1{a, d, c}, n2{d, b, c};
   if (!faces_out(n1) || !faces_out(n2)) return false;
   replace(t1, n1);

@@ -23,8 +23,8 @@
 // a contraction never removes a front vertex; an insertion whose walk leaves the partial mesh
 // across a front edge, or whose vertex falls on one, splits that front edge instead, when the
 // front allows it (the sweep allows only edges of at least two disk radii; the others keep the
-// triangle waiting until the edge has left the front); a flip is made only when its new edge
-// is locally Delaunay in its turn. The operations keep the topology (a contraction only where the edge's link is its two
+// triangle waiting until the edge has left the front). Either way a flip is made only when its
+// new edge is locally Delaunay in its turn. The operations keep the topology (a contraction only where the edge's link is its two
 // opposite vertices, no operation making a triangle turn more than 45 degrees from the skin's
 // normals); the caller certifies the mesh and claims the bound only when conditions_hold()
 // finds both Conditions everywhere.
@@ -102,7 +102,8 @@ class LocalRefiner {
   // the stacks.
   bool run(std::size_t max_operations);
   void clear();
-  // The dead slots dropped, and the vertices without a triangle (renumbering the rest).
+  // The dead slots dropped, and the vertices without a triangle (renumbering the rest): the
+  // refiner's last use (it keeps nothing of the mesh after it).
   void compact();
   const RefineCounts& counts() const { return counts_; }
 

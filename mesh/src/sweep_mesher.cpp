@@ -78,7 +78,7 @@ struct Vertex {
 struct Edge {
   std::uint32_t a = kNone, b = kNone;  // directed as its triangle has it
   std::uint32_t prev = kNone, next = kNone;
-  std::uint32_t tri = kNone;  // that triangle
+  std::uint32_t tri = kNone;  // that triangle (kept without refine_in_sweep only: Sweep::tri_of)
   std::uint32_t waits = kNone;  // refine_in_sweep: its list in Sweep::wait_lists_, if any
 };
 
@@ -328,6 +328,11 @@ class Sweep final : public detail::FrontHooks {
   void link(std::uint32_t x, std::uint32_t y) {
     edges_[x].next = y;
     edges_[y].prev = x;
+  }
+  // The triangle of front edge e (the refinement during the sweep changes the triangles, and
+  // its stars know them; otherwise the edge keeps it).
+  std::uint32_t tri_of(std::uint32_t e) const {
+    return refiner_ ? refiner_->side(edges_[e].a, edges_[e].b) : edges_[e].tri;
   }
   std::uint32_t out_edge(std::uint32_t v) const { return out_[v].empty() ? kNone : out_[v].front(); }
   std::uint32_t find_edge(std::uint32_t a, std::uint32_t b) const {
@@ -828,7 +833,7 @@ class Sweep final : public detail::FrontHooks {
     const bool u_nearer = norm(verts_[u].p - verts_[v].p) <= norm(verts_[w].p - verts_[v].p);
     // The triangle split, (v, w, s) or (u, v, s), and its third corner s.
     const std::uint32_t a = u_nearer ? v : u, b = u_nearer ? w : v;  // the split edge a -> b
-    const std::uint32_t t = refiner_ ? refiner_->side(a, b) : u_nearer ? edges_[vw].tri : edges_[uv].tri;
+    const std::uint32_t t = tri_of(u_nearer ? vw : uv);
     if (t == kNone) return false;
     const auto old = r_.mesh.triangles[t];
     std::uint32_t s = kNone;
