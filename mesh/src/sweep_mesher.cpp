@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <queue>
@@ -85,7 +86,7 @@ struct Edge {
 class Sweep final : public detail::FrontHooks {
  public:
   Sweep(const skin::Skin& skin, const SweepOptions& o, SweepResult& r) : skin_(skin), o_(o), r_(r) {
-    if (o_.refine_in_sweep) refiner_.emplace(skin_, r_.mesh, this);
+    if (o_.refine_in_sweep) refiner_ = std::make_unique<detail::LocalRefiner>(skin_, r_.mesh, this);
   }
 
   // `seeds`: per vertex of the complex, whether a minimum there starts a bowl.
@@ -1023,7 +1024,8 @@ class Sweep final : public detail::FrontHooks {
   std::vector<std::uint32_t> side_;  // hold()'s front vertices near v's place
   // refine_in_sweep: the refinement of the partial mesh (r_.mesh, kept with the vertices as
   // they are made), the first triangle slot of the step and the slots the step changed.
-  std::optional<detail::LocalRefiner> refiner_;
+  // (A pointer: GCC 12 with the sanitizers sees an optional's vectors as maybe uninitialized.)
+  std::unique_ptr<detail::LocalRefiner> refiner_;
   std::uint32_t step_start_ = 0;
   std::vector<std::uint32_t> replaced_;
   // The triangles whose insertion waits for a front edge (by Edge::waits; lists reused once
