@@ -51,19 +51,19 @@ LocalRefiner::LocalRefiner(const skin::Skin& skin, SurfaceMesh& m, FrontHooks* f
 }
 
 bool LocalRefiner::run(std::size_t max_operations) {
-  for (std::size_t ops = ops_; ops_ - ops < max_operations;) {
+  for (std::size_t made = 0; made < max_operations;) {
     if (!flips_.empty()) {
       const auto [a, b] = flips_.back();
       flips_.pop_back();
-      if (flip_if_not_delaunay(a, b)) ++ops_, ++counts_.flips;
+      if (flip_if_not_delaunay(a, b)) ++made, ++counts_.flips;
     } else if (!contractions_.empty()) {
       const auto [a, b] = contractions_.back();
       contractions_.pop_back();
-      if (contract(a, b)) ++ops_, ++counts_.contractions;
+      if (contract(a, b)) ++made, ++counts_.contractions;
     } else if (!insertions_.empty()) {
       const auto [t, tri] = insertions_.back();
       insertions_.pop_back();
-      if (insert(t, tri)) ++ops_, ++counts_.insertions;
+      if (insert(t, tri)) ++made, ++counts_.insertions;
     } else {
       counts_.finished = true;
       return true;
@@ -293,12 +293,17 @@ bool LocalRefiner::split_longest(const Tri& tri) {
     const double e = norm(m_.positions[tri[j]] - m_.positions[tri[(j + 1) % 3]]);
     if (e > longest) longest = e, k = j;
   }
-  const std::uint32_t p = tri[k], q = tri[(k + 1) % 3];
+  return split_at_midpoint(tri[k], tri[(k + 1) % 3]);
+}
+// Side p -> q split at its midpoint, on the skin along its ends' normals (a front edge's too:
+// split() hands it to split_front).
+bool LocalRefiner::split_at_midpoint(std::uint32_t p, std::uint32_t q) {
+  const double l = norm(m_.positions[q] - m_.positions[p]);
   const Point3 mid = m_.positions[p] + 0.5 * (m_.positions[q] - m_.positions[p]);
   const Vec3 dir = m_.normals[p] + m_.normals[q];
   if (!(norm(dir) > 0)) return false;
   const auto on = skin_.project(mid, dir / norm(dir));
-  if (!on || !(norm(on->point - mid) <= longest / 2)) return false;
+  if (!on || !(norm(on->point - mid) <= l / 2)) return false;
   return split(p, q, *on);
 }
 bool LocalRefiner::insert_circumcentre(std::uint32_t t, const Tri& tri) {
@@ -332,8 +337,8 @@ bool LocalRefiner::insert_circumcentre(std::uint32_t t, const Tri& tri) {
         side(x[static_cast<std::size_t>((out + 1) % 3)], x[static_cast<std::size_t>(out)]);
     if (next == kNone) {
       // Beyond the partial mesh, across a front edge: that edge is split instead (§3.4.4).
-      return front_ && split_front_midpoint(x[static_cast<std::size_t>(out)],
-                                            x[static_cast<std::size_t>((out + 1) % 3)]);
+      return front_ && split_at_midpoint(x[static_cast<std::size_t>(out)],
+                                         x[static_cast<std::size_t>((out + 1) % 3)]);
     }
     at = next;
   }
@@ -391,16 +396,6 @@ bool LocalRefiner::split_front(std::uint32_t p, std::uint32_t q, const skin::Cro
   ++counts_.front_splits;
   push_star(x);
   return true;
-}
-// Front edge p -> q split at its midpoint, on the skin along its ends' normals.
-bool LocalRefiner::split_front_midpoint(std::uint32_t p, std::uint32_t q) {
-  const double l = norm(m_.positions[q] - m_.positions[p]);
-  const Point3 mid = m_.positions[p] + 0.5 * (m_.positions[q] - m_.positions[p]);
-  const Vec3 dir = m_.normals[p] + m_.normals[q];
-  if (!(norm(dir) > 0)) return false;
-  const auto on = skin_.project(mid, dir / norm(dir));
-  if (!on || !(norm(on->point - mid) <= l / 2)) return false;
-  return split_front(p, q, *on);
 }
 // The insertion being tried waits for front edge p -> q to leave the front (false: nothing
 // was made).

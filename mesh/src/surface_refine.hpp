@@ -127,7 +127,7 @@ class LocalRefiner {
   bool insert_circumcentre(std::uint32_t t, const Tri& tri);
   bool split(std::uint32_t p, std::uint32_t q, const skin::Crossing& c);
   bool split_front(std::uint32_t p, std::uint32_t q, const skin::Crossing& c);
-  bool split_front_midpoint(std::uint32_t p, std::uint32_t q);
+  bool split_at_midpoint(std::uint32_t p, std::uint32_t q);
   bool wait(std::uint32_t p, std::uint32_t q);
   bool accept(const skin::Crossing& c, std::initializer_list<Tri> made,
               std::initializer_list<std::uint32_t> ends);
@@ -137,7 +137,6 @@ class LocalRefiner {
   FrontHooks* front_;
   std::vector<std::vector<std::uint32_t>> star_;  // per vertex, its live triangles
   std::vector<char> alive_;
-  std::size_t ops_ = 0;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> flips_, contractions_;
   std::vector<std::pair<std::uint32_t, Tri>> insertions_;
   std::uint32_t inserting_ = kNone;  // the slot whose insertion is being tried
