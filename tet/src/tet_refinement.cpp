@@ -1,37 +1,22 @@
 // SPDX-License-Identifier: MIT
 // Step 2 of tet_mesher.hpp: prioritized Delaunay refinement (thesis Algorithm 5.1).
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 #include <string>
 
 #include "skinmesh/kernel/constructions.hpp"
+#include "refinement_queue.hpp"
 #include "volume_state.hpp"
 
 namespace skinmesh::tet::detail {
-namespace {
-
-// 16 bytes: the queue holds most of T0's cells at the start, and its pops miss the cache.
-struct Entry {
-  double priority;  // d'(t)^2 of the circumcentre t
-  std::uint32_t cell;
-  std::uint32_t generation;  // the slot's when queued: a stale entry no longer matches
-  // Ties broken by cell id and vertices, so that the order (and the mesh) is deterministic.
-  friend bool operator<(const Entry& x, const Entry& y) {
-    if (x.priority != y.priority) return x.priority < y.priority;
-    return x.cell < y.cell;
-  }
-};
-
-}  // namespace
 
 void refine(VolumeState& s) {
   const Tds3& tds = s.dt.tds();
-  std::priority_queue<Entry> queue;
+  RefinementQueue queue;
   auto consider = [&](CellId c) {
     if (tds.is_infinite(c) || !s.is_meshed(c)) return;
     const auto p = s.corners(c);
@@ -99,11 +84,10 @@ void refine(VolumeState& s) {
   const auto start = Clock::now();
   auto last = start;
   while (!queue.empty()) {
-    const Entry e = queue.top();
-    queue.pop();
+    const RefinementEntry e = queue.pop();
     // The next candidate's record on its way while this one is handled (the priority order
     // jumps across the molecule: its loads miss the cache).
-    if (!queue.empty()) tds.prefetch(CellId{queue.top().cell});
+    if (const RefinementEntry* next = queue.next()) tds.prefetch(CellId{next->cell});
     const CellId c{e.cell};
     if (!tds.is_live(c) || s.keeper.generation_of(c) != e.generation) continue;  // stale
     const auto p = s.corners(c);
