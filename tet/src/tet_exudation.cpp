@@ -258,8 +258,13 @@ class Trial {
   // region than `home` (a protected facet would go), or past a local repair; else the score of
   // the star it would have, the cone from q over the region's boundary, whose cells are
   // measured on their corners. A star too near a pumped vertex counts as skinny.
+  //
+  // `good_only`: the caller keeps only a good star (no skinny cell, none poor), so the first
+  // bad cell refuses the point and the rest are not measured; a point accepted so has a score
+  // of zeros. Without it only the region is judged (the callers that insert whatever the star,
+  // the late rounds, measure the star after the insertion): the score is not computed.
   std::optional<StarScore> predict(const Point3& q, CellId hint, std::uint32_t home,
-                                   double w = 0) {
+                                   bool good_only, double w = 0) {
     const RegularTriangulation& dt = s_.dt;
     const Tds3& tds = dt.tds();
     std::optional<StarScore> out;
@@ -267,6 +272,10 @@ class Trial {
       if (region.size() > kMostReplaced) return true;
       for (const CellId x : region)
         if (tds.is_infinite(x) || s_.region_of(x) != home) return true;
+      if (!good_only) {
+        out = StarScore{};
+        return true;
+      }
       region_.assign(region.begin(), region.end());
       std::sort(region_.begin(), region_.end(),
                 [](CellId a, CellId b) { return a.value < b.value; });
@@ -275,7 +284,6 @@ class Trial {
                                   [](CellId a, CellId b) { return a.value < b.value; });
       };
       StarScore score;
-      bool near_pumped = false;
       for (const CellId x : region_) {
         for (int i = 0; i < 4; ++i) {
           if (inside(tds.neighbour(x, i))) continue;
@@ -288,21 +296,16 @@ class Trial {
             // may come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks
             // on the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
             // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
-            // bound) stay disjoint.
+            // bound) stay disjoint. A star that near counts as skinny.
             const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
-            if (wu > 0 && !(0.25 * squared_distance(q, p[k]) > wu)) near_pumped = true;
+            if (wu > 0 && !(0.25 * squared_distance(q, p[k]) > wu)) return true;
           }
-          const double ratio = radius_edge_ratio(q, p[0], p[1], p[2]);
+          if (radius_edge_ratio(q, p[0], p[1], p[2]) > s_.options.ratio) return true;
           const double least = min_dihedral_deg(q, p[0], p[1], p[2]);
-          if (ratio > s_.options.ratio) {
-            ++score.skinny;
-          } else if (least < target_angle(s_)) {
-            ++score.slivers;
-          }
+          if (least < target_angle(s_)) return true;
           score.min_dihedral = std::min(score.min_dihedral, least);
         }
       }
-      if (near_pumped) ++score.skinny;
       out = score;
       return true;
     });
@@ -346,7 +349,7 @@ class Trial {
   // Inserts q with weight w unless predict() refuses it, it would hide a sphere, join
   // regions, or come too near a pumped vertex; false (and nothing changed) then.
   bool place(const Point3& q, CellId hint, std::uint32_t home, double w = 0) {
-    return predict(q, hint, home, w) && insert(q, hint, w);
+    return predict(q, hint, home, /*good_only=*/false, w) && insert(q, hint, w);
   }
 
   // place() for a point predict() has accepted.
@@ -540,7 +543,10 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         const std::uint32_t home = s.region_of(c);
         Trial trial(s, hidden);
         // Most trial points are refused; their star is judged before anything changes.
-        std::optional<StarScore> predicted = trial.predict(q, c, home);
+        // The first two rounds keep good stars only (below); the later ones any star whose
+        // region is fit, judged after the insertion.
+        const bool good_only = round < 2;
+        std::optional<StarScore> predicted = trial.predict(q, c, home, good_only);
         // A point whose conflict region would reach across the skin (or a box face) may
         // still replace the cell with a negative weight, which keeps its conflict region on
         // this side: the slivers of four surface vertices that no weight-0 point can remove
@@ -550,12 +556,10 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         if (!predicted && round >= 2) {
           if (const auto within = trial.weight_within(q, c, home, own)) {
             w = *within;
-            predicted = trial.predict(q, c, home, w);
+            predicted = trial.predict(q, c, home, good_only, w);
           }
         }
         if (!predicted) continue;
-        const bool good_star = predicted->skinny == 0 && predicted->slivers == 0;
-        if (!good_star && round < 2) continue;
         if (!trial.insert(q, c, w)) continue;
         bool ok = trial.good();
         // Li and Teng's point alone leaves skinny cells in its star where the sliver sits
