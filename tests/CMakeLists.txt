@@ -134,7 +134,8 @@ skinmesh_add_test_suite(test_tet_mesher
   tet/test_tet_oracle.cpp
   tet/test_tet_mesher.cpp
   tet/test_tet_certificate.cpp
-  tet/test_refinement_queue.cpp)
+  tet/test_refinement_queue.cpp
+  tet/test_spatial_index.cpp)
 target_link_libraries(test_tet_mesher PRIVATE skinmesh::tet skinmesh::mesh skinmesh::skin
                                               skinmesh::delaunay)
 target_compile_definitions(test_tet_mesher PRIVATE SKINMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace skinmesh::tet::detail {
 
@@ -61,51 +62,91 @@ double NearestPoints::squared_distance(const Point3& x, double bound) const {
 
 BallGrid::BallGrid(std::vector<Ball> balls) : balls_(std::move(balls)) {
   if (balls_.empty()) return;
-  // Cells of twice the mean radius: a ball meets a few cells, a cell holds a few balls.
+  // Cells of twice the mean radius: a ball meets a few cells, a cell holds a few balls. A
+  // grid with many more cells than balls (balls far apart) is coarsened.
   double sum = 0;
-  origin_ = balls_[0].centre;
+  Point3 lo = balls_[0].centre, hi = lo;
   for (const Ball& b : balls_) {
-    sum += std::sqrt(b.squared_radius);
-    origin_ = {std::min(origin_.x, b.centre.x), std::min(origin_.y, b.centre.y),
-               std::min(origin_.z, b.centre.z)};
+    const double r = std::sqrt(b.squared_radius);
+    sum += r;
+    lo = {std::min(lo.x, b.centre.x - r), std::min(lo.y, b.centre.y - r),
+          std::min(lo.z, b.centre.z - r)};
+    hi = {std::max(hi.x, b.centre.x + r), std::max(hi.y, b.centre.y + r),
+          std::max(hi.z, b.centre.z + r)};
   }
+  if (!std::isfinite(sum) || !std::isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z))
+    throw std::invalid_argument("protecting balls: a centre or radius is not finite");
+  origin_ = lo;
   cell_ = std::max(2 * sum / static_cast<double>(balls_.size()), 1e-300);
-  for (std::uint32_t i = 0; i < balls_.size(); ++i) {
-    const double r = std::sqrt(balls_[i].squared_radius);
-    const Point3& c = balls_[i].centre;
-    visit({c.x - r, c.y - r, c.z - r}, {c.x + r, c.y + r, c.z + r},
-          [&](std::int64_t k) { cells_[k].push_back(i); });
+  const double most = 8.0 * static_cast<double>(balls_.size()) + 4096;
+  for (;;) {
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) cells *= std::floor((hi[a] - lo[a]) / cell_) + 1;
+    if (cells <= most) break;
+    cell_ *= std::cbrt(cells / most) * 1.01;
   }
+  for (int a = 0; a < 3; ++a)
+    n_[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / cell_)) + 1;
+  const auto cells = static_cast<std::size_t>(n_[0] * n_[1] * n_[2]);
+  // The balls in the order of their centre's cell (a counting sort), then the cell lists.
+  auto cell_of = [&](const Point3& c) {
+    return static_cast<std::size_t>((index(c.x, 0) * n_[1] + index(c.y, 1)) * n_[2] +
+                                    index(c.z, 2));
+  };
+  {
+    std::vector<std::uint32_t> start(cells + 1, 0);
+    for (const Ball& b : balls_) ++start[cell_of(b.centre) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<Ball> sorted(balls_.size());
+    for (const Ball& b : balls_) sorted[start[cell_of(b.centre)]++] = b;
+    balls_.swap(sorted);
+  }
+  first_.assign(cells + 1, 0);
+  auto each_cell = [&](const Ball& b, auto&& f) {
+    const double r = std::sqrt(b.squared_radius);
+    const Point3& c = b.centre;
+    visit({c.x - r, c.y - r, c.z - r}, {c.x + r, c.y + r, c.z + r}, f);
+  };
+  for (const Ball& b : balls_) each_cell(b, [&](std::size_t k) { ++first_[k + 1]; });
+  std::partial_sum(first_.begin(), first_.end(), first_.begin());
+  entries_.resize(first_.back());
+  std::vector<std::uint32_t> fill(first_.begin(), first_.end() - 1);
+  for (std::uint32_t i = 0; i < balls_.size(); ++i)
+    each_cell(balls_[i], [&](std::size_t k) { entries_[fill[k]++] = i; });
 }
 
-std::int64_t BallGrid::key(std::int64_t i, std::int64_t j, std::int64_t k) const {
-  return ((i & 0x1fffff) << 42) | ((j & 0x1fffff) << 21) | (k & 0x1fffff);
+std::int64_t BallGrid::index(double v, int a) const {
+  const double t = std::floor((v - origin_[a]) / cell_);
+  if (!(t == t)) return -1;
+  if (t <= 0) return 0;
+  const auto last = static_cast<double>(n_[a] - 1);
+  return t >= last ? n_[a] - 1 : static_cast<std::int64_t>(t);
 }
 
 template <class F>
 void BallGrid::visit(const Point3& lo, const Point3& hi, F&& f) const {
-  auto index = [&](double v, double o) {
-    return static_cast<std::int64_t>(std::floor((v - o) / cell_));
-  };
-  const std::int64_t i0 = index(lo.x, origin_.x), i1 = index(hi.x, origin_.x);
-  const std::int64_t j0 = index(lo.y, origin_.y), j1 = index(hi.y, origin_.y);
-  const std::int64_t k0 = index(lo.z, origin_.z), k1 = index(hi.z, origin_.z);
-  for (std::int64_t i = i0; i <= i1; ++i)
-    for (std::int64_t j = j0; j <= j1; ++j)
-      for (std::int64_t k = k0; k <= k1; ++k) f(key(i, j, k));
+  std::int64_t i0[3], i1[3];
+  for (int a = 0; a < 3; ++a) {
+    // A box wholly beyond the grid on one side meets no cell.
+    if (!(hi[a] >= origin_[a]) || !(lo[a] <= origin_[a] + static_cast<double>(n_[a]) * cell_))
+      return;
+    i0[a] = index(lo[a], a);
+    i1[a] = index(hi[a], a);
+    if (i0[a] < 0 || i1[a] < 0) return;
+  }
+  for (std::int64_t i = i0[0]; i <= i1[0]; ++i)
+    for (std::int64_t j = i0[1]; j <= i1[1]; ++j)
+      for (std::int64_t k = i0[2]; k <= i1[2]; ++k)
+        f(static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k));
 }
 
 bool BallGrid::contains(const Point3& x) const {
   if (balls_.empty()) return false;
   bool inside = false;
-  visit(x, x, [&](std::int64_t k) {
-    const auto it = cells_.find(k);
-    if (it == cells_.end()) return;
-    for (const std::uint32_t b : it->second) {
-      if (skinmesh::squared_distance(x, balls_[b].centre) < balls_[b].squared_radius) {
-        inside = true;
-        return;
-      }
+  visit(x, x, [&](std::size_t k) {
+    for (std::uint32_t e = first_[k]; e < first_[k + 1] && !inside; ++e) {
+      const Ball& b = balls_[entries_[e]];
+      inside = skinmesh::squared_distance(x, b.centre) < b.squared_radius;
     }
   });
   return inside;
@@ -126,12 +167,10 @@ double BallGrid::least_power(const Point3& x, double cap) const {
     return best;
   }
   visit({x.x - reach, x.y - reach, x.z - reach}, {x.x + reach, x.y + reach, x.z + reach},
-        [&](std::int64_t k) {
-          const auto it = cells_.find(k);
-          if (it == cells_.end()) return;
-          for (const std::uint32_t b : it->second) {
-            const double p = skinmesh::squared_distance(x, balls_[b].centre) - balls_[b].squared_radius;
-            best = std::min(best, p);
+        [&](std::size_t k) {
+          for (std::uint32_t e = first_[k]; e < first_[k + 1]; ++e) {
+            const Ball& b = balls_[entries_[e]];
+            best = std::min(best, skinmesh::squared_distance(x, b.centre) - b.squared_radius);
           }
         });
   return best;

@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <limits>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "skinmesh/kernel/types.hpp"
@@ -46,7 +45,11 @@ struct Ball {
   double squared_radius = 0;
 };
 
-// Balls bucketed on a uniform grid (each ball in every cell its bounding box meets).
+// Balls bucketed on a uniform grid over their bounding box (each ball in every cell its
+// bounding box meets), stored flat: one offset per grid cell into one array of ball indices,
+// the balls renumbered in the grid's order so that a cell's balls lie together. (A hash map of
+// per-cell vectors made each query a hash, a pointer chase and scattered balls: contains() was
+// 4-10% of the refinement's and the clean-up's time on 1ACB.)
 class BallGrid {
  public:
   BallGrid() = default;
@@ -59,14 +62,18 @@ class BallGrid {
   double least_power(const Point3& x, double cap) const;
 
  private:
-  std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const;
+  // The grid cells the box [lo, hi] meets, clamped to the grid (none when it misses it).
   template <class F>
   void visit(const Point3& lo, const Point3& hi, F&& f) const;
+  // The grid coordinate of v along axis a, clamped to [0, n_[a] - 1] (NaN gives -1).
+  std::int64_t index(double v, int a) const;
 
   std::vector<Ball> balls_;
   double cell_ = 1;
   Point3 origin_;
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
+  std::int64_t n_[3] = {0, 0, 0};
+  std::vector<std::uint32_t> first_;  // grid cell k's balls: entries_[first_[k] .. first_[k+1])
+  std::vector<std::uint32_t> entries_;
 };
 
 }  // namespace skinmesh::tet::detail
