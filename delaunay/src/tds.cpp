@@ -654,7 +654,10 @@ void Tds3::renumber_cells(std::span<const CellId> order) {
     to[c.value] = static_cast<std::uint32_t>(k);
   }
   base::PodVector<Cell> cells;
-  cells.reserve(order.size());
+  // The old array's capacity is kept: the structure will grow again (the volume mesher's
+  // refinement adds a third to the stream's cells), and a growth by realloc from an array
+  // of exactly the live cells copies it into fresh pages, whose zeroing is slow on a VM.
+  cells.reserve(std::max<std::size_t>(order.size(), cells_.capacity()));
   for (const CellId c : order) {
     Cell x = cells_[c.value];
     for (std::uint32_t& n : x.n) n = (to[n >> 2] << 2) | (n & 3u);

@@ -260,8 +260,8 @@ class Trial {
   // measured on their corners. A star too near a pumped vertex counts as skinny.
   //
   // `good_only`: the caller keeps only a good star (no skinny cell, none poor), so the first
-  // bad cell refuses the point and the rest are not measured; a point accepted so has a score
-  // of zeros. Without it only the region is judged (the callers that insert whatever the star,
+  // bad cell refuses the point and the rest are not measured (a point accepted so has no
+  // skinny or poor cell in its score). Without it only the region is judged (the callers that insert whatever the star,
   // the late rounds, measure the star after the insertion): the score is not computed.
   std::optional<StarScore> predict(const Point3& q, CellId hint, std::uint32_t home,
                                    bool good_only, double w = 0) {
@@ -543,8 +543,8 @@ void clean_up(VolumeState& s, bool against_skin_only) {
         const std::uint32_t home = s.region_of(c);
         Trial trial(s, hidden);
         // Most trial points are refused; their star is judged before anything changes.
-        // The first two rounds keep good stars only (below); the later ones any star whose
-        // region is fit, judged after the insertion.
+        // The first two rounds keep good stars only; the later ones any star whose region is
+        // fit, judged after the insertion.
         const bool good_only = round < 2;
         std::optional<StarScore> predicted = trial.predict(q, c, home, good_only);
         // A point whose conflict region would reach across the skin (or a box face) may

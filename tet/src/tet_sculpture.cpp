@@ -323,6 +323,15 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Bu
     give(inner[k], kBodyRegion, k);
     give(outer[k], out_region, k);
   }
+  // The per-slot arrays sized for the triangulation's capacity up front: the refinement's
+  // cells would otherwise grow them by copies into fresh pages (whose zeroing is slow on a VM).
+  {
+    const std::size_t room = std::max<std::size_t>(tds.cell_capacity(), slots + slots / 2);
+    s.keeper.region.reserve(room);
+    s.keeper.generation.reserve(room);
+    s.keeper.shape.reserve(room);
+    s.keeper.shape_known.reserve(room);
+  }
   s.keeper.region.assign(slots, kNoRegion);
   for (std::uint32_t k = 0; k < slots; ++k) {
     const CellId c{k};

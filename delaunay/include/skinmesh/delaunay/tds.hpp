@@ -110,6 +110,7 @@ class Tds3 {
 
   // ---- cells --------------------------------------------------------------------------------
   std::size_t cell_slots() const { return cells_.size(); }  // live and dead
+  std::size_t cell_capacity() const { return cells_.capacity(); }  // slots before a reallocation
   std::size_t live_cell_count() const { return live_cells_; }
   bool is_live(CellId c) const { return c.value < cells_.size() && live_[c.value]; }
   const Cell& cell(CellId c) const { return cells_[c.value]; }
@@ -247,7 +248,7 @@ class Tds3 {
   // Returns unused capacity to the allocator.
   void shrink_to_fit();
   // Renumbers the cells: order[k] becomes cell k (every live cell listed once), the dead
-  // slots go. For the memory order of a structure built in an order that scattered its
+  // slots go (the capacity stays). For the memory order of a structure built in an order that scattered its
   // cells; not while history is kept (its references would dangle).
   void renumber_cells(std::span<const CellId> order);
 
