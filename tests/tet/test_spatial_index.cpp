@@ -51,7 +51,8 @@ void expect_like_scan(const std::vector<Ball>& balls, test::Rng& rng, double spr
       x = {rng.uniform(-2 * spread, 2 * spread), rng.uniform(-2 * spread, 2 * spread),
            rng.uniform(-2 * spread, 2 * spread)};
     }
-    ASSERT_EQ(grid.contains(x), scan_contains(balls, x)) << "at " << x.x << " " << x.y << " " << x.z;
+    ASSERT_EQ(grid.contains(x), scan_contains(balls, x))
+        << "at " << x.x << " " << x.y << " " << x.z;
     const double cap = k % 5 == 0 ? spread * spread * 10 : rng.uniform(0, 4);
     EXPECT_EQ(grid.least_power(x, cap), scan_least_power(balls, x, cap));
   }

@@ -261,8 +261,9 @@ class Trial {
   //
   // `good_only`: the caller keeps only a good star (no skinny cell, none poor), so the first
   // bad cell refuses the point and the rest are not measured (a point accepted so has no
-  // skinny or poor cell in its score). Without it only the region is judged (the callers that insert whatever the star,
-  // the late rounds, measure the star after the insertion): the score is not computed.
+  // skinny or poor cell in its score). Without it only the region is judged: the callers that
+  // insert whatever the star (the late rounds) measure the star after the insertion, and the
+  // score is not computed.
   std::optional<StarScore> predict(const Point3& q, CellId hint, std::uint32_t home,
                                    bool good_only, double w = 0) {
     const RegularTriangulation& dt = s_.dt;

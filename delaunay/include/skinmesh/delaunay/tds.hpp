@@ -248,8 +248,8 @@ class Tds3 {
   // Returns unused capacity to the allocator.
   void shrink_to_fit();
   // Renumbers the cells: order[k] becomes cell k (every live cell listed once), the dead
-  // slots go (the capacity stays). For the memory order of a structure built in an order that scattered its
-  // cells; not while history is kept (its references would dangle).
+  // slots go (the capacity stays). For the memory order of a structure built in an order that
+  // scattered its cells; not while history is kept (its references would dangle).
   void renumber_cells(std::span<const CellId> order);
 
   // Bytes held by the structure (capacity, not size), and of that the history.
