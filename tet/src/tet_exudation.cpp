@@ -367,14 +367,18 @@ class Trial {
     for (const auto& st : change.states)
       if (st.first != index) ok = false;
     if (ok) {
+      // One walk of the star for both checks (a vertex met twice is checked twice).
       const VertexId vq = RegularTriangulation::vertex_of(index);
-      for (const CellId b : tds.incident_cells(vq))
+      tds.incident_cells(vq, star_);
+      for (const CellId b : star_)
         if (tds.is_infinite(b) || !s_.is_meshed(b)) ok = false;
       // The keep-out around the pumped vertices (see predict()), on the star as it is.
-      for (const VertexId u : tds.adjacent_vertices(vq)) {
-        if (!ok || !s_.is_finite_sphere_vertex(u)) continue;
-        const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
-        if (wu > 0 && !(0.25 * squared_distance(q, s_.point(u)) > wu)) ok = false;
+      for (std::size_t k = 0; ok && k < star_.size(); ++k) {
+        for (const VertexId u : tds.cell(star_[k]).v) {
+          if (u == vq || !s_.is_finite_sphere_vertex(u)) continue;
+          const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
+          if (wu > 0 && !(0.25 * squared_distance(q, s_.point(u)) > wu)) ok = false;
+        }
       }
     }
     if (!ok) {
@@ -384,19 +388,24 @@ class Trial {
     }
     points.push_back(index);
     changes_.push_back(std::move(change));
+    cells_known_ = false;
     return true;
   }
 
-  // The cells of the points' stars (every cell the trial made and that is left).
-  std::vector<CellId> cells() const {
-    std::vector<CellId> out;
+  // The cells of the points' stars (every cell the trial made and that is left), sorted.
+  // Kept until the trial changes: the late rounds ask for them twice per point (good() and
+  // worst_skinny()), and the walks and the sort were a fifth of those rounds.
+  const std::vector<CellId>& cells() const {
+    if (cells_known_) return cells_;
+    cells_.clear();
     for (const std::uint32_t i : points) {
-      const auto star = s_.dt.tds().incident_cells(RegularTriangulation::vertex_of(i));
-      out.insert(out.end(), star.begin(), star.end());
+      s_.dt.tds().incident_cells(RegularTriangulation::vertex_of(i), star_);
+      cells_.insert(cells_.end(), star_.begin(), star_.end());
     }
-    std::sort(out.begin(), out.end(), [](CellId a, CellId b) { return a.value < b.value; });
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
+    std::sort(cells_.begin(), cells_.end(), [](CellId a, CellId b) { return a.value < b.value; });
+    cells_.erase(std::unique(cells_.begin(), cells_.end()), cells_.end());
+    cells_known_ = true;
+    return cells_;
   }
 
   StarScore score() const { return score_cells(s_, cells()); }
@@ -429,6 +438,7 @@ class Trial {
       changes_.pop_back();
     }
     points.clear();
+    cells_known_ = false;
   }
 
  private:
@@ -436,6 +446,9 @@ class Trial {
   double hidden_;
   std::vector<RegularTriangulation::WeightChange> changes_;
   std::vector<CellId> region_;
+  mutable std::vector<CellId> star_;   // scratch: one vertex's star
+  mutable std::vector<CellId> cells_;  // cells(), while cells_known_
+  mutable bool cells_known_ = false;
 };
 
 }  // namespace
@@ -483,11 +496,13 @@ void clean_up(VolumeState& s, bool against_skin_only) {
     for (CellRef& ref : slivers) {
       const CellId c = find_cell(tds, ref);
       if (c == delaunay::kNoCell || !needs_cleanup(s, c)) continue;
-      left.push_back(ref);
       const auto p = s.corners(c);
       const Point3 o = tet_circumcentre(p[0], p[1], p[2], p[3]);
-      const double r = std::sqrt(squared_distance(o, p[0]));
+      // The pass against the skin drops the other cells at once (the later pass lists its
+      // own): on 1IYE they were 38,000 cells walked in each of four idle rounds.
       if (against_skin_only && !is_against_skin(c, o)) continue;
+      left.push_back(ref);
+      const double r = std::sqrt(squared_distance(o, p[0]));
       const kernel::Orthosphere own = orthosphere_of(dt, c);  // (c's slot may change below)
       const double least_here = s.dihedrals(c).min_deg;
       // A sliver of four surface vertices lies against the skin with its circumcentre near
