@@ -41,8 +41,6 @@ struct FacetSlot {
   int index;
 };
 
-bool key_less(const FacetSlot& a, const FacetSlot& b) { return a.key.v < b.key.v; }
-
 [[noreturn]] void fail(const std::string& what) { throw std::logic_error("Tds3: " + what); }
 
 }  // namespace
@@ -152,11 +150,60 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
       slots.push_back({facet_key(probe, i), static_cast<std::uint32_t>(a), i});
     }
   }
-  std::sort(slots.begin(), slots.end(), key_less);
-  std::sort(boundary.begin(), boundary.end(), key_less);
 
   // Pair the new facets: twice among the new cells (opposite orientations), or once with a
   // boundary facet (same orientation as the old cell had there, so opposite to the outside).
+  // The facets meet in a small hash table by vertex set: two sorts of the facet lists were a
+  // third of each call, and each undo of the volume mesher's pumping and clean-up (a star of
+  // 20 to 60 cells) is one call.
+  constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  struct Meeting {
+    std::array<std::uint32_t, 3> v;
+    std::uint32_t stamp;     // the call that wrote it (an entry of an older call is empty)
+    std::uint32_t boundary;  // index into `boundary`, or kNone
+    std::uint32_t first;     // indices into `slots`, or kNone
+    std::uint32_t second;
+  };
+  thread_local std::vector<Meeting> table;
+  thread_local std::uint32_t stamp = 0;
+  const std::size_t wanted = 2 * (boundary.size() + slots.size()) + 2;
+  std::size_t size = 16;
+  while (size < wanted) size *= 2;
+  if (table.size() < size) table.assign(size, Meeting{{}, 0, kNone, kNone, kNone});
+  if (++stamp == 0) {  // wrapped: every entry written before is empty again
+    for (Meeting& m : table) m.stamp = 0;
+    stamp = 1;
+  }
+  const std::size_t mask = size - 1;
+  auto meet = [&](const std::array<std::uint32_t, 3>& v) -> Meeting& {
+    std::uint64_t h = v[0] * 0x9E3779B97F4A7C15ull;
+    h ^= v[1] * 0xC2B2AE3D27D4EB4Full;
+    h ^= v[2] * 0x165667B19E3779F9ull;
+    std::size_t k = static_cast<std::size_t>(h >> 40) & mask;
+    while (table[k].stamp == stamp && table[k].v != v) k = (k + 1) & mask;
+    Meeting& m = table[k];
+    if (m.stamp != stamp) m = {v, stamp, kNone, kNone, kNone};
+    return m;
+  };
+  bool boundary_repeated = false;
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    Meeting& m = meet(boundary[k].key.v);
+    if (m.boundary != kNone) boundary_repeated = true;
+    m.boundary = static_cast<std::uint32_t>(k);
+  }
+  thread_local std::vector<const Meeting*> met;  // each slot's entry
+  met.clear();
+  for (std::size_t t = 0; t < slots.size(); ++t) {
+    Meeting& m = meet(slots[t].key.v);
+    if (m.first == kNone) {
+      m.first = static_cast<std::uint32_t>(t);
+    } else if (m.second == kNone) {
+      m.second = static_cast<std::uint32_t>(t);
+    } else {
+      fail("replace: a facet shared by more than two new cells");
+    }
+    met.push_back(&m);
+  }
   struct Link {
     std::uint32_t a;
     int i;
@@ -165,33 +212,26 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
     int j;
   };
   thread_local std::vector<Link> links;
-  thread_local std::vector<unsigned char> boundary_used;
   links.clear();
-  boundary_used.assign(boundary.size(), 0);
-  for (std::size_t s = 0; s < slots.size();) {
-    std::size_t e = s + 1;
-    while (e < slots.size() && slots[e].key.v == slots[s].key.v) ++e;
-    if (e - s == 2) {
-      if (slots[s].key.odd == slots[s + 1].key.odd)
-        fail("replace: new cells inconsistently oriented");
-      links.push_back(
-          {slots[s].owner, slots[s].index, true, slots[s + 1].owner, slots[s + 1].index});
-    } else if (e - s == 1) {
-      const auto it = std::lower_bound(boundary.begin(), boundary.end(), slots[s], key_less);
-      if (it == boundary.end() || it->key.v != slots[s].key.v)
-        fail("replace: a new facet is neither shared nor on the boundary");
-      if (it->key.odd != slots[s].key.odd)
-        fail("replace: a new cell is inverted against the boundary");
-      const auto k = static_cast<std::size_t>(it - boundary.begin());
-      if (boundary_used[k]) fail("replace: a boundary facet covered twice");
-      boundary_used[k] = 1;
-      links.push_back({slots[s].owner, slots[s].index, false, it->owner, 0});
+  std::size_t boundary_used = 0;
+  for (std::size_t t = 0; t < slots.size(); ++t) {
+    const Meeting& m = *met[t];
+    if (m.first != t) continue;  // each facet once, at its first slot
+    const FacetSlot& x = slots[t];
+    if (m.second != kNone) {
+      const FacetSlot& y = slots[m.second];
+      if (x.key.odd == y.key.odd) fail("replace: new cells inconsistently oriented");
+      links.push_back({x.owner, x.index, true, y.owner, y.index});
     } else {
-      fail("replace: a facet shared by more than two new cells");
+      if (m.boundary == kNone) fail("replace: a new facet is neither shared nor on the boundary");
+      if (boundary[m.boundary].key.odd != x.key.odd)
+        fail("replace: a new cell is inverted against the boundary");
+      ++boundary_used;
+      links.push_back({x.owner, x.index, false, boundary[m.boundary].owner, 0});
     }
-    s = e;
   }
-  if (std::find(boundary_used.begin(), boundary_used.end(), 0) != boundary_used.end()) {
+  // A boundary facet met by no new cell, or by two (paired with each other), is left over.
+  if (boundary_repeated || boundary_used != boundary.size()) {
     fail("replace: the new cells do not cover the boundary of the old ones");
   }
 

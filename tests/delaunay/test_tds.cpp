@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <set>
+#include <span>
 #include <stdexcept>
 
 #include "skinmesh/delaunay/tds.hpp"
@@ -322,6 +323,53 @@ TEST(Tds3, FailedPreconditionsChangeNothing) {
   EXPECT_THROW(t.flip41(some, t.index_of(some, VertexId{1})), std::logic_error);
   EXPECT_THROW(t.flip14(some, p), std::logic_error);
   EXPECT_TRUE(valid_sphere(t));
+}
+
+// replace() pairs the new cells' facets with each other and with the old region's boundary;
+// every way the pairing can fail is refused with nothing changed (and no mark left), and the
+// valid version of each goes through.
+TEST(Tds3, EveryBrokenPairingIsRefusedAndChangesNothing) {
+  Tds3 t = simplex_boundary();
+  const auto before = cell_sets(t);
+  const CellId c = live_cells(t)[1];
+  const CellId d = t.neighbour(c, 0);
+  const VertexId p = t.add_vertex();
+  // c split at p: corner i of c replaced by p (the orientation kept).
+  std::vector<std::array<VertexId, 4>> split;
+  for (std::size_t i = 0; i < 4; ++i) {
+    auto q = t.cell(c).v;
+    q[i] = p;
+    split.push_back(q);
+  }
+  auto refused = [&](std::span<const CellId> old, std::vector<std::array<VertexId, 4>> cells) {
+    EXPECT_THROW(t.replace(old, cells), std::logic_error);
+    EXPECT_EQ(cell_sets(t), before);
+    for (const CellId x : live_cells(t)) EXPECT_EQ(t.traversal_mark(x), 0);
+    EXPECT_TRUE(valid_sphere(t));
+  };
+  const CellId one[1] = {c};
+  const CellId both[2] = {c, d};
+  // One cell short: a boundary facet uncovered, three facets without a partner.
+  refused(one, {split[0], split[1], split[2]});
+  // One cell twice: its facets met three times, or twice the same way.
+  refused(one, {split[0], split[1], split[2], split[3], split[0]});
+  // One cell inverted.
+  {
+    auto cells = split;
+    std::swap(cells[2][0], cells[2][1]);
+    refused(one, cells);
+  }
+  // Two old cells, and the new ones fill only the first: the second's boundary uncovered.
+  refused(both, split);
+  // The same with the second cell given back: valid.
+  {
+    auto cells = split;
+    cells.push_back(t.cell(d).v);
+    const auto made = t.replace(both, cells);
+    EXPECT_EQ(made.size(), 5u);
+    EXPECT_TRUE(valid_sphere(t));
+    EXPECT_EQ(t.incident_cells(p).size(), 4u);
+  }
 }
 
 TEST(Tds3, HistoryRecordsTheReplacingCellsAndIsNotRecycled) {
