@@ -118,6 +118,8 @@ constexpr std::size_t kMostReplaced = 160;
 constexpr int kLocalRefinement = 6;
 // A poor star is kept in the late rounds only this much (degrees) above the cell it removes.
 constexpr double kLeastGain = 0.1;
+// From this round on the last resort (see clean_up) is tried without waiting for an idle round.
+constexpr int kLastResortRound = 3;
 
 // Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
 constexpr std::size_t kPatience = 8;
@@ -594,13 +596,16 @@ void clean_up(VolumeState& s, bool against_skin_only) {
             break;
           ok = trial.good();
         }
-        // The last resort, after a round that removed nothing: points whose stars are poor but
-        // not skinny are kept when every cell they make is better than the cell they remove
-        // (by kLeastGain), so that the least angle around it rises; their poor cells join the
-        // next round (1hpv's last poor cell lay among interior points where no point made a
-        // good star).
+        // The last resort, after a round that removed nothing or from the fourth round on:
+        // points whose stars are poor but not skinny are kept when every cell they make is
+        // better than the cell they remove (by kLeastGain), so that the least angle around it
+        // rises; their poor cells join the next round (1hpv's last poor cell lay among
+        // interior points where no point made a good star). Waiting for an idle round cost
+        // 1IYE seven rounds of a second of local refinement for its last 28 cells (each round
+        // removed a few), which the last resort then settled in two; from the fourth round
+        // on, the 26 molecules' least angle rose from 12.02 to 13.94 degrees (docs/performance.md).
         std::vector<CellRef> still_poor;
-        if (!ok && round >= 2 && idle > 0) {
+        if (!ok && round >= 2 && (idle > 0 || round >= kLastResortRound)) {
           const StarScore score = trial.score();
           if (score.skinny == 0 && score.min_dihedral > least_here + kLeastGain) {
             ok = true;
