@@ -137,6 +137,43 @@ TEST(TetCertificate, SeesAnIrregularFacet) {
       "not locally regular");
 }
 
+// The facet checks run in two ranges of the facets' least vertex (one per thread): a defect
+// is seen at either end of the vertex order.
+TEST(TetCertificate, SeesDefectsAtEitherEndOfTheVertexOrder) {
+  const tet::TetMesh& m = two_spheres().result.mesh;
+  std::uint32_t first = 0, last = 0;  // the interior vertices of least and greatest number
+  bool any = false;
+  for (std::uint32_t v = 0; v < m.vertex_count(); ++v) {
+    if (m.kind[v] != tet::VertexKind::kInterior) continue;
+    if (!any) first = v;
+    last = v;
+    any = true;
+  }
+  ASSERT_TRUE(any);
+  ASSERT_LT(first, last);
+  // The tetrahedra whose least vertex is least and greatest.
+  std::size_t low = 0, high = 0;
+  auto least = [&](std::size_t t) { return *std::min_element(m.tets[t].begin(), m.tets[t].end()); };
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    if (least(t) < least(low)) low = t;
+    if (least(t) > least(high)) high = t;
+  }
+  for (const std::uint32_t v : {first, last}) {
+    SCOPED_TRACE("weight on vertex " + std::to_string(v));
+    expect_failure(
+        [v](TetResult& r) {
+          if (r.mesh.weights.empty()) r.mesh.weights.assign(r.mesh.vertex_count(), 0.0);
+          r.mesh.weights[v] = 100;
+        },
+        "not locally regular");
+  }
+  for (const std::size_t t : {low, high}) {
+    SCOPED_TRACE("tetrahedron " + std::to_string(t) + " moved to the solvent");
+    expect_failure([t](TetResult& r) { r.mesh.tet_region[t] = tet::kSolventRegion; },
+                   "not among the faces");
+  }
+}
+
 TEST(TetCertificate, SeesAReportFigureThatIsNotTheMeshs) {
   expect_failure([](TetResult& r) { r.final.dihedral_histogram[4] += 1; },
                  "dihedral histogram");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -48,6 +49,11 @@ class Tally {
   void add(const std::string& instance) {
     if (count_++ == 0) first_ = instance;
   }
+  // The tally of a later part of the same check (its first instance comes after this one's).
+  void absorb(const Tally& later) {
+    if (count_ == 0) first_ = later.first_;
+    count_ += later.count_;
+  }
   void report(std::vector<std::string>& out) const {
     if (count_ == 1) out.push_back(one_ + ": " + first_);
     if (count_ > 1) out.push_back(std::to_string(count_) + " " + many_ + ", the first " + first_);
@@ -77,11 +83,13 @@ bool key_less(const Tri& x, const Tri& y) {
 }
 bool key_equal(const Tri& x, const Tri& y) { return x[0] == y[0] && x[1] == y[1] && x[2] == y[2]; }
 
+// No default member initializers: an array of them is made without writing it (each range
+// of the facet checks fills its own part).
 struct Facet {
   Tri key;  // sorted
   Tri outward;
-  std::uint32_t tet = 0;
-  std::uint32_t apex = 0;  // the tetrahedron's fourth vertex
+  std::uint32_t tet;
+  std::uint32_t apex;  // the tetrahedron's fourth vertex
 };
 
 }  // namespace
@@ -118,108 +126,131 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
            Sign::kPositive;
   };
 
-  // The conformity and regularity checks on the facets (most of the work) run on a thread of
-  // their own while the rest is checked here; their failures keep their place in the list.
-  auto facet_checks = [&](std::vector<std::string>& out) {
-    // The triangles of the tetrahedra, grouped by their vertex sets: sorted by key, then
-    // tetrahedron. They are placed straight into buckets by their least vertex (a counting
-    // sort, in the one array), then each bucket is sorted: the order of one sort of the whole
-    // in a fraction of its time (the sort was a third of the certificate).
-    const auto faces_of = [&](std::size_t t, auto&& f) {
-      const auto& [a, b, c, d] = mesh.tets[t];
-      // Outward for orient3d(a, b, c, d) > 0: each face seen from the side away from its apex.
-      f(Tri{b, c, d}, a);
-      f(Tri{a, d, c}, b);
-      f(Tri{a, b, d}, c);
-      f(Tri{a, c, b}, d);
-    };
-    std::vector<std::size_t> start(mesh.vertex_count() + 1, 0);
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-      faces_of(t, [&](const Tri& f, std::uint32_t) { ++start[std::min({f[0], f[1], f[2]}) + 1]; });
-    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
-    std::vector<Facet> facets(4 * mesh.tets.size());
-    {
-      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-        const auto tt = static_cast<std::uint32_t>(t);
-        faces_of(t, [&](const Tri& f, std::uint32_t apex) {
-          facets[fill[std::min({f[0], f[1], f[2]})]++] = {sorted(f), f, tt, apex};
-        });
-      }
-    }
-    for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-      std::sort(facets.begin() + static_cast<std::ptrdiff_t>(start[v]),
-                facets.begin() + static_cast<std::ptrdiff_t>(start[v + 1]),
-                [](const Facet& x, const Facet& y) {
-                  return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
-                });
-    start = {};
-    // The faces list, by vertex set (then number): the facets' groups meet them in order.
-    std::vector<std::pair<Tri, std::size_t>> face_keys;
-    face_keys.reserve(mesh.faces.size());
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) face_keys.emplace_back(sorted(mesh.faces[f]), f);
-    std::sort(face_keys.begin(), face_keys.end(), [](const auto& x, const auto& y) {
-      return !key_equal(x.first, y.first) ? key_less(x.first, y.first) : x.second < y.second;
-    });
-    Tally repeated("a face is listed twice", "faces are listed more than once");
-    std::vector<std::size_t> repeats;  // every listing of a vertex set but its first
-    for (std::size_t k = 1; k < face_keys.size(); ++k) {
-      if (key_equal(face_keys[k].first, face_keys[k - 1].first)) repeats.push_back(face_keys[k].second);
-    }
-    std::sort(repeats.begin(), repeats.end());
-    for (const std::size_t f : repeats) repeated.add("face " + std::to_string(f));
-    repeated.report(out);
-    std::size_t next_face = 0;  // into face_keys
+  // The conformity and regularity checks on the facets (most of the work) are split by the
+  // facets' least vertex into two ranges: the lower one runs on a thread of its own while the
+  // rest is checked here, the upper one here after that (a triangle's copies share their
+  // least vertex, so each group lies in one range). The failures keep their place in the list.
+  //
+  // The triangles of the tetrahedra, grouped by their vertex sets: sorted by key, then
+  // tetrahedron. They are placed straight into buckets by their least vertex (a counting sort,
+  // in one array), then each bucket is sorted: the order of one sort of the whole in a
+  // fraction of its time (the sort was a third of the certificate).
+  const auto faces_of = [&](std::size_t t, auto&& f) {
+    const auto& [a, b, c, d] = mesh.tets[t];
+    // Outward for orient3d(a, b, c, d) > 0: each face seen from the side away from its apex.
+    f(Tri{b, c, d}, a);
+    f(Tri{a, d, c}, b);
+    f(Tri{a, b, d}, c);
+    f(Tri{a, c, b}, d);
+  };
+  std::vector<std::size_t> start(mesh.vertex_count() + 1, 0);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    faces_of(t, [&](const Tri& f, std::uint32_t) { ++start[std::min({f[0], f[1], f[2]}) + 1]; });
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
+  // Not value-initialized: each range's thread writes (and faults in) its own part.
+  const std::unique_ptr<Facet[]> facets(new Facet[4 * mesh.tets.size()]);
+  // The faces list, by vertex set (then number): the facets' groups meet them in order.
+  std::vector<std::pair<Tri, std::size_t>> face_keys;
+  face_keys.reserve(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) face_keys.emplace_back(sorted(mesh.faces[f]), f);
+  std::sort(face_keys.begin(), face_keys.end(), [](const auto& x, const auto& y) {
+    return !key_equal(x.first, y.first) ? key_less(x.first, y.first) : x.second < y.second;
+  });
+  std::vector<unsigned char> face_seen(mesh.faces.size(), 0);  // (bytes: both ranges write)
 
-    Tally crowded("a triangle lies in more than two tetrahedra",
-                  "triangles lie in more than two tetrahedra");
-    Tally same_side("two tetrahedra lie on the same side of their common triangle",
-                    "pairs of tetrahedra lie on the same side of their common triangle");
-    Tally unlisted("a boundary or interface triangle is not among the faces",
-                   "boundary or interface triangles are not among the faces");
-    Tally inner("a face lies inside one region", "faces lie inside one region");
-    Tally irregular("a triangle between two tetrahedra is not locally regular (exact power test)",
-                    "triangles between two tetrahedra are not locally regular (exact power test)");
-    Tally tipped(
+  struct FacetTallies {
+    Tally crowded{"a triangle lies in more than two tetrahedra",
+                  "triangles lie in more than two tetrahedra"};
+    Tally same_side{"two tetrahedra lie on the same side of their common triangle",
+                    "pairs of tetrahedra lie on the same side of their common triangle"};
+    Tally unlisted{"a boundary or interface triangle is not among the faces",
+                   "boundary or interface triangles are not among the faces"};
+    Tally inner{"a face lies inside one region", "faces lie inside one region"};
+    Tally irregular{"a triangle between two tetrahedra is not locally regular (exact power test)",
+                    "triangles between two tetrahedra are not locally regular (exact power test)"};
+    Tally tipped{
         "a triangle between two tetrahedra is locally regular as built but not in the "
         "written coordinates (--local-frame writes the mesh as built)",
         "triangles between two tetrahedra are locally regular as built but not in the "
-        "written coordinates (--local-frame writes the mesh as built)");
-    Tally skin_side("a skin face is not counter-clockwise seen from outside region 1",
-                    "skin faces are not counter-clockwise seen from outside region 1");
-    Tally box_side("a box face is not a boundary triangle counter-clockwise seen from outside",
-                   "box faces are not boundary triangles counter-clockwise seen from outside");
-    std::vector<bool> face_seen(mesh.faces.size(), false);
-    for (std::size_t i = 0; i < facets.size();) {
+        "written coordinates (--local-frame writes the mesh as built)"};
+    Tally skin_side{"a skin face is not counter-clockwise seen from outside region 1",
+                    "skin faces are not counter-clockwise seen from outside region 1"};
+    Tally box_side{"a box face is not a boundary triangle counter-clockwise seen from outside",
+                   "box faces are not boundary triangles counter-clockwise seen from outside"};
+    void absorb(const FacetTallies& later) {
+      crowded.absorb(later.crowded);
+      same_side.absorb(later.same_side);
+      unlisted.absorb(later.unlisted);
+      inner.absorb(later.inner);
+      irregular.absorb(later.irregular);
+      tipped.absorb(later.tipped);
+      skin_side.absorb(later.skin_side);
+      box_side.absorb(later.box_side);
+    }
+    void report(std::vector<std::string>& out) const {
+      crowded.report(out);
+      same_side.report(out);
+      unlisted.report(out);
+      inner.report(out);
+      irregular.report(out);
+      tipped.report(out);
+      skin_side.report(out);
+      box_side.report(out);
+    }
+  };
+  // The facets whose least vertex lies in [lo, hi).
+  auto facet_range = [&](std::uint32_t lo, std::uint32_t hi, FacetTallies& tally) {
+    if (lo >= hi) return;
+    std::vector<std::size_t> fill(start.begin() + lo, start.begin() + hi);
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+      const auto tt = static_cast<std::uint32_t>(t);
+      faces_of(t, [&](const Tri& f, std::uint32_t apex) {
+        const std::uint32_t least = std::min({f[0], f[1], f[2]});
+        if (least >= lo && least < hi) facets[fill[least - lo]++] = {sorted(f), f, tt, apex};
+      });
+    }
+    fill = {};
+    for (std::size_t v = lo; v < hi; ++v)
+      std::sort(facets.get() + start[v], facets.get() + start[v + 1],
+                [](const Facet& x, const Facet& y) {
+                  return !key_equal(x.key, y.key) ? key_less(x.key, y.key) : x.tet < y.tet;
+                });
+    // The first face whose least vertex is lo (a sorted key's first).
+    std::size_t next_face = static_cast<std::size_t>(
+        std::partition_point(face_keys.begin(), face_keys.end(),
+                             [&](const auto& k) { return k.first[0] < lo; }) -
+        face_keys.begin());
+    const std::size_t end = start[hi];
+    for (std::size_t i = start[lo]; i < end;) {
       std::size_t j = i;
-      while (j < facets.size() && key_equal(facets[j].key, facets[i].key)) ++j;
+      while (j < end && key_equal(facets[j].key, facets[i].key)) ++j;
       const Facet& f = facets[i];
       const std::size_t n = j - i;
       while (next_face < face_keys.size() && key_less(face_keys[next_face].first, f.key)) ++next_face;
       const bool is_face =
           next_face < face_keys.size() && key_equal(face_keys[next_face].first, f.key);
       const std::size_t listed = is_face ? face_keys[next_face].second : 0;
-      if (is_face) face_seen[listed] = true;
+      if (is_face) face_seen[listed] = 1;
       if (n > 2) {
-        crowded.add(tri_text(f.key));
+        tally.crowded.add(tri_text(f.key));
       } else if (n == 2) {
         const Facet& g = facets[i + 1];
         const Tri reversed{g.outward[0], g.outward[2], g.outward[1]};
-        if (!same_orientation(f.outward, reversed)) same_side.add(tri_text(f.key));
+        if (!same_orientation(f.outward, reversed)) tally.same_side.add(tri_text(f.key));
         // On the mesh as built (the mesher's claim) and as written (the file's): the move to
         // the input's coordinates rounds each coordinate once, which may tip a facet of nearly
         // co-spherical vertices either way.
         const auto& c = mesh.tets[f.tet];
         if (!regular(built, c, g.apex)) {
-          irregular.add(tri_text(f.key));
+          tally.irregular.add(tri_text(f.key));
         } else if (rounded && !regular(mesh, c, g.apex)) {
-          tipped.add(tri_text(f.key));
+          tally.tipped.add(tri_text(f.key));
         }
         const bool interface = mesh.tet_region[f.tet] != mesh.tet_region[g.tet];
-        if (interface && !is_face) unlisted.add(tri_text(f.key));
-        if (!interface && is_face) inner.add("face " + std::to_string(listed));
+        if (interface && !is_face) tally.unlisted.add(tri_text(f.key));
+        if (!interface && is_face) tally.inner.add("face " + std::to_string(listed));
       } else if (!is_face) {
-        unlisted.add(tri_text(f.key));
+        tally.unlisted.add(tri_text(f.key));
       }
       if (is_face && n <= 2) {
         const std::size_t k = listed;
@@ -230,32 +261,26 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
           for (std::size_t m = i; m < j; ++m) {
             const bool body = mesh.tet_region[facets[m].tet] == kBodyRegion;
             if (same_orientation(face, facets[m].outward) != body) {
-              skin_side.add("face " + std::to_string(k));
+              tally.skin_side.add("face " + std::to_string(k));
               break;
             }
           }
         } else if (n != 1 || !same_orientation(face, f.outward)) {
-          box_side.add("face " + std::to_string(k));
+          tally.box_side.add("face " + std::to_string(k));
         }
       }
       i = j;
     }
-    crowded.report(out);
-    same_side.report(out);
-    unlisted.report(out);
-    inner.report(out);
-    irregular.report(out);
-    tipped.report(out);
-    skin_side.report(out);
-    box_side.report(out);
-    Tally stray("a face is no triangle of a tetrahedron", "faces are no triangles of a tetrahedron");
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      if (!face_seen[f]) stray.add("face " + std::to_string(f));
-    }
-    stray.report(out);
   };
-  std::vector<std::string> facet_failures;
-  base::Background facet_worker([&] { facet_checks(facet_failures); });
+  // The split: the lower range takes about two thirds of the facets (this thread has the
+  // rest of the certificate to check first, about half as much work on 1IYE).
+  std::uint32_t split = 0;
+  {
+    const std::size_t share = start.back() - start.back() / 3;
+    while (split < mesh.vertex_count() && start[split] < share) ++split;
+  }
+  FacetTallies lower, upper;
+  base::Background facet_worker([&] { facet_range(0, split, lower); });
 
   // Orientation, exact.
   Tally inverted("a tetrahedron is not positively oriented",
@@ -442,7 +467,24 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
                        std::to_string(result.stats.skinny_left) +
                        " the refinement left for their protected circumcentres");
   }
+  facet_range(split, static_cast<std::uint32_t>(mesh.vertex_count()), upper);
   facet_worker.wait();
+  std::vector<std::string> facet_failures;
+  Tally repeated("a face is listed twice", "faces are listed more than once");
+  std::vector<std::size_t> repeats;  // every listing of a vertex set but its first
+  for (std::size_t k = 1; k < face_keys.size(); ++k) {
+    if (key_equal(face_keys[k].first, face_keys[k - 1].first)) repeats.push_back(face_keys[k].second);
+  }
+  std::sort(repeats.begin(), repeats.end());
+  for (const std::size_t f : repeats) repeated.add("face " + std::to_string(f));
+  repeated.report(facet_failures);
+  lower.absorb(upper);
+  lower.report(facet_failures);
+  Tally stray("a face is no triangle of a tetrahedron", "faces are no triangles of a tetrahedron");
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!face_seen[f]) stray.add("face " + std::to_string(f));
+  }
+  stray.report(facet_failures);
   failures.insert(failures.begin() + static_cast<std::ptrdiff_t>(facet_place),
                   facet_failures.begin(), facet_failures.end());
   return failures;
