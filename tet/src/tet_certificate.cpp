@@ -152,7 +152,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   // The faces list, by vertex set (then number): the facets' groups meet them in order.
   std::vector<std::pair<Tri, std::size_t>> face_keys;
   face_keys.reserve(mesh.faces.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) face_keys.emplace_back(sorted(mesh.faces[f]), f);
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    face_keys.emplace_back(sorted(mesh.faces[f]), f);
   std::sort(face_keys.begin(), face_keys.end(), [](const auto& x, const auto& y) {
     return !key_equal(x.first, y.first) ? key_less(x.first, y.first) : x.second < y.second;
   });
@@ -226,7 +227,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
       while (j < end && key_equal(facets[j].key, facets[i].key)) ++j;
       const Facet& f = facets[i];
       const std::size_t n = j - i;
-      while (next_face < face_keys.size() && key_less(face_keys[next_face].first, f.key)) ++next_face;
+      while (next_face < face_keys.size() && key_less(face_keys[next_face].first, f.key))
+        ++next_face;
       const bool is_face =
           next_face < face_keys.size() && key_equal(face_keys[next_face].first, f.key);
       const std::size_t listed = is_face ? face_keys[next_face].second : 0;
@@ -473,7 +475,8 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   Tally repeated("a face is listed twice", "faces are listed more than once");
   std::vector<std::size_t> repeats;  // every listing of a vertex set but its first
   for (std::size_t k = 1; k < face_keys.size(); ++k) {
-    if (key_equal(face_keys[k].first, face_keys[k - 1].first)) repeats.push_back(face_keys[k].second);
+    if (key_equal(face_keys[k].first, face_keys[k - 1].first))
+      repeats.push_back(face_keys[k].second);
   }
   std::sort(repeats.begin(), repeats.end());
   for (const std::size_t f : repeats) repeated.add("face " + std::to_string(f));

@@ -222,7 +222,8 @@ void exude(VolumeState& s, bool first) {
     if (c == delaunay::kNoCell || !wanted(c)) continue;  // gone already
     for (const VertexId u : ref.v) {
       const std::uint32_t x = RegularTriangulation::index_of(u);
-      if (s.kind[x] != VertexKind::kInterior || pumped[x]) continue;  // Algorithm 5.2: interior vertices
+      // Algorithm 5.2: interior vertices.
+      if (s.kind[x] != VertexKind::kInterior || pumped[x]) continue;
       pumped[x] = true;
       s.keeper.remember = true;
       pump(s, x);
