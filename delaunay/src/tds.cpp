@@ -179,7 +179,7 @@ std::vector<CellId> Tds3::replace(std::span<const CellId> old_cells,
     std::uint64_t h = v[0] * 0x9E3779B97F4A7C15ull;
     h ^= v[1] * 0xC2B2AE3D27D4EB4Full;
     h ^= v[2] * 0x165667B19E3779F9ull;
-    std::size_t k = static_cast<std::size_t>(h >> 40) & mask;
+    std::size_t k = static_cast<std::size_t>(h >> 32) & mask;
     while (table[k].stamp == stamp && table[k].v != v) k = (k + 1) & mask;
     Meeting& m = table[k];
     if (m.stamp != stamp) m = {v, stamp, kNone, kNone, kNone};
