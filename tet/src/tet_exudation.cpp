@@ -129,11 +129,15 @@ void pump(VolumeState& s, std::uint32_t x) {
   const VertexId vx = RegularTriangulation::vertex_of(x);
   const Point3 px = dt.sphere(x).p;
   // N(x): the distance to the nearest other vertex (a nearest vertex is adjacent in the
-  // Delaunay triangulation; with the small weights of pumping we take the adjacent ones).
+  // Delaunay triangulation; with the small weights of pumping we take the adjacent ones), read
+  // off the star's corners (each met several times; the minimum is the same).
+  std::vector<CellId> star = tds.incident_cells(vx);
   double nearest = std::numeric_limits<double>::infinity();
-  for (const VertexId v : tds.adjacent_vertices(vx)) {
-    if (!s.is_finite_sphere_vertex(v)) continue;
-    nearest = std::min(nearest, squared_distance(px, s.point(v)));
+  for (const CellId c : star) {
+    for (const VertexId v : tds.cell(c).v) {
+      if (v == vx || !s.is_finite_sphere_vertex(v)) continue;
+      nearest = std::min(nearest, squared_distance(px, s.point(v)));
+    }
   }
   const double omega = s.options.pump_omega;
   double cap = omega * omega * nearest;
@@ -143,7 +147,6 @@ void pump(VolumeState& s, std::uint32_t x) {
   cap = std::min(cap, 0.999 * s.protecting.least_power(px, cap));
   if (!(cap > dt.sphere(x).w)) return;
 
-  std::vector<CellId> star = tds.incident_cells(vx);
   const StarScore start = score_cells(s, star);
   StarScore best = start;
   std::vector<RegularTriangulation::WeightChange> changes;
