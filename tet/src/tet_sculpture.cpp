@@ -46,16 +46,28 @@ RegionKeeper::QuadKey RegionKeeper::quad_key(const Tds3& tds, CellId c) {
 
 // Infinite cells (region none) die with the hull facets a point on the box replaces; the
 // finite cells decide the region.
+//
+// The memo is needed only by the undo of a change that joined regions: the undo of any other
+// change kills cells of one region r (the change gave r to all it made, and no infinite cell
+// is made where none died) and brings back cells that all had r, which the rule above gives
+// them. So only such a change, or one that kills an infinite cell, is remembered: pumping and
+// the clean-up spent a third of their time on the memo of every change (on 1IYE), whose
+// regions come out the same.
 void RegionKeeper::cells_dying(const Tds3& tds, std::span<const CellId> dying) {
   dying_region_ = kNoRegion;
-  bool first = true;
+  bool first = true, joined = false, infinite = false;
   for (const CellId c : dying) {
-    if (remember) memo_.emplace(quad_key(tds, c), region[c.value]);
-    if (tds.is_infinite(c)) continue;
+    if (tds.is_infinite(c)) {
+      infinite = true;
+      continue;
+    }
     if (first) dying_region_ = region[c.value];
     first = false;
-    if (region[c.value] != dying_region_) broke = true;
+    if (region[c.value] != dying_region_) joined = true;
   }
+  broke |= joined;
+  if (remember && (joined || infinite))
+    for (const CellId c : dying) memo_.emplace(quad_key(tds, c), region[c.value]);
 }
 
 void RegionKeeper::fit(std::size_t slots) const {

@@ -58,8 +58,8 @@ class RegionKeeper final : public delaunay::CellObserver {
   bool broke = false;          // the dying cells had several regions
   std::vector<CellId> born;    // the cells of the last operation (for the queue)
   // While a tentative change may be undone (pumping, the clean-up's trials): the regions of
-  // the cells that died, by vertex set, so that a cell an undo brings back gets its own
-  // region again even when the change had joined regions.
+  // the cells that died in a change that joined regions (or met the hull), by vertex set, so
+  // that a cell its undo brings back gets its own region again (undos come last first).
   bool remember = false;
   void forget() { memo_.clear(); }
 
