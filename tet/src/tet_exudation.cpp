@@ -283,35 +283,28 @@ class Trial {
         out = StarScore{};
         return true;
       }
-      region_.assign(region.begin(), region.end());
-      std::sort(region_.begin(), region_.end(),
-                [](CellId a, CellId b) { return a.value < b.value; });
-      const auto inside = [&](CellId x) {
-        return std::binary_search(region_.begin(), region_.end(), x,
-                                  [](CellId a, CellId b) { return a.value < b.value; });
-      };
+      // The star's cells, one per facet of the region's boundary (the triangulation's own
+      // list: the outcome is the same in any order, a refusal at any bad cell or the least
+      // angle of all).
       StarScore score;
-      for (const CellId x : region_) {
-        for (int i = 0; i < 4; ++i) {
-          if (inside(tds.neighbour(x, i))) continue;
-          const auto& f = delaunay::kFacetVertex[static_cast<std::size_t>(i)];
-          Point3 p[3];
-          for (std::size_t k = 0; k < 3; ++k) {
-            const VertexId u = tds.vertex(x, f[k]);
-            p[k] = s_.point(u);
-            // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point
-            // may come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks
-            // on the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
-            // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
-            // bound) stay disjoint. A star that near counts as skinny.
-            const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
-            if (wu > 0 && !(0.25 * squared_distance(q, p[k]) > wu)) return true;
-          }
-          if (radius_edge_ratio(q, p[0], p[1], p[2]) > s_.options.ratio) return true;
-          const double least = min_dihedral_deg(q, p[0], p[1], p[2]);
-          if (least < target_angle(s_)) return true;
-          score.min_dihedral = std::min(score.min_dihedral, least);
+      for (const Tds3::Facet& b : dt.conflict_boundary()) {
+        const auto& f = delaunay::kFacetVertex[static_cast<std::size_t>(b.index)];
+        Point3 p[3];
+        for (std::size_t k = 0; k < 3; ++k) {
+          const VertexId u = tds.vertex(b.cell, f[k]);
+          p[k] = s_.point(u);
+          // Pumping chose w_x <= (omega N(x))^2 with the points of its time; a later point
+          // may come nearer, but never so near that Cheng et al.'s limit omega < 1/2 breaks
+          // on the final points: no new point within 2 sqrt(w_x) of a pumped vertex x, so
+          // w_x < (N(x)/2)^2 still and any two spheres (the new one's too, pumped to its own
+          // bound) stay disjoint. A star that near counts as skinny.
+          const double wu = dt.sphere(RegularTriangulation::index_of(u)).w;
+          if (wu > 0 && !(0.25 * squared_distance(q, p[k]) > wu)) return true;
         }
+        if (radius_edge_ratio(q, p[0], p[1], p[2]) > s_.options.ratio) return true;
+        const double least = min_dihedral_deg(q, p[0], p[1], p[2]);
+        if (least < target_angle(s_)) return true;
+        score.min_dihedral = std::min(score.min_dihedral, least);
       }
       out = score;
       return true;
@@ -451,7 +444,6 @@ class Trial {
   VolumeState& s_;
   double hidden_;
   std::vector<RegularTriangulation::WeightChange> changes_;
-  std::vector<CellId> region_;
   mutable std::vector<CellId> star_;   // scratch: one vertex's star
   mutable std::vector<CellId> cells_;  // cells(), while cells_known_
   mutable bool cells_known_ = false;
