@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 #include <vector>
@@ -79,6 +80,61 @@ TEST(RefinementQueue, PopsInTheOrderOfOneHeap) {
       }
     }
     EXPECT_TRUE(q.empty());
+  }
+}
+
+// pop(stale) against the model popped in full with the stale entries skipped at their pop,
+// as the refinement skips them: the same live entries in the same order, whatever became
+// stale while it waited below the top bucket or in it. Staleness is permanent, as a reborn
+// slot's is.
+TEST(RefinementQueue, DroppingStaleEntriesKeepsTheLivePops) {
+  test::Rng rng;
+  for (int round = 0; round < 20; ++round) {
+    RefinementQueue q;
+    std::priority_queue<RefinementEntry> model;
+    std::vector<double> keys;
+    std::vector<char> dead;
+    std::uint32_t next_cell = 0;
+    auto push = [&](double key) {
+      const RefinementEntry e{key, next_cell++, 0};
+      keys.push_back(key);
+      dead.push_back(0);
+      q.push(e);
+      model.push(e);
+    };
+    const auto stale = [&](const RefinementEntry& e) { return dead[e.cell] != 0; };
+    const int first = rng.uniform_int(0, 3000);
+    for (int i = 0; i < first; ++i) push(random_key(rng, keys));
+    std::size_t live_pops = 0;
+    for (;;) {
+      // Some queued entries die (most of the refinement's do, at a later insertion).
+      const int deaths = rng.uniform_int(0, 6);
+      for (int k = 0; k < deaths && next_cell > 0; ++k)
+        dead[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(next_cell) - 1))] = 1;
+      while (!model.empty() && stale(model.top())) model.pop();
+      std::optional<RefinementEntry> got = q.pop(stale);
+      while (got && stale(*got)) got = q.pop(stale);
+      if (model.empty()) {
+        EXPECT_FALSE(got.has_value());
+        break;
+      }
+      ASSERT_TRUE(got.has_value());
+      EXPECT_EQ(got->cell, model.top().cell);
+      EXPECT_EQ(got->priority, model.top().priority);
+      model.pop();
+      ++live_pops;
+      if (::testing::Test::HasFailure()) return;
+      const int born = rng.uniform_int(0, 3);
+      for (int b = 0; b < born && next_cell < 20000; ++b) {
+        const double key = rng.uniform_int(0, 9) == 0 ? std::exp(rng.uniform(4, 8))
+                                                      : random_key(rng, keys);
+        push(key);
+      }
+    }
+    EXPECT_TRUE(q.empty());
+    if (first > 100) {
+      EXPECT_GT(live_pops, 0u);
+    }
   }
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -54,17 +55,34 @@ class RefinementQueue {
   }
   // Precondition: !empty().
   RefinementEntry pop() {
-    while (buckets_[top_].empty()) --top_;
-    std::vector<RefinementEntry>& v = buckets_[top_];
-    if (!heap_[top_]) {
-      std::make_heap(v.begin(), v.end());
-      heap_[top_] = true;
+    return *pop([](const RefinementEntry&) { return false; });
+  }
+  // The greatest entry but those `stale` tells, or nothing when none is left. A stale entry
+  // must stay stale (the refinement's: its cell slot has been reborn since it was queued).
+  // Such entries of a bucket below the top are dropped when it becomes the top one, before
+  // its heap is made; the caller skips those that went stale in the top bucket, as it would
+  // all of them, so the entries it takes are the same in the same order. On 1IYE 97% of the
+  // pops were stale (a cell dies at a later insertion nearby) and cost a heap pop each.
+  template <class Stale>
+  std::optional<RefinementEntry> pop(Stale&& stale) {
+    for (;;) {
+      if (size_ == 0) return std::nullopt;
+      while (buckets_[top_].empty()) --top_;
+      std::vector<RefinementEntry>& v = buckets_[top_];
+      if (!heap_[top_]) {
+        const std::size_t before = v.size();
+        std::erase_if(v, stale);
+        size_ -= before - v.size();
+        heap_[top_] = true;
+        if (v.empty()) continue;
+        std::make_heap(v.begin(), v.end());
+      }
+      std::pop_heap(v.begin(), v.end());
+      const RefinementEntry e = v.back();
+      v.pop_back();
+      --size_;
+      return e;
     }
-    std::pop_heap(v.begin(), v.end());
-    const RefinementEntry e = v.back();
-    v.pop_back();
-    --size_;
-    return e;
   }
   // The entry the next pop takes when it is in the top bucket, for a prefetch.
   const RefinementEntry* next() const {

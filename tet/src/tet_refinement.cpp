@@ -83,13 +83,18 @@ void refine(VolumeState& s) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
+  const auto stale = [&](const RefinementEntry& x) {
+    return !tds.is_live(CellId{x.cell}) || s.keeper.generation_of(CellId{x.cell}) != x.generation;
+  };
   while (!queue.empty()) {
-    const RefinementEntry e = queue.pop();
+    const std::optional<RefinementEntry> popped = queue.pop(stale);
+    if (!popped) break;
+    const RefinementEntry e = *popped;
     // The next candidate's record on its way while this one is handled (the priority order
     // jumps across the molecule: its loads miss the cache).
     if (const RefinementEntry* next = queue.next()) tds.prefetch(CellId{next->cell});
     const CellId c{e.cell};
-    if (!tds.is_live(c) || s.keeper.generation_of(c) != e.generation) continue;  // stale
+    if (stale(e)) continue;  // (it went stale in the top bucket)
     const auto p = s.corners(c);
     Point3 t = tet_circumcentre(p[0], p[1], p[2], p[3]);
     if (s.protecting.contains(t)) {
