@@ -98,6 +98,7 @@ void RegularTriangulation::release_scratch() {
   boundary_ = {};
   created_ = {};
   touched_ = {};
+  preview_seed_ = {};
   tds_.shrink_to_fit();
 }
 
@@ -733,6 +734,32 @@ RegularTriangulation::WeightChange RegularTriangulation::raise_weight(std::uint3
   if (seed.empty()) return change;  // still redundant: nothing changes
   recone(q, seed, &change);
   return change;
+}
+
+void RegularTriangulation::preview_weight(std::uint32_t q, double weight,
+                                          const WeightPreview& look) {
+  if (dimension_ != 3)
+    throw std::logic_error("preview_weight: the triangulation is not 3-dimensional");
+  if (state_[q] != State::kVertex) throw std::logic_error("preview_weight: not a vertex");
+  if (!(weight >= spheres_[q].w)) throw std::logic_error("preview_weight: a lower weight");
+  // The region as raise_weight grows it, with the weight in place meanwhile (the conflict
+  // tests read it), put back whatever `look` does.
+  struct Restore {
+    RegularTriangulation& t;
+    std::uint32_t q;
+    double w;
+    bool zero;
+    ~Restore() {
+      t.drop_region();
+      t.spheres_[q].w = w;
+      t.all_weights_zero_ = zero;
+    }
+  } restore{*this, q, spheres_[q].w, all_weights_zero_};
+  spheres_[q].w = weight;
+  all_weights_zero_ &= weight == 0;
+  tds_.incident_cells(vertex_of(q), preview_seed_);
+  grow_region(q, preview_seed_, nullptr);
+  look(region_);
 }
 
 // The cells a change created are exactly the cells incident to its sphere once every later

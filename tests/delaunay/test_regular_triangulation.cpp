@@ -460,6 +460,77 @@ TEST(RegularTriangulation, RaisingAWeightAndUndoingIt) {
   EXPECT_THROW(flat.raise_weight(0, 2), std::logic_error);
 }
 
+// preview_weight shows what raise_weight would do, changing nothing: the cells it sees are
+// exactly those the raise then replaces, the cone over conflict_boundary() (each cell the
+// region cell's corners with the vertex in place of the one opposite the facet) exactly the
+// vertex's new star, and a corner of the region on no boundary facet exactly a vertex the
+// raise hides. The raises are kept, so later previews start from weighted triangulations.
+TEST(RegularTriangulation, PreviewWeightShowsTheRaiseAndChangesNothing) {
+  skinmesh::test::Rng rng;
+  using Quad = std::array<std::uint32_t, 4>;  // sphere indices (~0u: the infinite vertex)
+  const auto quad = [](std::array<VertexId, 4> v) {
+    Quad q;
+    for (std::size_t k = 0; k < 4; ++k)
+      q[k] = v[k] == kInfiniteVertex ? ~0u : RegularTriangulation::index_of(v[k]);
+    std::sort(q.begin(), q.end());
+    return q;
+  };
+  int hidden_seen = 0, previews = 0;
+  for (int set = 0; set < 4; ++set) {
+    auto s = random_spheres(rng, 250, 0.1);
+    RegularTriangulation t;
+    t.insert_all(s);
+    for (int k = 0; k < 60; ++k) {
+      const auto i = static_cast<std::uint32_t>(rng.index(s.size()));
+      if (t.state(i) != RegularTriangulation::State::kVertex) continue;
+      const double w = s[i].w * rng.uniform(1.0, 3.0) + rng.uniform(0.0, 0.02);
+      const auto before = sorted_cells(t);
+      std::vector<Quad> region, cone;
+      std::vector<std::uint32_t> hides;
+      t.preview_weight(i, w, [&](std::span<const CellId> cells) {
+        std::vector<std::uint32_t> kept;
+        for (const Tds3::Facet& f : t.conflict_boundary()) {
+          auto v = t.tds().cell(f.cell).v;
+          v[static_cast<std::size_t>(f.index)] = RegularTriangulation::vertex_of(i);
+          cone.push_back(quad(v));
+          for (const std::uint32_t x : cone.back()) kept.push_back(x);
+        }
+        for (const CellId c : cells) {
+          region.push_back(quad(t.tds().cell(c).v));
+          for (const std::uint32_t x : region.back())
+            if (x != ~0u && std::find(kept.begin(), kept.end(), x) == kept.end()) hides.push_back(x);
+        }
+      });
+      ++previews;
+      ASSERT_EQ(sorted_cells(t), before) << "the preview changed the triangulation";
+      ASSERT_EQ(t.sphere(i).w, s[i].w) << "the preview left its weight";
+      const auto change = t.raise_weight(i, w);
+      s[i].w = w;
+      ASSERT_TRUE(valid(t));
+      std::vector<Quad> removed, star;
+      for (const auto& v : change.removed) removed.push_back(quad(v));
+      for (const CellId c : t.tds().incident_cells(RegularTriangulation::vertex_of(i)))
+        star.push_back(quad(t.tds().cell(c).v));
+      for (auto* v : {&region, &cone, &removed, &star}) std::sort(v->begin(), v->end());
+      EXPECT_EQ(region, removed) << "set " << set << " raise " << k;
+      EXPECT_EQ(cone, star) << "set " << set << " raise " << k;
+      std::vector<std::uint32_t> hid;
+      for (const auto& [j, state] : change.states)
+        if (j != i && state == RegularTriangulation::State::kVertex) hid.push_back(j);
+      std::sort(hides.begin(), hides.end());
+      hides.erase(std::unique(hides.begin(), hides.end()), hides.end());
+      std::sort(hid.begin(), hid.end());
+      EXPECT_EQ(hides, hid) << "set " << set << " raise " << k;
+      hidden_seen += !hid.empty();
+    }
+  }
+  EXPECT_GT(previews, 100);
+  std::cerr << previews << " previews, " << hidden_seen << " of them hiding a vertex\n";
+  RegularTriangulation flat;
+  flat.insert({{0, 0, 0}, 1});
+  EXPECT_THROW(flat.preview_weight(0, 2, [](std::span<const CellId>) {}), std::logic_error);
+}
+
 // insert_unless shows the conflict region before anything changes: a vetoed sphere leaves
 // the triangulation as it was (same cells, same size), an accepted one gives the
 // triangulation of all spheres, and the region it saw is exactly the cells that died (those

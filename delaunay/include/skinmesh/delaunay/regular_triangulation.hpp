@@ -214,6 +214,13 @@ class RegularTriangulation {
                             std::optional<CellId> hint = std::nullopt);
   // Undoes a change; changes must be undone in reverse order.
   void undo(const WeightChange& change);
+  // What raise_weight(index, weight) would replace, before anything changes: `look` sees the
+  // vertex's star and the cells its heavier sphere conflicts with (reached from the star),
+  // and conflict_boundary() their boundary, over which the raise would cone the vertex (each
+  // new cell the region cell's corners with the vertex in place of the one opposite the
+  // facet). Nothing changes. Dimension 3; `index` a vertex; `weight` not below its own.
+  using WeightPreview = std::function<void(std::span<const CellId> region)>;
+  void preview_weight(std::uint32_t index, double weight, const WeightPreview& look);
 
   // ---- checking -----------------------------------------------------------------------------
   // The exact validity check: the combinatorial one of Tds3; every finite cell positively
@@ -268,6 +275,7 @@ class RegularTriangulation {
   std::vector<CellId> left_;  // cells the region's search tested and left
   std::vector<Tds3::Facet> boundary_;
   std::vector<VertexId> touched_;
+  std::vector<CellId> preview_seed_;  // preview_weight()'s star
 };
 
 }  // namespace skinmesh::delaunay
