@@ -122,8 +122,21 @@ constexpr double kLeastGain = 0.1;
 constexpr int kLastResortRound = 3;
 
 // Algorithm 5.3 for sphere x: walk the critical weights upwards, keep the best star.
+//
+// Each step is previewed (RegularTriangulation::preview_weight: the cells the raise would
+// replace and the cone it would make, nothing changed), and only the best weight is raised
+// to at the end. The regular triangulation for given weights is unique, so the star at each
+// weight is the one the raises step by step made; the walk did a raise and its undo per step
+// (most steps are past the best), and pumping spent most of its time there.
 constexpr std::size_t kPatience = 8;
-void pump(VolumeState& s, std::uint32_t x) {
+// What the pumps reuse: the star's link, and a stamp per sphere (the corners a previewed star
+// keeps carry the step's stamp).
+struct PumpScratch {
+  std::vector<Tds3::Facet> link;
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t step = 0;
+};
+void pump(VolumeState& s, std::uint32_t x, PumpScratch& scratch) {
   RegularTriangulation& dt = s.dt;
   const Tds3& tds = dt.tds();
   const VertexId vx = RegularTriangulation::vertex_of(x);
@@ -131,7 +144,7 @@ void pump(VolumeState& s, std::uint32_t x) {
   // N(x): the distance to the nearest other vertex (a nearest vertex is adjacent in the
   // Delaunay triangulation; with the small weights of pumping we take the adjacent ones), read
   // off the star's corners (each met several times; the minimum is the same).
-  std::vector<CellId> star = tds.incident_cells(vx);
+  const std::vector<CellId> star = tds.incident_cells(vx);
   double nearest = std::numeric_limits<double>::infinity();
   for (const CellId c : star) {
     for (const VertexId v : tds.cell(c).v) {
@@ -145,22 +158,36 @@ void pump(VolumeState& s, std::uint32_t x) {
   // protecting sphere stays orthogonal to its three vertices and further than orthogonal
   // from every other sphere, and its triangle stays regular (§5.3.3).
   cap = std::min(cap, 0.999 * s.protecting.least_power(px, cap));
-  if (!(cap > dt.sphere(x).w)) return;
+  const double w0 = dt.sphere(x).w;
+  if (!(cap > w0)) return;
 
   const StarScore start = score_cells(s, star);
   StarScore best = start;
-  std::vector<RegularTriangulation::WeightChange> changes;
-  std::size_t best_steps = 0;
-  double w = dt.sphere(x).w;
+  double best_weight = w0;
+  std::size_t steps = 0, best_steps = 0;
+  // The star at the current weight as its link: each facet (a cell of the triangulation as it
+  // is, and the index of its corner opposite the facet) is the one opposite x in a star cell.
+  std::vector<Tds3::Facet>& link = scratch.link;
+  link.clear();
+  for (const CellId c : star) link.push_back({c, tds.index_of(c, vx)});
+  std::vector<std::uint32_t>& stamp = scratch.stamp;
+  if (stamp.size() < dt.size()) stamp.resize(dt.size(), 0);
+  double w = w0;
   for (int step = 0; step < 64; ++step) {
-    // The critical weights: for each link facet (opposite x in a star cell) not protected,
-    // the weight at which x's sphere is orthogonal to the orthosphere of the cell across it.
+    // The critical weights: for each link facet not protected, the weight at which x's sphere
+    // is orthogonal to the orthosphere of the cell across it.
     double next = std::numeric_limits<double>::infinity();
-    for (const CellId c : star) {
-      const int i = tds.index_of(c, vx);
-      const CellId d = tds.neighbour(c, i);
+    for (const Tds3::Facet& f : link) {
+      const CellId d = tds.neighbour(f.cell, f.index);
       if (tds.is_infinite(d)) continue;
-      if (s.boundary_corners(c) == 3 && s.protected_facets.count(facet_key_of(tds, c, i)))
+      const auto& fv = delaunay::kFacetVertex[static_cast<std::size_t>(f.index)];
+      int on_boundary = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const VertexId u = tds.vertex(f.cell, fv[k]);
+        on_boundary += s.is_finite_sphere_vertex(u) &&
+                       s.kind[RegularTriangulation::index_of(u)] != VertexKind::kInterior;
+      }
+      if (on_boundary == 3 && s.protected_facets.count(facet_key_of(tds, f.cell, f.index)))
         continue;  // (a protected facet has three surface corners; x is interior)
       const kernel::Orthosphere o = orthosphere_of(dt, d);
       const double critical = squared_distance(px, o.centre) - o.weight;
@@ -169,33 +196,78 @@ void pump(VolumeState& s, std::uint32_t x) {
     if (!(next < cap)) break;
     // Just past the critical weight, so that the exact test sees the flip.
     w = std::min(cap, next + std::max(next * 1e-9, 1e-300));
-    changes.push_back(dt.raise_weight(x, w));
     ++s.stats.pump_flips;
-    const auto& change = changes.back();
-    bool hid = false;
-    for (const auto& st : change.states)
-      if (st.first != x) hid = true;
-    if (hid || s.keeper.broke) {
-      dt.undo(change);
-      changes.pop_back();
-      s.keeper.broke = false;
-      break;
-    }
-    star = tds.incident_cells(vx);
-    const StarScore now = score_cells(s, star);
+    // The raise to w, previewed: refused when it would hide a sphere or join regions (remove
+    // a protected facet); else the star it would make, scored as score_cells() scores cells
+    // (the same corners in the same order, so the same figures).
+    bool refused = false;
+    StarScore now;
+    dt.preview_weight(x, w, [&](std::span<const CellId> region) {
+      std::uint32_t home = kNoRegion;
+      for (const CellId c : region) {
+        if (tds.is_infinite(c)) continue;
+        if (home == kNoRegion) home = s.region_of(c);
+        if (s.region_of(c) != home) {
+          refused = true;
+          return;
+        }
+      }
+      link.assign(dt.conflict_boundary().begin(), dt.conflict_boundary().end());
+      if (++scratch.step == 0) {  // (the stamps wrapped: start again)
+        std::fill(stamp.begin(), stamp.end(), 0);
+        scratch.step = 1;
+      }
+      const std::uint32_t mark = scratch.step;
+      for (const Tds3::Facet& f : link) {
+        std::array<VertexId, 4> v = tds.cell(f.cell).v;
+        v[static_cast<std::size_t>(f.index)] = vx;
+        bool finite = true;
+        for (const VertexId u : v) {
+          if (s.is_finite_sphere_vertex(u)) {
+            stamp[RegularTriangulation::index_of(u)] = mark;
+          } else {
+            finite = false;
+          }
+        }
+        if (!finite) continue;
+        const Point3 a = s.point(v[0]), b = s.point(v[1]), c = s.point(v[2]), d = s.point(v[3]);
+        const double ratio = radius_edge_ratio(a, b, c, d);
+        const DihedralRange range = dihedral_range_deg(a, b, c, d);
+        if (ratio > s.options.ratio) {
+          ++now.skinny;
+        } else if (range.min_deg < target_angle(s)) {
+          ++now.slivers;
+        }
+        now.min_dihedral = std::min(now.min_dihedral, range.min_deg);
+      }
+      // A corner of the region that no new cell has would be hidden.
+      for (const CellId c : region) {
+        for (const VertexId u : tds.cell(c).v) {
+          if (s.is_finite_sphere_vertex(u) && stamp[RegularTriangulation::index_of(u)] != mark) {
+            refused = true;
+            return;
+          }
+        }
+      }
+    });
+    if (refused) break;
+    ++steps;
     if (now.better_than(best)) {
       best = now;
-      best_steps = changes.size();
+      best_weight = w;
+      best_steps = steps;
     }
     // Algorithm 5.3 walks every critical weight below the cap; past a few flips without a
-    // better star the weight is large and the best seldom changes (a bound on the work:
-    // each step is a weight change to undo).
-    if (changes.size() - best_steps >= kPatience) break;
+    // better star the weight is large and the best seldom changes (a bound on the work).
+    if (steps - best_steps >= kPatience) break;
   }
-  while (changes.size() > best_steps) {
-    dt.undo(changes.back());
-    changes.pop_back();
-  }
+  if (best_steps == 0) return;
+  const auto change = dt.raise_weight(x, best_weight);
+  bool hid = false;
+  for (const auto& st : change.states)
+    if (st.first != x) hid = true;
+  if (hid || s.keeper.broke)
+    throw std::logic_error("pumping: a weight raise did what its preview did not");
 }
 
 }  // namespace
@@ -220,6 +292,7 @@ void exude(VolumeState& s, bool first) {
     if (wanted(c)) slivers.push_back(ref_of(tds, c));
   if (!s.options.exude) return;
   std::vector<bool> pumped(s.dt.size(), false);
+  PumpScratch scratch;
   for (CellRef& ref : slivers) {
     const CellId c = find_cell(tds, ref);
     if (c == delaunay::kNoCell || !wanted(c)) continue;  // gone already
@@ -229,7 +302,7 @@ void exude(VolumeState& s, bool first) {
       if (s.kind[x] != VertexKind::kInterior || pumped[x]) continue;
       pumped[x] = true;
       s.keeper.remember = true;
-      pump(s, x);
+      pump(s, x, scratch);
       s.keeper.remember = false;
       s.keeper.forget();
     }
