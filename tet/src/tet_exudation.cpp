@@ -601,7 +601,11 @@ void clean_up(VolumeState& s, bool against_skin_only) {
           if (s.region_of(c) != kBodyRegion) outward = -outward;
         }
       }
-      const int tries = against_skin && round >= 2 ? 4 * kTries : kTries;
+      // Four times the trials in the late rounds for the cells against the skin, and for
+      // every cell after a round that removed nothing: 1chb's and 1acb's last interior cells
+      // (12.02 and 14.17 degrees, after the pumping's change of cell numbering) took more
+      // than 60 trials, and giving every late cell 240 cost 1IYE 0.4 s.
+      const int tries = round >= 2 && (against_skin || idle > 0) ? 4 * kTries : kTries;
       for (int k = 0; k < tries && s.stats.cleanup_trials < budget; ++k) {
         ++s.stats.cleanup_trials;
         Vec3 d;
