@@ -545,7 +545,9 @@ void clean_up(VolumeState& s, bool against_skin_only) {
     return static_cast<double>(rng >> 11) * 0x1p-53;
   };
   constexpr int kTries = 60;
-  constexpr double kDelta = 0.35;  // the picking ball's radius, in circumradii
+  // The picking ball's radius, in circumradii. On 1IYE 0.5 takes 204,892 trials, 0.35 took
+  // 229,942, 0.2 393,357 (and a least angle of 9.5 degrees), 0.6 210,758, 0.75 233,615.
+  constexpr double kDelta = 0.5;
   // Against the skin: four surface corners (nothing to pump) or a protected circumcentre.
   auto is_against_skin = [&](CellId c, const Point3& o) {
     return s.boundary_corners(c) == 4 || s.protecting.contains(o);
