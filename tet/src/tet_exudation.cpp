@@ -29,20 +29,22 @@ struct StarScore {
     if (skinny != o.skinny) return skinny < o.skinny;
     return min_dihedral > o.min_dihedral;
   }
+  // One cell of the star, of this shape.
+  void add(const VolumeState& s, double ratio, const DihedralRange& d) {
+    if (ratio > s.options.ratio) {
+      ++skinny;
+    } else if (d.min_deg < target_angle(s)) {
+      ++slivers;
+    }
+    min_dihedral = std::min(min_dihedral, d.min_deg);
+  }
 };
 
 StarScore score_cells(const VolumeState& s, std::span<const CellId> cells) {
   StarScore score;
   for (const CellId c : cells) {
     if (s.dt.tds().is_infinite(c)) continue;
-    const double ratio = s.radius_edge(c);
-    const DihedralRange d = s.dihedrals(c);
-    if (ratio > s.options.ratio) {
-      ++score.skinny;
-    } else if (d.min_deg < target_angle(s)) {
-      ++score.slivers;
-    }
-    score.min_dihedral = std::min(score.min_dihedral, d.min_deg);
+    score.add(s, s.radius_edge(c), s.dihedrals(c));
   }
   return score;
 }
@@ -231,14 +233,7 @@ void pump(VolumeState& s, std::uint32_t x, PumpScratch& scratch) {
         }
         if (!finite) continue;
         const Point3 a = s.point(v[0]), b = s.point(v[1]), c = s.point(v[2]), d = s.point(v[3]);
-        const double ratio = radius_edge_ratio(a, b, c, d);
-        const DihedralRange range = dihedral_range_deg(a, b, c, d);
-        if (ratio > s.options.ratio) {
-          ++now.skinny;
-        } else if (range.min_deg < target_angle(s)) {
-          ++now.slivers;
-        }
-        now.min_dihedral = std::min(now.min_dihedral, range.min_deg);
+        now.add(s, radius_edge_ratio(a, b, c, d), dihedral_range_deg(a, b, c, d));
       }
       // A corner of the region that no new cell has would be hidden.
       for (const CellId c : region) {

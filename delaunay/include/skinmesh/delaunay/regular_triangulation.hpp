@@ -130,9 +130,9 @@ class RegularTriangulation {
   std::optional<std::uint32_t> insert_unless(const WeightedPoint& sphere,
                                              std::optional<CellId> hint,
                                              const InsertionVeto& veto);
-  // Inside a veto only: the conflict region's boundary, each facet as a region cell and the
-  // index of its corner opposite the facet (the cell across lies outside the region), every
-  // facet once. The cone would join the new vertex to these facets.
+  // Inside a veto (or preview_weight()'s `look`) only: the conflict region's boundary, each
+  // facet as a region cell and the index of its corner opposite the facet (the cell across
+  // lies outside the region), every facet once. The cone would join the new vertex to them.
   std::span<const Tds3::Facet> conflict_boundary() const { return boundary_; }
 
   // Renumbers the cells in the order of their corner first on the Hilbert curve of the centres
