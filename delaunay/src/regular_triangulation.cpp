@@ -247,9 +247,12 @@ bool RegularTriangulation::in_conflict(CellId c, std::uint32_t q) const {
     const std::array<std::uint32_t, 4> i = {index_of(cell.v[0]), index_of(cell.v[1]),
                                             index_of(cell.v[2]), index_of(cell.v[3])};
     const std::array<PerturbationKey, 5> keys = {i[0], i[1], i[2], i[3], q};
-    if (all_weights_zero_) {
-      // The zero-weight case on the cheaper in-sphere polynomial: the same sign, perturbation
-      // included (insphere_sos is power_test_sos with zero weights).
+    // The zero-weight case on the cheaper in-sphere polynomial: the same sign, perturbation
+    // included (insphere_sos is power_test_sos with zero weights). Also test by test: after
+    // the volume mesher's pumping most cells still have four weightless corners (the filter
+    // costs 12 ns against 21, bench_predicates).
+    if (all_weights_zero_ || (s.w == 0 && spheres_[i[0]].w == 0 && spheres_[i[1]].w == 0 &&
+                              spheres_[i[2]].w == 0 && spheres_[i[3]].w == 0)) {
       return kernel::insphere_sos(spheres_[i[0]].p, spheres_[i[1]].p, spheres_[i[2]].p,
                                   spheres_[i[3]].p, s.p, keys) == Sign::kPositive;
     }

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <iterator>
+#include <tuple>
 
 #include "skinmesh/delaunay/regular_triangulation.hpp"
 #include "skinmesh/kernel/constructions_exact.hpp"
@@ -94,6 +95,41 @@ TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
   for (int set = 0; set < 60; ++set) {
     const bool weighted = set % 3 != 0;
     const auto s = random_spheres(rng, 5 + rng.index(26), weighted ? 0.6 : 0.0);
+    RegularTriangulation t(
+        {Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
+    t.insert_all(s);
+    ASSERT_TRUE(valid(t)) << "set " << set;
+    const auto expected = brute_force_regular_cells(s);
+    EXPECT_EQ(sorted_cells(t), expected) << "set " << set;
+    EXPECT_EQ(redundant(t), test::vertices_of_no_cell(s, expected)) << "set " << set;
+    with_redundant += !redundant(t).empty();
+  }
+  EXPECT_GT(with_redundant, 0);
+}
+
+// Most spheres weightless, a few weighted (the volume mesher's pumped mesh): the conflict
+// tests take the in-sphere polynomial wherever a cell's corners and the sphere have no weight
+// and the power test elsewhere; the triangulation is the brute force's, on grid points too
+// (coplanar and cospherical sets, where the perturbation decides).
+TEST(RegularTriangulation, MixedZeroWeightsEqualBruteForce) {
+  skinmesh::test::Rng rng;
+  int with_redundant = 0;
+  for (int set = 0; set < 40; ++set) {
+    auto s = random_spheres(rng, 8 + rng.index(23), 0.5);
+    if (set % 2) {
+      for (auto& b : s)
+        b.p = {static_cast<double>(rng.index(3)), static_cast<double>(rng.index(3)),
+               static_cast<double>(rng.index(3))};
+      std::sort(s.begin(), s.end(), [](const WeightedPoint& a, const WeightedPoint& b) {
+        return std::tie(a.p.x, a.p.y, a.p.z) < std::tie(b.p.x, b.p.y, b.p.z);
+      });
+      s.erase(std::unique(s.begin(), s.end(),
+                          [](const WeightedPoint& a, const WeightedPoint& b) { return a.p == b.p; }),
+              s.end());
+      if (s.size() < 5) continue;
+    }
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (rng.index(4) != 0) s[i].w = 0;  // three in four weightless
     RegularTriangulation t(
         {Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
     t.insert_all(s);
