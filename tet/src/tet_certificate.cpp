@@ -121,9 +121,14 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
   auto wp = [](const TetMesh& m, std::uint32_t v) {
     return WeightedPoint{m.positions[v], m.weights.empty() ? 0.0 : m.weights[v]};
   };
+  // Five weightless points on the in-sphere polynomial, the power test's with zero weights
+  // (the same exact sign, a cheaper filter): most facets of a pumped mesh are such.
   auto regular = [&](const TetMesh& m, const std::array<std::uint32_t, 4>& c, std::uint32_t e) {
-    return kernel::power_test(wp(m, c[0]), wp(m, c[1]), wp(m, c[2]), wp(m, c[3]), wp(m, e)) !=
-           Sign::kPositive;
+    const WeightedPoint a = wp(m, c[0]), b = wp(m, c[1]), f = wp(m, c[2]), d = wp(m, c[3]),
+                        x = wp(m, e);
+    if (a.w == 0 && b.w == 0 && f.w == 0 && d.w == 0 && x.w == 0)
+      return kernel::insphere(a.p, b.p, f.p, d.p, x.p) != Sign::kPositive;
+    return kernel::power_test(a, b, f, d, x) != Sign::kPositive;
   };
 
   // The conformity and regularity checks on the facets (most of the work) are split by the
