@@ -227,9 +227,12 @@ TetResult tet_mesh(const skin::Skin& skin, const mesh::SampleResult& surface,
     const double h = std::max(m / 2, std::max({side.x, side.y, side.z}) / 64);
     box_points = box_samples(s.box_lo, s.box_hi, h);
   }
+  // The indexes from now on: the wait for the stream's last insertions and its renumbering
+  // (0.1 s on 1IYE) left this core idle.
+  detail::IndexBuild indexes(surface.mesh, box_points);
   SampleStream::Built streamed;
   if (stream) streamed = stream->finish();
-  detail::sculpt(s, box_points, stream ? &streamed : nullptr);
+  detail::sculpt(s, box_points, stream ? &streamed : nullptr, indexes);
   s.stats.seconds_sculpture = seconds_since(t);
 
   t = Clock::now();

@@ -154,29 +154,35 @@ int VolumeState::boundary_corners(CellId c) const {
   return n;
 }
 
-void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Built* streamed) {
+IndexBuild::IndexBuild(const mesh::SurfaceMesh& surface, std::span<const Point3> box_points)
+    : thread_([this, &surface, box_points] {
+        std::vector<Point3> boundary(surface.positions);
+        boundary.insert(boundary.end(), box_points.begin(), box_points.end());
+        built_.nearest = NearestPoints(boundary);
+        std::vector<Ball> balls;
+        balls.reserve(surface.triangle_count());
+        for (const auto& t : surface.triangles) {
+          const Point3& a = surface.positions[t[0]];
+          const Point3 o =
+              kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
+          balls.push_back({o, squared_distance(o, a)});
+        }
+        built_.protecting = BallGrid(std::move(balls));
+      }) {}
+
+SampleIndexes IndexBuild::take() {
+  thread_.wait();
+  return std::move(built_);
+}
+
+void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Built* streamed,
+            IndexBuild& indexes) {
   const mesh::SurfaceMesh& surface = *s.surface;
   const std::size_t ns = surface.vertex_count();
   std::vector<WeightedPoint> points;
   points.reserve(ns + box_points.size());
   for (const Point3& p : surface.positions) points.push_back({p, 0});
   for (const Point3& p : box_points) points.push_back({p, 0});
-  // The spatial indexes depend on the samples alone: built on a second thread meanwhile.
-  NearestPoints nearest;
-  BallGrid protecting;
-  base::Background indexes([&] {
-    std::vector<Point3> boundary(surface.positions);
-    boundary.insert(boundary.end(), box_points.begin(), box_points.end());
-    nearest = NearestPoints(boundary);
-    std::vector<Ball> balls;
-    balls.reserve(surface.triangle_count());
-    for (const auto& t : surface.triangles) {
-      const Point3& a = surface.positions[t[0]];
-      const Point3 o = kernel::circumcentre(a, surface.positions[t[1]], surface.positions[t[2]]);
-      balls.push_back({o, squared_distance(o, a)});
-    }
-    protecting = BallGrid(std::move(balls));
-  });
   // The stream's triangulation is the same complex (sample_stream.hpp); its points are
   // compared exactly, and it is taken only with every sample a vertex of the surface. The
   // box's points follow (their indices too), one at a time.
@@ -421,9 +427,9 @@ void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Bu
         }
       });
 
-  indexes.wait();
-  s.nearest = std::move(nearest);
-  s.protecting = std::move(protecting);
+  SampleIndexes built = indexes.take();
+  s.nearest = std::move(built.nearest);
+  s.protecting = std::move(built.protecting);
 }
 
 void finish_sculpture_check(VolumeState& s) {

@@ -172,12 +172,30 @@ struct VolumeState {
   int boundary_corners(CellId c) const;
 };
 
+// The samples' spatial indexes: the nearest sample (the surface's and the box's), and the
+// surface triangles' protecting balls. They depend on the samples alone, so they are built on
+// a thread of their own from the start (while the stream's triangulation is finished, and
+// then beside the sculpture); take() waits for them.
+struct SampleIndexes {
+  NearestPoints nearest;
+  BallGrid protecting;
+};
+class IndexBuild {
+ public:
+  IndexBuild(const mesh::SurfaceMesh& surface, std::span<const Point3> box_points);
+  SampleIndexes take();
+
+ private:
+  SampleIndexes built_;
+  base::Background thread_;  // (last: it starts once the rest is built)
+};
 // Step 1 (tet_sculpture.cpp): the triangulation of the samples (and the box's), the protected
 // facets, the regions by flood fill, and the comparison with T0 (F at the circumcentres).
 // `streamed`, if given, is a SampleStream's triangulation: adopted (the box's points then
 // inserted) when its points are the surface's vertices exactly, in order; else built here.
-void sculpt(VolumeState& s, std::span<const Point3> box_points,
-            SampleStream::Built* streamed = nullptr);
+// `indexes` were started on the same surface and box points.
+void sculpt(VolumeState& s, std::span<const Point3> box_points, SampleStream::Built* streamed,
+            IndexBuild& indexes);
 // The comparison of T0 with F that sculpt() started on a second thread: waits for it and puts
 // its counts and notes into the stats, and T0's quality into t0_quality.
 void finish_sculpture_check(VolumeState& s);
