@@ -279,11 +279,12 @@ std::vector<std::string> certify_tets(const TetMesh& mesh, const mesh::SurfaceMe
       i = j;
     }
   };
-  // The split: the lower range takes about two thirds of the facets (this thread has the
-  // rest of the certificate to check first, about half as much work on 1IYE).
+  // The split: the lower range takes about four fifths of the facets (this thread has the
+  // rest of the certificate to check first; with two thirds it did 0.65 s of CPU on 1IYE
+  // where the other did 0.42 s).
   std::uint32_t split = 0;
   {
-    const std::size_t share = start.back() - start.back() / 3;
+    const std::size_t share = start.back() - start.back() / 5;
     while (split < mesh.vertex_count() && start[split] < share) ++split;
   }
   FacetTallies lower, upper;
