@@ -89,20 +89,25 @@ long long finite_euler(const RegularTriangulation& t) {
   return distinct(v) - distinct(e) + distinct(f) - static_cast<long long>(c);
 }
 
+// The spheres inserted in a random order (seeded by `set`) give the brute force's cells and
+// redundant spheres; true when some sphere is redundant.
+bool expect_brute_force(const std::vector<WeightedPoint>& s, int set) {
+  RegularTriangulation t({Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
+  t.insert_all(s);
+  EXPECT_TRUE(valid(t)) << "set " << set;
+  const auto expected = brute_force_regular_cells(s);
+  EXPECT_EQ(sorted_cells(t), expected) << "set " << set;
+  EXPECT_EQ(redundant(t), test::vertices_of_no_cell(s, expected)) << "set " << set;
+  return !redundant(t).empty();
+}
+
 TEST(RegularTriangulation, EqualsBruteForceOnSmallSets) {
   skinmesh::test::Rng rng;
   int with_redundant = 0;
   for (int set = 0; set < 60; ++set) {
     const bool weighted = set % 3 != 0;
     const auto s = random_spheres(rng, 5 + rng.index(26), weighted ? 0.6 : 0.0);
-    RegularTriangulation t(
-        {Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
-    t.insert_all(s);
-    ASSERT_TRUE(valid(t)) << "set " << set;
-    const auto expected = brute_force_regular_cells(s);
-    EXPECT_EQ(sorted_cells(t), expected) << "set " << set;
-    EXPECT_EQ(redundant(t), test::vertices_of_no_cell(s, expected)) << "set " << set;
-    with_redundant += !redundant(t).empty();
+    with_redundant += expect_brute_force(s, set);
   }
   EXPECT_GT(with_redundant, 0);
 }
@@ -130,14 +135,7 @@ TEST(RegularTriangulation, MixedZeroWeightsEqualBruteForce) {
     }
     for (std::size_t i = 0; i < s.size(); ++i)
       if (rng.index(4) != 0) s[i].w = 0;  // three in four weightless
-    RegularTriangulation t(
-        {Locator::kWalk, InsertionOrder::kRandom, static_cast<std::uint64_t>(set)});
-    t.insert_all(s);
-    ASSERT_TRUE(valid(t)) << "set " << set;
-    const auto expected = brute_force_regular_cells(s);
-    EXPECT_EQ(sorted_cells(t), expected) << "set " << set;
-    EXPECT_EQ(redundant(t), test::vertices_of_no_cell(s, expected)) << "set " << set;
-    with_redundant += !redundant(t).empty();
+    with_redundant += expect_brute_force(s, set);
   }
   EXPECT_GT(with_redundant, 0);
 }

@@ -35,6 +35,12 @@ double random_key(test::Rng& rng, const std::vector<double>& earlier) {
   return std::exp(rng.uniform(-12, 6));
 }
 
+// A key of a cell an insertion makes: mostly below the key just popped, sometimes above every
+// entry (the top bucket moves up).
+double born_key(test::Rng& rng, const std::vector<double>& earlier) {
+  return rng.uniform_int(0, 9) == 0 ? std::exp(rng.uniform(4, 8)) : random_key(rng, earlier);
+}
+
 void expect_same_pop(RefinementQueue& q, std::priority_queue<RefinementEntry>& model) {
   ASSERT_FALSE(q.empty());
   const RefinementEntry want = model.top();
@@ -70,9 +76,7 @@ TEST(RefinementQueue, PopsInTheOrderOfOneHeap) {
       // above every entry (the top bucket moves up), sometimes none.
       const int born = rng.uniform_int(0, 3);
       for (int b = 0; b < born && next_cell < 20000; ++b) {
-        const double key = rng.uniform_int(0, 9) == 0 ? std::exp(rng.uniform(4, 8))
-                                                      : random_key(rng, keys);
-        push(key);
+        push(born_key(rng, keys));
       }
       if (!model.empty() && q.next() != nullptr) {
         // next() names the top bucket's greatest entry, which the next pop takes.
@@ -126,9 +130,7 @@ TEST(RefinementQueue, DroppingStaleEntriesKeepsTheLivePops) {
       if (::testing::Test::HasFailure()) return;
       const int born = rng.uniform_int(0, 3);
       for (int b = 0; b < born && next_cell < 20000; ++b) {
-        const double key = rng.uniform_int(0, 9) == 0 ? std::exp(rng.uniform(4, 8))
-                                                      : random_key(rng, keys);
-        push(key);
+        push(born_key(rng, keys));
       }
     }
     EXPECT_TRUE(q.empty());
