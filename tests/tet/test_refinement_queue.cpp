@@ -45,7 +45,7 @@ void expect_same_pop(RefinementQueue& q, std::priority_queue<RefinementEntry>& m
   ASSERT_FALSE(q.empty());
   const RefinementEntry want = model.top();
   model.pop();
-  const RefinementEntry got = q.pop();
+  const RefinementEntry got = *q.pop([](const RefinementEntry&) { return false; });
   EXPECT_EQ(got.priority, want.priority);
   EXPECT_EQ(got.cell, want.cell);
   EXPECT_EQ(got.generation, want.generation);

@@ -53,10 +53,6 @@ class RefinementQueue {
     }
     if (heap_[b]) std::push_heap(v.begin(), v.end());
   }
-  // Precondition: !empty().
-  RefinementEntry pop() {
-    return *pop([](const RefinementEntry&) { return false; });
-  }
   // The greatest entry but those `stale` tells, or nothing when none is left. A stale entry
   // must stay stale (the refinement's: its cell slot has been reborn since it was queued).
   // Such entries of a bucket below the top are dropped when it becomes the top one, before
